@@ -1,5 +1,7 @@
 #include "drivers/FluidScene.h"
 
+#include "fluid/FlowErrors.h"
+
 #include <fmt/format.h>
 #include <mpi.h>
 
@@ -124,32 +126,8 @@ template <int D>
 std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSLevelIntegrator<D>& ins,
                                        const std::function<double(const std::array<double, D>&, int)>& u,
                                        const std::function<double(const std::array<double, D>&)>& p) {
-  const Level<D>& level = ins.level();
-  const auto& g = level.geom;
-  const double vol = g.cell_volume(), V = vol * static_cast<double>(g.domain.num_cells());
-  // Sums in a fixed order on every rank count: local sums, then one reduction.
-  double pm = 0, pem = 0;
-  for (int li = 0; li < ins.pressure().num_local(); ++li)
-    for_each_cell(ins.pressure().patch(li).box(), [&](const IntVect<D>& i) {
-      pm += ins.pressure().patch(li)(i) * vol / V;
-      pem += p(g.center(i)) * vol / V;
-    });
-  pm = ctx.comm().sum(pm), pem = ctx.comm().sum(pem);
-  ErrorNorms eu{}, ep{};
-  for (int li = 0; li < ins.velocity().num_local(); ++li)
-    for_each_cell(ins.velocity().patch(li).box(), [&](const IntVect<D>& i) {
-      const auto x = g.center(i);
-      double e2 = 0;
-      for (int c = 0; c < D; ++c) e2 += std::pow(ins.velocity().patch(li)(i, c) - u(x, c), 2);
-      const double e = std::sqrt(e2), q = std::abs(ins.pressure().patch(li)(i) - pm - (p(x) - pem));
-      eu.L1 += e * vol, eu.L2 += e2 * vol, eu.max = std::max(eu.max, e);
-      ep.L1 += q * vol, ep.L2 += q * q * vol, ep.max = std::max(ep.max, q);
-    });
-  for (ErrorNorms* n : {&eu, &ep}) {
-    n->L1 = ctx.comm().sum(n->L1);
-    n->L2 = std::sqrt(ctx.comm().sum(n->L2));
-    n->max = ctx.comm().max(n->max);
-  }
+  const fluid::FlowErrors e = fluid::flow_errors<D>(ins.velocity(), ins.pressure(), ins.level().geom, u, p);
+  const ErrorNorms eu{e.u.L1, e.u.L2, e.u.max}, ep{e.p.L1, e.p.L2, e.p.max};
   ctx.summary().set_error("u", eu);
   ctx.summary().set_error("p", ep);
   return {eu, ep};

@@ -14,6 +14,7 @@
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
+#include "fluid/FlowErrors.h"
 #include "fluid/INSHierarchyIntegrator.h"
 #include "fluid/INSLevelIntegrator.h"
 #include "fluid/Operators.h"
@@ -166,18 +167,11 @@ void run_tg_amr(const Scene& scene, RunContext& ctx) {
   if constexpr (D == 2) {
     // Composite norms over uncovered cells; the pressure (at t − Δt/2) with both means removed.
     const double tp = t - 0.5 * dt;
-    const auto eu = composite_vector_norms<D>(
-        h, f, ins.velocity_field(), 0, D,
-        [&](double val, const std::array<double, D>& x, int c) { return val - v.u(x, c, t); });
-    const double V = geom.cell_volume() * static_cast<double>(geom.domain.num_cells());
-    const double pm = composite_integral<D>(h, f, ins.pressure_field(), 0) / V;
-    const double pem =
-        composite_integral<D>(h, f, ins.pressure_field(), 0,
-                              [&](double, const std::array<double, D>& x) { return v.p(x, tp); }) /
-        V;
-    const auto ep = composite_norms<D>(
-        h, f, ins.pressure_field(), 0,
-        [&](double val, const std::array<double, D>& x) { return (val - pm) - (v.p(x, tp) - pem); });
+    const FlowErrors e = flow_errors<D>(
+        h, f, ins.velocity_field(), ins.pressure_field(),
+        [&](const std::array<double, D>& x, int c) { return v.u(x, c, t); },
+        [&](const std::array<double, D>& x) { return v.p(x, tp); });
+    const auto &eu = e.u, &ep = e.p;
     s.set_error("u", {eu.L1, eu.L2, eu.max});
     s.set_error("p", {ep.L1, ep.L2, ep.max});
   }
@@ -262,38 +256,12 @@ void run_tg(const Scene& scene, RunContext& ctx) {
   if constexpr (D == 2) {
     // Volume-weighted norms; the pressure (at t − Δt/2) is compared with both means removed.
     const double tp = t - 0.5 * dt;
-    LevelData<D> err(level.layout, level.owners, 5, 0, level.comm);
-    double pm = 0, pem = 0;
-    {
-      LevelData<D> tmp(level.layout, level.owners, 2, 0, level.comm);
-      for (int li = 0; li < tmp.num_local(); ++li)
-        for_each_cell(tmp.patch(li).box(), [&](const IntVect<D>& i) {
-          tmp.patch(li)(i, 0) = ins.pressure().patch(li)(i) * vol;
-          tmp.patch(li)(i, 1) = v.p(geom.center(i), tp) * vol;
-        });
-      const double V = geom.cell_volume() * static_cast<double>(level.num_cells());
-      pm = tmp.sum(0) / V;
-      pem = tmp.sum(1) / V;
-    }
-    double umax = 0, pmax = 0;
-    for (int li = 0; li < err.num_local(); ++li)
-      for_each_cell(err.patch(li).box(), [&](const IntVect<D>& i) {
-        const auto x = geom.center(i);
-        double e2 = 0;
-        for (int c = 0; c < D; ++c) {
-          const double e = ins.velocity().patch(li)(i, c) - v.u(x, c, t);
-          e2 += e * e;
-        }
-        const double ep = std::abs(ins.pressure().patch(li)(i) - pm - (v.p(x, tp) - pem));
-        err.patch(li)(i, 0) = std::sqrt(e2) * vol;
-        err.patch(li)(i, 1) = e2 * vol;
-        err.patch(li)(i, 2) = ep * vol;
-        err.patch(li)(i, 3) = ep * ep * vol;
-        umax = std::max(umax, std::sqrt(e2));
-        pmax = std::max(pmax, ep);
-      });
-    s.set_error("u", {err.sum(0), std::sqrt(err.sum(1)), ctx.comm().max(umax)});
-    s.set_error("p", {err.sum(2), std::sqrt(err.sum(3)), ctx.comm().max(pmax)});
+    const FlowErrors e = flow_errors<D>(
+        ins.velocity(), ins.pressure(), geom,
+        [&](const std::array<double, D>& x, int c) { return v.u(x, c, t); },
+        [&](const std::array<double, D>& x) { return v.p(x, tp); });
+    s.set_error("u", {e.u.L1, e.u.L2, e.u.max});
+    s.set_error("p", {e.p.L1, e.p.L2, e.p.max});
   }
   // Digest over u and p in box order.
   Digest dg;

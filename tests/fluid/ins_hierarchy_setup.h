@@ -7,6 +7,7 @@
 
 #include "amr/Composite.h"
 #include "composite_setup.h"
+#include "fluid/FlowErrors.h"
 #include "fluid/INSHierarchyIntegrator.h"
 
 namespace valveflow::fluid::testing {
@@ -48,19 +49,14 @@ struct TGErrors {
 
 // Composite errors of u (vector) at t and of p (both means removed) at t − Δt/2.
 inline TGErrors tg_errors(INSHierarchyIntegrator<2>& ins, double t, double dt) {
-  const auto& h = ins.hierarchy();
-  const auto& f = ins.fields();
-  TGErrors e;
-  e.u = amr::composite_vector_norms<2>(
-      h, f, ins.velocity_field(), 0, 2,
-      [&](double v, const std::array<double, 2>& x, int c) { return v - tg_u(x, c, t); });
   const double tp = t - 0.5 * dt;
-  const double pm = amr::composite_integral<2>(h, f, ins.pressure_field(), 0);
-  const double pem = amr::composite_integral<2>(
-      h, f, ins.pressure_field(), 0, [&](double, const std::array<double, 2>& x) { return tg_p(x, tp); });
-  e.p = amr::composite_norms<2>(h, f, ins.pressure_field(), 0, [&](double v, const std::array<double, 2>& x) {
-    return (v - pm) - (tg_p(x, tp) - pem);
-  });
+  const FlowErrors fe = flow_errors<2>(
+      ins.hierarchy(), ins.fields(), ins.velocity_field(), ins.pressure_field(),
+      [&](const std::array<double, 2>& x, int c) { return tg_u(x, c, t); },
+      [&](const std::array<double, 2>& x) { return tg_p(x, tp); });
+  TGErrors e;
+  e.u = fe.u;
+  e.p = fe.p;
   e.div = ins.max_divergence();
   return e;
 }

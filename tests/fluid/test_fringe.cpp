@@ -8,12 +8,15 @@
 #include <cstdio>
 
 #include "amr/Error.h"
+#include "fluid/FlowErrors.h"
 #include "fluid/INSLevelIntegrator.h"
 #include "hypre_env.h"
+#include "taylor_green_walls.h"
 
 using namespace valveflow;
 using namespace valveflow::amr;
 using namespace valveflow::fluid;
+using namespace valveflow::fluid::testing;
 
 namespace {
 
@@ -60,50 +63,26 @@ double inflow_deviation(int fringe, int w, int steps) {
   return dev;
 }
 
-constexpr double nu = 0.05;
-double F(double t) { return std::exp(-2 * M_PI * M_PI * nu * t); }
-double u_exact(const std::array<double, 2>& x, int c, double t) {
-  return c == 0 ? -std::cos(M_PI * x[0]) * std::sin(M_PI * x[1]) * F(t)
-                : std::sin(M_PI * x[0]) * std::cos(M_PI * x[1]) * F(t);
-}
-double p_exact(const std::array<double, 2>& x, double t) {
-  return -0.25 * (std::cos(2 * M_PI * x[0]) + std::cos(2 * M_PI * x[1])) * F(t) * F(t);
-}
+constexpr double nu = tg_walls_nu;
+constexpr auto u_exact = tg_walls_u;
+constexpr auto p_exact = tg_walls_p;
 
 // L2 errors of u and p (mean removed) of the Dirichlet Taylor–Green vortex at t = 0.125.
 std::array<double, 2> taylor_green_errors(int n, int fringe) {
   const Level<2> L = box_level(n, n, 1.0, 1.0);
-  VelocityBoundary<2> bc(L.geom);
-  for (int a = 0; a < 2; ++a)
-    for (int s = 0; s < 2; ++s) {
-      BoundaryRegion<2> r;
-      r.velocity = u_exact;
-      r.key = "taylor_green";
-      bc.add(a, s, r);
-    }
+  const VelocityBoundary<2> bc = tg_walls_boundary(L.geom);
   INSOptions opts;
   opts.fringe_width = fringe;
   INSLevelIntegrator<2> ins(L, FluidProperties{1.0, nu}, opts, bc);
   ins.initialize([](const auto& x, int c) { return u_exact(x, c, 0.0); });
   const double t_end = 0.125, h = 1.0 / n;
   const int steps = static_cast<int>(std::ceil(t_end / (0.5 * h)));
-  const double dt = t_end / steps, tp = t_end - 0.5 * dt, vol = h * h;
+  const double dt = t_end / steps, tp = t_end - 0.5 * dt;
   for (int s = 0; s < steps; ++s) ins.step(s * dt, dt);
-  const auto& u = ins.velocity();
-  const auto& p = ins.pressure();
-  double pm = 0, pem = 0, eu = 0, ep = 0;
-  for (int li = 0; li < p.num_local(); ++li)
-    for_each_cell(p.patch(li).box(), [&](const IntVect<2>& i) {
-      pm += p.patch(li)(i) * vol;
-      pem += p_exact(L.geom.center(i), tp) * vol;
-    });
-  for (int li = 0; li < u.num_local(); ++li)
-    for_each_cell(u.patch(li).box(), [&](const IntVect<2>& i) {
-      const auto x = L.geom.center(i);
-      for (int c = 0; c < 2; ++c) eu += std::pow(u.patch(li)(i, c) - u_exact(x, c, t_end), 2) * vol;
-      ep += std::pow(p.patch(li)(i) - pm - (p_exact(x, tp) - pem), 2) * vol;
-    });
-  return {std::sqrt(eu), std::sqrt(ep)};
+  const FlowErrors e = flow_errors<2>(
+      ins.velocity(), ins.pressure(), L.geom, [&](const auto& x, int c) { return u_exact(x, c, t_end); },
+      [&](const auto& x) { return p_exact(x, tp); });
+  return {e.u.L2, e.p.L2};
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "fluid/FlowErrors.h"
 #include "fluid/INSLevelIntegrator.h"
 #include "fluid_levels.h"
 #include "hypre_env.h"
@@ -43,33 +44,11 @@ Errors run(int n, AdvectionScheme scheme, double t_end) {
   const double dt = t_end / steps;
   for (int s = 0; s < steps; ++s) ins.step(s * dt, dt);
   Errors e{};
-  const auto& u = ins.velocity();
-  const auto& p = ins.pressure();
-  const double tp = t_end - 0.5 * dt;
-  // Pressure is defined up to a constant: compare after removing both means.
-  double pm = 0, pem = 0;
-  const double vol = h * h;
-  for (int li = 0; li < p.num_local(); ++li)
-    for_each_cell(p.patch(li).box(), [&](const IntVect<2>& i) {
-      pm += p.patch(li)(i) * vol;
-      pem += p_exact(L.geom.center(i), tp) * vol;
-    });
-  for (int li = 0; li < u.num_local(); ++li)
-    for_each_cell(u.patch(li).box(), [&](const IntVect<2>& i) {
-      const auto x = L.geom.center(i);
-      const double du = u.patch(li)(i, 0) - u_exact(x, 0, t_end),
-                   dv = u.patch(li)(i, 1) - u_exact(x, 1, t_end);
-      const double eu = std::sqrt(du * du + dv * dv);
-      const double ep = std::abs((p.patch(li)(i) - pm) - (p_exact(x, tp) - pem));
-      e.u1 += eu * vol;
-      e.u2 += eu * eu * vol;
-      e.umax = std::max(e.umax, eu);
-      e.p1 += ep * vol;
-      e.p2 += ep * ep * vol;
-      e.pmax = std::max(e.pmax, ep);
-    });
-  e.u2 = std::sqrt(e.u2);
-  e.p2 = std::sqrt(e.p2);
+  const double tp = t_end - 0.5 * dt;  // p^{n+½} after the last step
+  const FlowErrors f = flow_errors<2>(
+      ins.velocity(), ins.pressure(), L.geom, [&](const auto& x, int c) { return u_exact(x, c, t_end); },
+      [&](const auto& x) { return p_exact(x, tp); });
+  e.u1 = f.u.L1, e.u2 = f.u.L2, e.umax = f.u.max, e.p1 = f.p.L1, e.p2 = f.p.L2, e.pmax = f.p.max;
   e.div = ins.max_divergence();
   return e;
 }

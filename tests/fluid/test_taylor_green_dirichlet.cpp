@@ -8,24 +8,20 @@
 #include <cstdio>
 
 #include "amr/Error.h"
+#include "fluid/FlowErrors.h"
 #include "fluid/INSLevelIntegrator.h"
 #include "hypre_env.h"
+#include "taylor_green_walls.h"
 
 using namespace valveflow;
 using namespace valveflow::amr;
 using namespace valveflow::fluid;
+using namespace valveflow::fluid::testing;
 
 namespace {
-constexpr double nu = 0.05;
-
-double F(double t) { return std::exp(-2 * M_PI * M_PI * nu * t); }
-double u_exact(const std::array<double, 2>& x, int c, double t) {
-  return c == 0 ? -std::cos(M_PI * x[0]) * std::sin(M_PI * x[1]) * F(t)
-                : std::sin(M_PI * x[0]) * std::cos(M_PI * x[1]) * F(t);
-}
-double p_exact(const std::array<double, 2>& x, double t) {
-  return -0.25 * (std::cos(2 * M_PI * x[0]) + std::cos(2 * M_PI * x[1])) * F(t) * F(t);
-}
+constexpr double nu = tg_walls_nu;
+constexpr auto u_exact = tg_walls_u;
+constexpr auto p_exact = tg_walls_p;
 
 Level<2> unit_square(int n) {
   Level<2> L;
@@ -39,19 +35,6 @@ Level<2> unit_square(int n) {
   return L;
 }
 
-VelocityBoundary<2> exact_walls(const Geometry<2>& g) {
-  VelocityBoundary<2> bc(g);
-  for (int a = 0; a < 2; ++a)
-    for (int s = 0; s < 2; ++s) {
-      BoundaryRegion<2> r;
-      r.kind = BoundaryKind::velocity;
-      r.velocity = u_exact;
-      r.key = "taylor_green_dirichlet";
-      bc.add(a, s, r);
-    }
-  return bc;
-}
-
 struct Errors {
   double u1 = 0, u2 = 0, umax = 0, p1 = 0, p2 = 0, pmax = 0;
 };
@@ -60,38 +43,18 @@ Errors run(int n, double t_end) {
   const Level<2> L = unit_square(n);
   INSOptions opts;
   opts.solver.rel_tol = 1e-10;
-  INSLevelIntegrator<2> ins(L, FluidProperties{1.0, nu}, opts, exact_walls(L.geom));
+  INSLevelIntegrator<2> ins(L, FluidProperties{1.0, nu}, opts, tg_walls_boundary(L.geom));
   ins.initialize([](const auto& x, int c) { return u_exact(x, c, 0.0); });
   const double h = 1.0 / n;
   const int steps = static_cast<int>(std::ceil(t_end / (0.5 * h)));
   const double dt = t_end / steps;
   for (int s = 0; s < steps; ++s) ins.step(s * dt, dt);
   Errors e;
-  const auto& u = ins.velocity();
-  const auto& p = ins.pressure();
-  const double tp = t_end - 0.5 * dt, vol = h * h;
-  double pm = 0, pem = 0;
-  for (int li = 0; li < p.num_local(); ++li)
-    for_each_cell(p.patch(li).box(), [&](const IntVect<2>& i) {
-      pm += p.patch(li)(i) * vol;
-      pem += p_exact(L.geom.center(i), tp) * vol;
-    });
-  for (int li = 0; li < u.num_local(); ++li)
-    for_each_cell(u.patch(li).box(), [&](const IntVect<2>& i) {
-      const auto x = L.geom.center(i);
-      const double du = u.patch(li)(i, 0) - u_exact(x, 0, t_end),
-                   dv = u.patch(li)(i, 1) - u_exact(x, 1, t_end);
-      const double eu = std::sqrt(du * du + dv * dv);
-      const double ep = std::abs((p.patch(li)(i) - pm) - (p_exact(x, tp) - pem));
-      e.u1 += eu * vol;
-      e.u2 += eu * eu * vol;
-      e.umax = std::max(e.umax, eu);
-      e.p1 += ep * vol;
-      e.p2 += ep * ep * vol;
-      e.pmax = std::max(e.pmax, ep);
-    });
-  e.u2 = std::sqrt(e.u2);
-  e.p2 = std::sqrt(e.p2);
+  const double tp = t_end - 0.5 * dt;  // p^{n+½} after the last step
+  const FlowErrors f = flow_errors<2>(
+      ins.velocity(), ins.pressure(), L.geom, [&](const auto& x, int c) { return u_exact(x, c, t_end); },
+      [&](const auto& x) { return p_exact(x, tp); });
+  e.u1 = f.u.L1, e.u2 = f.u.L2, e.umax = f.u.max, e.p1 = f.p.L1, e.p2 = f.p.L2, e.pmax = f.p.max;
   return e;
 }
 
