@@ -11,19 +11,12 @@
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
 #include "tests/drivers/TempDir.h"
+#include "tests/support/input_error.h"
 
 namespace valveflow::driver {
 namespace {
 
-template <class F>
-std::string input_error(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using valveflow::testing::input_error;
 
 // A 3D box [0,2]×[0,1]×[0,1] taking boundary keys, with `extra` appended.
 std::string box3(const std::string& extra, int n = 32) {

@@ -18,6 +18,7 @@
 #include "drivers/Scene.h"
 #include "tests/amr/test_fields.h"
 #include "tests/amr/two_levels.h"
+#include "tests/support/input_error.h"
 
 namespace fs = std::filesystem;
 using namespace valveflow;
@@ -183,12 +184,8 @@ const std::string mpi =
 int run(const std::string& cmd) { return std::system((cmd + " > /dev/null 2>&1").c_str()); }
 
 std::string parse_error(const std::vector<std::string>& overrides) {
-  try {
-    driver::Scene::parse("scene = \"demo_blob\"\n", "scene.toml", overrides);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return valveflow::testing::input_error(
+      [&] { driver::Scene::parse("scene = \"demo_blob\"\n", "scene.toml", overrides); });
 }
 
 // CSV rows of numbers (the header skipped).

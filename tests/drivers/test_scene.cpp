@@ -8,20 +8,12 @@
 #include "drivers/Scene.h"
 #include "drivers/SceneKeys.h"
 #include "tests/drivers/TempDir.h"
+#include "tests/support/input_error.h"
 
 namespace valveflow::driver {
 namespace {
 
-// The message of the InputError that f throws ("" when it throws none).
-template <class F>
-std::string input_error(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using valveflow::testing::input_error;
 
 std::string parse_error(const std::string& text, const std::vector<std::string>& sets = {}) {
   return input_error([&] { Scene::parse(text, "scene.toml", sets); });

@@ -17,6 +17,7 @@ namespace valveflow::fluid::testing {
 
 using amr::Box;
 using amr::IntVect;
+using amr::testing::cbox;  // a box from 3-vectors (the first D entries)
 
 // boxes[l-1]: the boxes of level l in level-(l-1) index space of the scale-1 hierarchy with n0 cells.
 template <int D>

@@ -19,19 +19,14 @@ using amr::IntVect;
 
 namespace {
 
-template <int D>
-Box<D> cb(std::array<int, 3> lo, std::array<int, 3> hi) {
-  return amr::testing::cbox<D>(lo, hi);
-}
-
 // Two levels, an L-shaped fine region away from the sides; a third level inside it.
 template <int D>
 Config<D> l_shape(int R, bool periodic, int levels = 2, int R2 = 2) {
   Config<D> c;
   c.n0 = 16;
   c.ratios = {R, R2};
-  c.boxes.push_back({cb<D>({4, 4, 4}, {11, 7, 11}), cb<D>({4, 8, 4}, {7, 11, 11})});
-  if (levels > 2) c.boxes.push_back({cb<D>({5 * R, 5 * R, 5 * R}, {7 * R - 1, 7 * R - 1, 7 * R - 1})});
+  c.boxes.push_back({cbox<D>({4, 4, 4}, {11, 7, 11}), cbox<D>({4, 8, 4}, {7, 11, 11})});
+  if (levels > 2) c.boxes.push_back({cbox<D>({5 * R, 5 * R, 5 * R}, {7 * R - 1, 7 * R - 1, 7 * R - 1})});
   c.periodic.fill(periodic);
   return c;
 }

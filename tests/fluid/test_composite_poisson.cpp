@@ -20,11 +20,6 @@ using amr::IntVect;
 
 namespace {
 
-template <int D>
-Box<D> cb(std::array<int, 3> lo, std::array<int, 3> hi) {
-  return amr::testing::cbox<D>(lo, hi);
-}
-
 // Level 1: an L-shape (2D) or two boxes (3D) in the middle of n0 = 8·k cells; level 2 inside it.
 template <int D>
 Config<D> hierarchy_config(int levels, std::vector<int> ratios, bool periodic) {
@@ -33,14 +28,14 @@ Config<D> hierarchy_config(int levels, std::vector<int> ratios, bool periodic) {
   c.ratios = ratios;
   c.periodic.fill(periodic);
   if (D == 2)
-    c.boxes.push_back({cb<D>({4, 4, 0}, {11, 7, 0}), cb<D>({4, 8, 0}, {7, 11, 0})});
+    c.boxes.push_back({cbox<D>({4, 4, 0}, {11, 7, 0}), cbox<D>({4, 8, 0}, {7, 11, 0})});
   else
-    c.boxes.push_back({cb<D>({2, 2, 2}, {5, 3, 5}), cb<D>({2, 4, 2}, {3, 5, 5})});
+    c.boxes.push_back({cbox<D>({2, 2, 2}, {5, 3, 5}), cbox<D>({2, 4, 2}, {3, 5, 5})});
   if (levels > 2) {
     const int R = ratios[0];
     const int a = (D == 2 ? 5 : 2) * R + (D == 2 ? 0 : 1) * 0;
     const int w = D == 2 ? 2 * R : R;
-    c.boxes.push_back({cb<D>({a, a, a}, {a + w - 1, a + w - 1, a + w - 1})});
+    c.boxes.push_back({cbox<D>({a, a, a}, {a + w - 1, a + w - 1, a + w - 1})});
   }
   return c;
 }
