@@ -20,15 +20,6 @@ using amr::LevelData;
 
 namespace {
 
-
-template <int D>
-ScalarBc<D> periodic_only() {
-  return [](int, int, const std::array<double, D>&, double) -> FaceBc {
-    throw Error(
-        "INSHierarchyIntegrator: physical boundaries are not supported yet; make every axis periodic");
-  };
-}
-
 // Face averages ½(u_{i−e_d} + u_i) of component d on every face of `faces` (ghost faces included)
 // whose two cells are in u's ghost box: the upwind guess of the advective-velocity predictor. Unlike
 // average_to_faces it also sets the ghost faces, from u's CF-interpolated ghosts, which the
@@ -60,12 +51,26 @@ void reflux_faces(const amr::Hierarchy<D>& h, std::vector<FaceField<D>>& faces) 
 template <int D>
 INSHierarchyIntegrator<D>::INSHierarchyIntegrator(amr::Hierarchy<D>& h, const FluidProperties& props,
                                                   const INSOptions& options)
-    : h_(h), props_(props), options_(options), fields_(h) {
+    : INSHierarchyIntegrator(h, props, options, VelocityBoundary<D>(h.geometry(0))) {}
+
+template <int D>
+INSHierarchyIntegrator<D>::INSHierarchyIntegrator(amr::Hierarchy<D>& h, const FluidProperties& props,
+                                                  const INSOptions& options, VelocityBoundary<D> boundary)
+    : h_(h),
+      props_(props),
+      options_(options),
+      fields_(h),
+      bs_(std::make_unique<BoundaryState<D>>(std::move(boundary))) {
   const amr::Geometry<D>& g0 = h.geometry(0);
-  for (int d = 0; d < D; ++d)
-    if (!g0.periodic[d])
-      throw InputError("INSHierarchyIntegrator: axis " + std::to_string(d) +
-                       " is not periodic; physical boundaries are not supported yet");
+  const auto& bg = bs_->boundary().geometry();
+  if (!(bg.domain == g0.domain) || bg.prob_lo != g0.prob_lo || bg.prob_hi != g0.prob_hi ||
+      bg.periodic != g0.periodic)
+    throw InputError(
+        "INSHierarchyIntegrator: the boundary conditions were made for another geometry than level 0's");
+  bs_->boundary().validate(0.0);
+  if (options.fringe_width != 0)
+    throw InputError("fluid fringe width must be 0 on a hierarchy (amr.levels > 1) so far, got " +
+                     std::to_string(options.fringe_width));
   if (!(props.rho > 0)) throw InputError("fluid density must be positive, got " + std::to_string(props.rho));
   if (!(props.mu > 0)) throw InputError("fluid viscosity must be positive, got " + std::to_string(props.mu));
   solver_.rel_tol = options.solver.rel_tol;
@@ -97,6 +102,8 @@ INSHierarchyIntegrator<D>::INSHierarchyIntegrator(amr::Hierarchy<D>& h, const Fl
   div_ = add("div", 1, 0);
   phi_ = add("phi", 1, 1);
   u0_ = add("u0", D, 0);
+  phi_inc_ = add("phi_inc", 1, 1);
+  phi_full_ = add("phi_full", 1, 1);
   for (int l = 0; l < h.num_levels(); ++l) fields_.make_level(l, h.level(l));
 }
 
@@ -115,6 +122,8 @@ void INSHierarchyIntegrator<D>::initialize(const VectorFunction& u0, const Scala
       fields_(p_, l).set(h_.level(l).geom, [&](const std::array<double, D>& x, int) { return p0(x); });
     else
       fields_(p_, l).fill(0.0);
+    fields_(phi_inc_, l).fill(0.0);
+    fields_(phi_full_, l).fill(0.0);
   }
   fields_.average_down(u_);
   fields_.average_down(p_);
@@ -123,7 +132,7 @@ void INSHierarchyIntegrator<D>::initialize(const VectorFunction& u0, const Scala
 template <int D>
 void INSHierarchyIntegrator<D>::grids_changed() {
   poisson_.reset();
-  helmholtz_.reset();
+  for (auto& H : helmholtz_) H.reset();
   u_adv_.clear();
 }
 
@@ -139,23 +148,46 @@ template <int D>
 CompositePoisson<D>& INSHierarchyIntegrator<D>::poisson() {
   if (!poisson_) {
     Stopwatch w(stats_.setup_s);
-    // −L φ = f: singular on a periodic domain; CompositePoisson returns the zero-mean solution.
-    poisson_ = std::make_unique<CompositePoisson<D>>(h_, 0.0, 1.0, periodic_only<D>(), solver_);
+    // −L φ = f: singular without traction faces; CompositePoisson returns the zero-mean solution.
+    poisson_ = std::make_unique<CompositePoisson<D>>(h_, 0.0, 1.0, bs_->phi_bc(), solver_);
   }
   return *poisson_;
 }
 
 template <int D>
-CompositePoisson<D>& INSHierarchyIntegrator<D>::helmholtz(double dt) {
-  // (ρ/Δt − (μ/2) L) u = rhs: rebuilt only when Δt or the grids change.
-  if (!helmholtz_ || dt != helmholtz_dt_) {
+CompositePoisson<D>& INSHierarchyIntegrator<D>::helmholtz(int c, double dt) {
+  // (ρ/Δt − (μ/2) L) u_c = rhs with the conditions of component c plus the tangential correction,
+  // rebuilt only when Δt or the grids change; one solver serves every component when all axes are
+  // periodic.
+  const int k = bs_->any_physical() ? c : 0;
+  if (!helmholtz_[k] || dt != helmholtz_dt_) {
     Stopwatch w(stats_.setup_s);
-    helmholtz_.reset();
-    helmholtz_ = std::make_unique<CompositePoisson<D>>(h_, props_.rho / dt, 0.5 * props_.mu,
-                                                       periodic_only<D>(), solver_);
+    if (dt != helmholtz_dt_)
+      for (auto& H : helmholtz_) H.reset();
+    helmholtz_[k] = std::make_unique<CompositePoisson<D>>(h_, props_.rho / dt, 0.5 * props_.mu,
+                                                          bs_->helmholtz_bc(k), solver_);
     helmholtz_dt_ = dt;
   }
-  return *helmholtz_;
+  return *helmholtz_[k];
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::fill_velocity(int f, double time) {
+  Stopwatch w(stats_.ghost_s);
+  fill_composite_ghosts<D>(h_, F(f), 0, D, bs_->velocity_fill(), time);
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::build_tangential_correction(int phi, double dt) {
+  // The lagged φ with its ghosts at its own time (t − Δt/2), then every level's boundary faces.
+  {
+    Stopwatch w(stats_.ghost_s);
+    fill_composite_ghosts<D>(h_, F(phi), 0, 1, BoundaryState<D>::scalar_fill(bs_->phi_bc()),
+                             step_time_ - 0.5 * dt);
+  }
+  bs_->begin_correction(h_.level(h_.finest_level()).geom);
+  for (int l = 0; l < h_.num_levels(); ++l)
+    bs_->add_correction(fields_(phi, l), h_.level(l).geom, dt, props_.rho);
 }
 
 template <int D>
@@ -172,19 +204,21 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
   }
   advance(t, dt);
   have_previous_N_ = true;
+  time_ = t + dt;
 }
 
 template <int D>
 void INSHierarchyIntegrator<D>::advance(double t, double dt) {
+  using PhiData = typename BoundaryState<D>::PhiData;
   const double rho = props_.rho, mu = props_.mu;
+  const double th = t + 0.5 * dt;
   const int nl = h_.num_levels();
-  const ScalarBc<D> bc = periodic_only<D>();
-  composite_gradient<D>(h_, F(p_), 0, F(grad_), 0, bc, t);                              // G p^{n−½}
-  for (int c = 0; c < D; ++c) composite_laplacian<D>(h_, F(u_), c, F(lap_), c, bc, t);  // L u^n
-  {
-    Stopwatch w(stats_.ghost_s);
-    fill_composite_ghosts<D>(h_, F(u_), 0, D, {}, t);
-  }
+  step_time_ = t;
+  BoundaryState<D>& bs = *bs_;
+  composite_gradient<D>(h_, F(p_), 0, F(grad_), 0, bs.pressure_bc(), t - 0.5 * dt);  // G p^{n−½}
+  for (int c = 0; c < D; ++c)
+    composite_laplacian<D>(h_, F(u_), c, F(lap_), c, bs.velocity_bc(c), t);  // L u^n
+  fill_velocity(u_, t);
   {
     Stopwatch w(stats_.advection_s);
     // q = u + (Δt/2ρ)(−Gp + μLu): cell values half a step on, so traced face states sit at t^{n+½}.
@@ -194,13 +228,10 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
       axpby(1.0, fields_(q_pred_, l), 0, k * mu, fields_(lap_, l), 0, fields_(q_pred_, l), 0, D);
     }
   }
-  {
-    Stopwatch w(stats_.ghost_s);
-    fill_composite_ghosts<D>(h_, F(q_pred_), 0, D, {}, t);
-  }
+  fill_velocity(q_pred_, th);
   if (options_.scheme != AdvectionScheme::none) {
     predict_advective_velocity(t, dt);
-    mac_project(t);
+    mac_project(th);
   }
   advection_step(dt);
   // (2.52): (ρ/Δt − (μ/2)L) u* = (ρ/Δt) u^n + (μ/2) L u^n − ρ N − G p^{n−½}.
@@ -212,39 +243,47 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
   }
   {
     Stopwatch w(stats_.helmholtz_s);
-    CompositePoisson<D>& H = helmholtz(dt);
+    // Each solve with the Brown–Cortez–Minion correction from the lagged φ of its projection.
+    bs.set_phi_data(PhiData::increment, dt);
+    build_tangential_correction(phi_inc_, dt);
     for (int l = 0; l < nl; ++l) fields_(u_star_, l).copy_from(fields_(u_, l), 0, 0, D);
     for (int c = 0; c < D; ++c)
-      stats_.helmholtz_iterations += H.solve(F(u_star_), F(rhs_), t + dt, c, c).iterations;
+      stats_.helmholtz_iterations += helmholtz(c, dt).solve(F(u_star_), F(rhs_), t + dt, c, c).iterations;
     // (2.54): the same without the pressure gradient.
     for (int l = 0; l < nl; ++l) {
       axpby(1.0, fields_(rhs_, l), 0, 1.0, fields_(grad_, l), 0, fields_(rhs_, l), 0, D);
       fields_(u_tilde_, l).copy_from(fields_(u_star_, l), 0, 0, D);
     }
+    bs.set_phi_data(PhiData::full, dt);
+    build_tangential_correction(phi_full_, dt);
     for (int c = 0; c < D; ++c)
-      stats_.helmholtz_iterations += H.solve(F(u_tilde_), F(rhs_), t + dt, c, c).iterations;
+      stats_.helmholtz_iterations += helmholtz(c, dt).solve(F(u_tilde_), F(rhs_), t + dt, c, c).iterations;
+    bs.end_correction();
   }
   {
     Stopwatch w(stats_.projection_s);
-    // (2.53), (2.48): L φ = (ρ/Δt) D·u*, u^{n+1} = u* − (Δt/ρ) G φ, all composite.
-    composite_divergence<D>(h_, F(u_star_), 0, F(div_), 0, {}, t + dt);
+    // (2.53), (2.48): L φ = (ρ/Δt) D·u*, u^{n+1} = u* − (Δt/ρ) G φ, all composite; φ = p_b^{n+½} − p_b^{n−½}
+    // on traction faces.
+    composite_divergence<D>(h_, F(u_star_), 0, F(div_), 0, bs.velocity_fill(), t + dt);
     for (int l = 0; l < nl; ++l)
       axpby(-rho / dt, fields_(div_, l), 0, 0.0, fields_(div_, l), 0, fields_(div_, l), 0, 1);
-    stats_.projection_iterations = poisson().solve(F(phi_), F(div_), t + dt).iterations;
-    composite_gradient<D>(h_, F(phi_), 0, F(grad_), 0, bc, t + dt);
+    bs.set_phi_data(PhiData::increment, dt);
+    stats_.projection_iterations = poisson().solve(F(phi_inc_), F(div_), th).iterations;
+    composite_gradient<D>(h_, F(phi_inc_), 0, F(grad_), 0, bs.phi_bc(), th);
     for (int l = 0; l < nl; ++l)
       axpby(1.0, fields_(u_star_, l), 0, -dt / rho, fields_(grad_, l), 0, fields_(u_, l), 0, D);
   }
   {
     Stopwatch w(stats_.pressure_s);
-    // (2.55), (2.56): L φ̃ = (ρ/Δt) D·ũ*, p^{n+½} = (I − (Δt/ρ)(μ/2) L) φ̃.
-    composite_divergence<D>(h_, F(u_tilde_), 0, F(div_), 0, {}, t + dt);
+    // (2.55), (2.56): L φ̃ = (ρ/Δt) D·ũ*, p^{n+½} = (I − (Δt/ρ)(μ/2) L) φ̃; φ̃ = p_b^{n+½} on traction faces.
+    composite_divergence<D>(h_, F(u_tilde_), 0, F(div_), 0, bs.velocity_fill(), t + dt);
     for (int l = 0; l < nl; ++l)
       axpby(-rho / dt, fields_(div_, l), 0, 0.0, fields_(div_, l), 0, fields_(div_, l), 0, 1);
-    stats_.pressure_iterations = poisson().solve(F(phi_), F(div_), t + dt).iterations;
-    composite_laplacian<D>(h_, F(phi_), 0, F(lap_), 0, bc, t + dt);
+    bs.set_phi_data(PhiData::full, dt);
+    stats_.pressure_iterations = poisson().solve(F(phi_full_), F(div_), th).iterations;
+    composite_laplacian<D>(h_, F(phi_full_), 0, F(lap_), 0, bs.phi_bc(), th);
     for (int l = 0; l < nl; ++l)
-      axpby(1.0, fields_(phi_, l), 0, -0.5 * dt * mu / rho, fields_(lap_, l), 0, fields_(p_, l), 0, 1);
+      axpby(1.0, fields_(phi_full_, l), 0, -0.5 * dt * mu / rho, fields_(lap_, l), 0, fields_(p_, l), 0, 1);
   }
   // Covered cells hold the fine average, so the next step's coarse stencils read the fine solution.
   fields_.average_down(u_);
@@ -252,7 +291,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
 }
 
 template <int D>
-void INSHierarchyIntegrator<D>::predict_advective_velocity(double /*t*/, double dt) {
+void INSHierarchyIntegrator<D>::predict_advective_velocity(double t, double dt) {
   Stopwatch w(stats_.advection_s);
   const int nl = h_.num_levels();
   define_faces();
@@ -264,6 +303,7 @@ void INSHierarchyIntegrator<D>::predict_advective_velocity(double /*t*/, double 
     // Normal face states of u at t^{n+½}, upwinded by the face average of u^n; ghost faces keep
     // that average (only the Godunov transverse terms read them, next to the interface).
     face_average_with_ghosts(u, adv);
+    bs_->set_face_velocities(adv, level, t);
     const auto dx = level.geom.spacing();
     for (int li = 0; li < u.num_local(); ++li) {
       const FaceData<D> guess = adv.patch(li);
@@ -274,7 +314,7 @@ void INSHierarchyIntegrator<D>::predict_advective_velocity(double /*t*/, double 
         amr::for_each_cell(out.box(), [&](const IntVect<D>& i) { out(i) = faces[d](i, d); });
       }
     }
-    adv.fill_boundary(level.geom);
+    bs_->set_face_velocities(adv, level, t + 0.5 * dt);
   }
 }
 
@@ -291,14 +331,17 @@ void INSHierarchyIntegrator<D>::mac_project(double t) {
     face_divergence(u_adv_[l], div, 0, h_.level(l));
     axpby(-1.0, div, 0, 0.0, div, 0, div, 0, 1);
   }
+  // φ = 0 on traction faces; the face velocity on Dirichlet faces is the boundary velocity again after.
+  bs_->set_phi_data(BoundaryState<D>::PhiData::zero, 0.0);
+  for (int l = 0; l < nl; ++l) fields_(phi_, l).fill(0.0);
   stats_.mac_iterations = poisson().solve(F(phi_), F(div_), t).iterations;
   {
     Stopwatch g(stats_.ghost_s);
-    fill_composite_ghosts<D>(h_, F(phi_), 0, 1, {}, t);
+    fill_composite_ghosts<D>(h_, F(phi_), 0, 1, BoundaryState<D>::scalar_fill(bs_->phi_bc()), t);
   }
   for (int l = 0; l < nl; ++l) subtract_face_gradient(u_adv_[l], 1.0, fields_(phi_, l), h_.level(l));
   reflux_faces(h_, u_adv_);
-  for (int l = 0; l < nl; ++l) u_adv_[l].fill_boundary(h_.level(l).geom);
+  for (int l = 0; l < nl; ++l) bs_->set_face_velocities(u_adv_[l], h_.level(l), t);
 }
 
 template <int D>
@@ -325,6 +368,9 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
     for (int li = 0; li < q.num_local(); ++li) {
       FaceData<D> faces(q.patch(li).box(), D, 0);
       predict_face_states<D>(options_.scheme, q.patch(li), u.patch(li), u_adv_[l].patch(li), dt, dx, faces);
+      // At a side where a component is Dirichlet its face state is the boundary value.
+      bs_->set_face_states(faces, q.patch(li).box(), level.geom,
+                           centered ? step_time_ : step_time_ + 0.5 * dt);
       for (int c = 0; c < D; ++c)
         for (int d = 0; d < D; ++d) {
           CellData<D>& out = qf[l][c][d].patch(li);
@@ -368,7 +414,8 @@ template <int D>
 void INSHierarchyIntegrator<D>::project_velocity(double time) {
   Stopwatch w(stats_.projection_s);
   const int nl = h_.num_levels();
-  const ScalarBc<D> bc = periodic_only<D>();
+  bs_->set_phi_data(BoundaryState<D>::PhiData::zero, 0.0);
+  const ScalarBc<D>& bc = bs_->phi_bc();
   // The cell-centred approximate projection (2.48) of the step, with the composite D· that
   // max_divergence measures: L φ = D·u, u −= G φ. Because L ≠ D·G at the interface, one pass leaves
   // part of the divergence there; a second removes most of what it can (measured: 1.27e-1 after
@@ -377,7 +424,7 @@ void INSHierarchyIntegrator<D>::project_velocity(double time) {
   // composite D· at the new coarse–fine interface, which no gradient removes.
   constexpr int passes = 2;
   for (int k = 0; k < passes; ++k) {
-    composite_divergence<D>(h_, F(u_), 0, F(div_), 0, {}, time);
+    composite_divergence<D>(h_, F(u_), 0, F(div_), 0, bs_->velocity_fill(), time);
     for (int l = 0; l < nl; ++l)
       axpby(-1.0, fields_(div_, l), 0, 0.0, fields_(div_, l), 0, fields_(div_, l), 0, 1);
     stats_.projection_iterations += poisson().solve(F(phi_), F(div_), time).iterations;
@@ -405,7 +452,7 @@ bool INSHierarchyIntegrator<D>::regrid(int lbase, double time) {
 
 template <int D>
 double INSHierarchyIntegrator<D>::max_divergence() {
-  composite_divergence<D>(h_, F(u_), 0, F(div_), 0, {}, 0.0);
+  composite_divergence<D>(h_, F(u_), 0, F(div_), 0, bs_->velocity_fill(), time_);
   return amr::composite_norms(h_, fields_, div_, 0).max;
 }
 
@@ -421,6 +468,8 @@ void INSHierarchyIntegrator<D>::make_level_from_scratch(int l, const amr::Level<
   if (u_init_) fields_(u_, l).set(level.geom, u_init_);
   if (p_init_)
     fields_(p_, l).set(level.geom, [&](const std::array<double, D>& x, int) { return p_init_(x); });
+  fields_(phi_inc_, l).fill(0.0);
+  fields_(phi_full_, l).fill(0.0);
   grids_changed();
 }
 

@@ -15,15 +15,24 @@
 // The integrator is the data side of the hierarchy's regrid hooks: its fields live in a FieldSet
 // (new fine velocity cells by conservative quadratic refinement), and regrid() re-projects the
 // velocity once the new levels are made (DESIGN.md fluid/: "after a
-// regrid the interpolated velocity is projected again"). Periodic domains only so far.
+// regrid the interpolated velocity is projected again").
+//
+// Physical boundaries come from a VelocityBoundary through the BoundaryState shared with
+// INSLevelIntegrator, applied on every level with that level's geometry (a fine level may touch a
+// side or not): velocity ghosts beyond the sides (wide, for the Godunov stencils), the scalar
+// conditions in every composite solve (Helmholtz per component, φ and p Dirichlet on traction faces),
+// the Brown–Cortez–Minion correction on each level's boundary faces, and boundary face values of the
+// advective velocity and the advected states. Fringe forcing is one-level only so far.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <vector>
 
 #include "amr/FieldSet.h"
 #include "amr/Hierarchy.h"
+#include "fluid/BoundaryState.h"
 #include "fluid/CompositePoisson.h"
 #include "fluid/FaceField.h"
 #include "fluid/INSLevelIntegrator.h"
@@ -47,7 +56,12 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
       std::function<void(int l, const amr::FieldSet<D>& fields, std::vector<amr::IntVect<D>>& tags)>;
 
   // h may already hold levels (they get fields now) or none (init_from_scratch through the hooks).
+  // Walls on every non-periodic side.
   INSHierarchyIntegrator(amr::Hierarchy<D>& h, const FluidProperties& props, const INSOptions& options);
+  // The boundary's geometry must be level 0's; InputError when its validation fails or for
+  // options.fringe_width > 0 (not on hierarchies yet).
+  INSHierarchyIntegrator(amr::Hierarchy<D>& h, const FluidProperties& props, const INSOptions& options,
+                         VelocityBoundary<D> boundary);
   ~INSHierarchyIntegrator() override;
 
   // u^0 (and p^0 when given) on every existing level, and on levels made later from scratch. With
@@ -69,6 +83,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   int pressure_field() const { return p_; }  // p^{n−½} before a step, p^{n+½} after
   const amr::Hierarchy<D>& hierarchy() const { return h_; }
   const HierarchyStepStats& stats() const { return stats_; }
+  const VelocityBoundary<D>& boundary() const { return bs_->boundary(); }
   // max over uncovered cells of |D·u| (composite divergence of the current velocity).
   double max_divergence();
 
@@ -85,7 +100,9 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   void mac_project(double t);
   void advection_step(double dt);
   CompositePoisson<D>& poisson();
-  CompositePoisson<D>& helmholtz(double dt);
+  CompositePoisson<D>& helmholtz(int c, double dt);
+  void fill_velocity(int f, double time);
+  void build_tangential_correction(int phi, double dt);
   void grids_changed();
   void define_faces();
   LevelFields<D> F(int f) { return level_fields(fields_, f); }
@@ -103,7 +120,13 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   bool have_pressure_ = false;
   bool have_previous_N_ = false;
   HierarchyStepStats stats_;
-  std::unique_ptr<CompositePoisson<D>> poisson_, helmholtz_;
+  std::unique_ptr<CompositePoisson<D>> poisson_;
+  std::array<std::unique_ptr<CompositePoisson<D>>, D> helmholtz_;  // per component (one when periodic)
+  // Physical boundaries (shared with INSLevelIntegrator); lagged φ of (2.53) and (2.55) for the
+  // tangential correction.
+  std::unique_ptr<BoundaryState<D>> bs_;
+  int phi_inc_ = -1, phi_full_ = -1;
+  double time_ = 0, step_time_ = 0;
   double helmholtz_dt_ = -1;
 };
 

@@ -21,13 +21,13 @@ INSLevelIntegrator<D>::INSLevelIntegrator(const amr::Level<D>& level, const Flui
 template <int D>
 INSLevelIntegrator<D>::INSLevelIntegrator(const amr::Level<D>& level, const FluidProperties& props,
                                           const INSOptions& options, VelocityBoundary<D> boundary)
-    : level_(level), props_(props), options_(options), boundary_(std::move(boundary)) {
-  const auto& bg = boundary_.geometry();
+    : level_(level), props_(props), options_(options), bs_(std::move(boundary)) {
+  const auto& bg = bs_.boundary().geometry();
   if (!(bg.domain == level.geom.domain) || bg.prob_lo != level.geom.prob_lo ||
       bg.prob_hi != level.geom.prob_hi || bg.periodic != level.geom.periodic)
     throw InputError(
         "INSLevelIntegrator: the boundary conditions were made for another geometry than the level's");
-  boundary_.validate(0.0);
+  bs_.boundary().validate(0.0);
   if (options.fringe_width < 0)
     throw InputError("fluid fringe width must be >= 0 cells, got " + std::to_string(options.fringe_width));
   if (!(props.rho > 0)) throw InputError("fluid density must be positive, got " + std::to_string(props.rho));
@@ -57,25 +57,8 @@ INSLevelIntegrator<D>::INSLevelIntegrator(const amr::Level<D>& level, const Flui
   if (options.fringe_width > 0) fringe_.define(L, o, D, 0, level.comm);
   u_adv_.define(level, 1, 1);
   u_guess_.define(level, 1, 1);
-  for (int c = 0; c < D; ++c) vel_bc_[c] = boundary_.velocity_bc(c);
-  // p^{n−½} is Dirichlet p_b on traction faces (§9.2).
-  p_bc_ = boundary_.pressure_like_bc([this](int a, int s, const std::array<double, D>& x, double t) {
-    return boundary_.pressure(a, s, x, t);
-  });
-  // φ: the datum depends on which projection is solved (§9.1); the types do not.
-  phi_bc_ = boundary_.pressure_like_bc([this](int a, int s, const std::array<double, D>& x, double t) {
-    switch (phi_data_) {
-      case PhiData::zero:
-        return 0.0;
-      case PhiData::increment:
-        return boundary_.pressure(a, s, x, t) - boundary_.pressure(a, s, x, t - dt_);
-      case PhiData::full:
-        return boundary_.pressure(a, s, x, t);
-    }
-    return 0.0;
-  });
   // −Lφ = f: symmetric positive semi-definite; singular without traction faces (CellPoisson fixes the mean).
-  poisson_ = std::make_unique<CellPoisson<D>>(level, 0.0, 1.0, phi_bc_, options.solver);
+  poisson_ = std::make_unique<CellPoisson<D>>(level, 0.0, 1.0, bs_.phi_bc(), options.solver);
 }
 
 template <int D>
@@ -98,103 +81,21 @@ template <int D>
 void INSLevelIntegrator<D>::fill_velocity_ghosts(LevelData<D>& q, double time) {
   Stopwatch w(stats_.ghost_s);
   q.fill_boundary(level_.geom);
-  for (int li = 0; li < q.num_local(); ++li) {
-    for (int c = 0; c < D; ++c) fill_bc_ghosts(q.patch(li), c, level_.geom, vel_bc_[c], time);
-    extrapolate_outside_ghosts(q.patch(li), level_.geom, 0, D);
-  }
+  for (int li = 0; li < q.num_local(); ++li) bs_.fill_velocity_patch(q.patch(li), level_.geom, time, 0, D);
 }
 
 template <int D>
 void INSLevelIntegrator<D>::fill_scalar_ghosts(LevelData<D>& q, const ScalarBc<D>& bc, double time) {
   Stopwatch w(stats_.ghost_s);
   q.fill_boundary(level_.geom);
-  for (int li = 0; li < q.num_local(); ++li) {
-    fill_bc_ghosts(q.patch(li), 0, level_.geom, bc, time);
-    extrapolate_outside_ghosts(q.patch(li), level_.geom, 0, 1);
-  }
-}
-
-template <int D>
-void INSLevelIntegrator<D>::set_face_boundary_values(FaceField<D>& u, double time) {
-  // At a Dirichlet side the normal face velocity is the boundary value; ghost faces outside the domain
-  // (read by the transverse upwinding only) copy the nearest face.
-  u.fill_boundary(level_.geom);
-  const auto& geom = level_.geom;
-  for (int d = 0; d < D; ++d) {
-    amr::Box<D> region = geom.domain;
-    region.hi[d] += 1;
-    for (int li = 0; li < u.num_local(); ++li) {
-      CellData<D>& f = u[d].patch(li);
-      if (!geom.periodic[d])
-        for_each_boundary_face(level_.layout[u[d].box_index(li)], geom,
-                               [&](int a, int side, const IntVect<D>& i) {
-                                 if (a != d) return;
-                                 const auto x = face_center(geom, i, a, side);
-                                 const FaceBc b = vel_bc_[d](a, side, x, time);
-                                 if (b.type == BcType::dirichlet) f(i + IntVect<D>::unit(d) * side) = b.value;
-                               });
-      clamp_outside_ghosts<D>(f, region, geom.periodic);
-    }
-  }
-}
-
-template <int D>
-std::int64_t INSLevelIntegrator<D>::face_key(int axis, int side, const IntVect<D>& i) const {
-  const auto& dom = level_.geom.domain;
-  std::int64_t k = 0;
-  for (int d = D - 1; d >= 0; --d) k = k * (dom.size(d) + 2) + (i[d] - dom.lo[d] + 1);
-  return (k * D + axis) * 2 + side;
+  for (int li = 0; li < q.num_local(); ++li)
+    BoundaryState<D>::fill_scalar_patch(q.patch(li), level_.geom, bc, time, 0);
 }
 
 template <int D>
 void INSLevelIntegrator<D>::build_tangential_correction(LevelData<D>& phi_lag, double dt) {
-  // Brown–Cortez–Minion (NUMERICS §9.1): u*·τ = u_b·τ + (Δt/ρ) ∂φ/∂τ, the centred tangential difference
-  // of the lagged φ in the cell next to the face, so that u^{n+1} = u* − (Δt/ρ)Gφ keeps u·τ ≈ u_b·τ.
-  for (auto& m : correction_) m.clear();
-  use_correction_ = true;
-  const auto& geom = level_.geom;
-  for (int li = 0; li < phi_lag.num_local(); ++li) {
-    const CellData<D>& phi = phi_lag.patch(li);
-    for_each_boundary_face(phi.box(), geom, [&](int a, int side, const IntVect<D>& i) {
-      const auto x = face_center(geom, i, a, side);
-      for (int c = 0; c < D; ++c) {
-        if (c == a || vel_bc_[c](a, side, x, 0.0).type != BcType::dirichlet) continue;
-        const IntVect<D> e = IntVect<D>::unit(c);
-        correction_[c][face_key(a, side, i)] =
-            dt / props_.rho * (phi(i + e) - phi(i - e)) / (2.0 * geom.dx(c));
-      }
-    });
-  }
-}
-
-template <int D>
-void INSLevelIntegrator<D>::add_fringe_force(double t, double dt) {
-  // (2.58)–(2.61): κ (u_presc − u^n), κ = ρ/(2Δt), in the cells within fringe_width of a side where the
-  // component is Dirichlet. u_presc is the side's velocity evaluated at the cell centre: a profile
-  // depends on the tangential coordinates only, and an exact-solution callback then gives the exact
-  // interior value, so the fringe does not pull the O(h) face-to-centre difference into the solution.
-  const auto& geom = level_.geom;
-  const double kappa = 0.5 * props_.rho / dt;
-  const int w = options_.fringe_width;
-  fringe_.fill(0.0);
-  for (int li = 0; li < fringe_.num_local(); ++li) {
-    CellData<D>& f = fringe_.patch(li);
-    const CellData<D>& u = u_.patch(li);
-    amr::for_each_cell(f.box(), [&](const IntVect<D>& i) {
-      for (int a = 0; a < D; ++a) {
-        if (geom.periodic[a]) continue;
-        for (int side = 0; side < 2; ++side) {
-          const int dist = side == 0 ? i[a] - geom.domain.lo[a] : geom.domain.hi[a] - i[a];
-          if (dist >= w) continue;
-          const auto x = geom.center(i);
-          for (int c = 0; c < D; ++c) {
-            const FaceBc b = vel_bc_[c](a, side, x, t + dt);
-            if (b.type == BcType::dirichlet) f(i, c) = kappa * (b.value - u(i, c));
-          }
-        }
-      }
-    });
-  }
+  bs_.begin_correction(level_.geom);
+  bs_.add_correction(phi_lag, level_.geom, dt, props_.rho);
 }
 
 template <int D>
@@ -202,24 +103,9 @@ CellPoisson<D>& INSLevelIntegrator<D>::helmholtz(int c, double dt) {
   // (ρ/Δt − (μ/2) L) u_c = rhs with the conditions of component c plus the tangential correction:
   // rebuilt only when Δt changes.
   if (!helmholtz_[c] || dt != helmholtz_dt_) {
-    for (int k = 0; k < D; ++k) {
-      ScalarBc<D> bc = [this, k](int a, int s, const std::array<double, D>& x, double t) {
-        FaceBc b = vel_bc_[k](a, s, x, t);
-        if (use_correction_ && b.type == BcType::dirichlet && a != k) {
-          const auto& geom = level_.geom;
-          IntVect<D> i;
-          for (int d = 0; d < D; ++d)
-            i[d] = d == a ? (s == 0 ? geom.domain.lo[d] : geom.domain.hi[d])
-                          : geom.domain.lo[d] +
-                                static_cast<int>(std::floor((x[d] - geom.prob_lo[d]) / geom.dx(d)));
-          const auto it = correction_[k].find(face_key(a, s, i));
-          if (it != correction_[k].end()) b.value += it->second;
-        }
-        return b;
-      };
-      helmholtz_[k] =
-          std::make_unique<CellPoisson<D>>(level_, props_.rho / dt, 0.5 * props_.mu, bc, options_.solver);
-    }
+    for (int k = 0; k < D; ++k)
+      helmholtz_[k] = std::make_unique<CellPoisson<D>>(level_, props_.rho / dt, 0.5 * props_.mu,
+                                                       bs_.helmholtz_bc(k), options_.solver);
     helmholtz_dt_ = dt;
   }
   return *helmholtz_[c];
@@ -267,7 +153,6 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
   const double rho = props_.rho, mu = props_.mu;
   const auto dx = level_.geom.spacing();
   const double th = t + 0.5 * dt;
-  dt_ = dt;
   // The divergences the projections remove are O(h²) small: their solves stop at a residual that is
   // rel_tol of the natural size of a divergence, |u|/h per cell, rather than of the divergence itself.
   double umax = 0, hmin = dx[0];
@@ -275,10 +160,11 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
   for (int d = 1; d < D; ++d) hmin = std::min(hmin, dx[d]);
   const double div_scale = std::max(umax, 1e-30) / hmin * std::sqrt(static_cast<double>(level_.num_cells()));
   fill_velocity_ghosts(u_, t);
-  fill_scalar_ghosts(p_, p_bc_, t - 0.5 * dt);
+  fill_scalar_ghosts(p_, bs_.pressure_bc(), t - 0.5 * dt);
   gradient(p_, 0, grad_, 0, level_);     // G p^{n−½}
   laplacian(u_, 0, lap_, 0, D, level_);  // L u^n
-  if (options_.fringe_width > 0) add_fringe_force(t, dt);
+  if (options_.fringe_width > 0)
+    bs_.fringe_force(fringe_, u_, level_.geom, t, dt, props_.rho, options_.fringe_width);
   // The body force of this step: f^{n+½} plus the fringe force.
   auto force = [&](int li, const IntVect<D>& i, int c) {
     double f = force_ ? force_->patch(li)(i, c) : 0.0;
@@ -308,7 +194,7 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
       // Advective velocity at t^{n+½}: normal face states, upwinded by the face average of u^n ...
       normal_.resize(u_.num_local());
       average_to_faces(u_, 0, u_guess_);
-      set_face_boundary_values(u_guess_, t);
+      bs_.set_face_velocities(u_guess_, level_, t);
       for (int li = 0; li < u_.num_local(); ++li) {
         const amr::FaceData<D> guess = u_guess_.patch(li);
         amr::FaceData<D> faces(u_.patch(li).box(), D, 0);
@@ -323,7 +209,7 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
           amr::for_each_cell(out.box(), [&](const IntVect<D>& i) { out(i) = faces[d](i, d); });
         }
       }
-      set_face_boundary_values(u_adv_, th);
+      bs_.set_face_velocities(u_adv_, level_, th);
     }
   }
   if (options_.scheme != AdvectionScheme::none) {
@@ -332,12 +218,12 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
     face_divergence(u_adv_, div_, 0, level_);
     axpby(-1.0, div_, 0, 0.0, div_, 0, div_, 0, 1);
     poisson_->set_abs_tol(options_.solver.rel_tol * div_scale);
-    phi_data_ = PhiData::zero;
+    bs_.set_phi_data(PhiData::zero, dt);
     phi_.fill(0.0);
     stats_.mac_iterations = poisson_->solve(phi_, div_, th).iterations;
-    fill_scalar_ghosts(phi_, phi_bc_, th);
+    fill_scalar_ghosts(phi_, bs_.phi_bc(), th);
     subtract_face_gradient(u_adv_, 1.0, phi_, level_);
-    set_face_boundary_values(u_adv_, th);
+    bs_.set_face_velocities(u_adv_, level_, th);
   }
   {
     Stopwatch w(stats_.advection_s);
@@ -358,14 +244,7 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
           upwind_face_states<D>(normal_[li], adv, dt, dx, q_face);
         else
           predict_face_states<D>(options_.scheme, q, u_.patch(li), adv, dt, dx, q_face);
-        for_each_boundary_face(q.box(), geom, [&](int a, int side, const IntVect<D>& i) {
-          const auto x = face_center(geom, i, a, side);
-          const IntVect<D> f = i + IntVect<D>::unit(a) * side;
-          for (int c = 0; c < D; ++c) {
-            const FaceBc b = vel_bc_[c](a, side, x, tq);
-            if (b.type == BcType::dirichlet) q_face[a](f, c) = b.value;
-          }
-        });
+        bs_.set_face_states(q_face, q.box(), geom, tq);
         advection_term<D>(AdvectionForm::advective, adv, q_face, dx, N_out.patch(li));
       }
     }
@@ -389,8 +268,8 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
   }
   {
     Stopwatch w(stats_.helmholtz_s);
-    phi_data_ = PhiData::increment;
-    fill_scalar_ghosts(phi_inc_, phi_bc_, t - 0.5 * dt);  // the lagged increment, at its own time
+    bs_.set_phi_data(PhiData::increment, dt);
+    fill_scalar_ghosts(phi_inc_, bs_.phi_bc(), t - 0.5 * dt);  // the lagged increment, at its own time
     build_tangential_correction(phi_inc_, dt);
     u_star_.copy_from(u_, 0, 0, D);
     for (int c = 0; c < D; ++c)
@@ -401,13 +280,13 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
       for (int c = 0; c < D; ++c)
         amr::for_each_cell(r.box(), [&](const IntVect<D>& i) { r(i, c) += grad_.patch(li)(i, c); });
     }
-    phi_data_ = PhiData::full;
-    fill_scalar_ghosts(phi_full_, phi_bc_, t - 0.5 * dt);
+    bs_.set_phi_data(PhiData::full, dt);
+    fill_scalar_ghosts(phi_full_, bs_.phi_bc(), t - 0.5 * dt);
     build_tangential_correction(phi_full_, dt);
     u_tilde_.copy_from(u_star_, 0, 0, D);
     for (int c = 0; c < D; ++c)
       stats_.helmholtz_iterations += helmholtz(c, dt).solve(u_tilde_, rhs_, t + dt, c, c).iterations;
-    use_correction_ = false;
+    bs_.end_correction();
   }
   {
     Stopwatch w(stats_.projection_s);
@@ -417,9 +296,9 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
     divergence(u_star_, 0, div_, 0, level_);
     axpby(-rho / dt, div_, 0, 0.0, div_, 0, div_, 0, 1);
     poisson_->set_abs_tol(options_.solver.rel_tol * div_scale * rho / dt);
-    phi_data_ = PhiData::increment;
+    bs_.set_phi_data(PhiData::increment, dt);
     stats_.projection_iterations = poisson_->solve(phi_inc_, div_, th).iterations;
-    fill_scalar_ghosts(phi_inc_, phi_bc_, th);
+    fill_scalar_ghosts(phi_inc_, bs_.phi_bc(), th);
     gradient(phi_inc_, 0, grad_, 0, level_);
     axpby(1.0, u_star_, 0, -dt / rho, grad_, 0, u_, 0, D);
   }
@@ -429,9 +308,9 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
     fill_velocity_ghosts(u_tilde_, t + dt);
     divergence(u_tilde_, 0, div_, 0, level_);
     axpby(-rho / dt, div_, 0, 0.0, div_, 0, div_, 0, 1);
-    phi_data_ = PhiData::full;
+    bs_.set_phi_data(PhiData::full, dt);
     stats_.pressure_iterations = poisson_->solve(phi_full_, div_, th).iterations;
-    fill_scalar_ghosts(phi_full_, phi_bc_, th);
+    fill_scalar_ghosts(phi_full_, bs_.phi_bc(), th);
     laplacian(phi_full_, 0, lap_, 0, 1, level_);
     axpby(1.0, phi_full_, 0, -0.5 * dt * mu / rho, lap_, 0, p_, 0, 1);
   }

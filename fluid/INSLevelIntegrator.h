@@ -24,6 +24,7 @@
 #include "amr/Level.h"
 #include "amr/LevelData.h"
 #include "fluid/Advection.h"
+#include "fluid/BoundaryState.h"
 #include "fluid/CellPoisson.h"
 #include "fluid/FaceField.h"
 #include "fluid/VelocityBoundary.h"
@@ -77,7 +78,7 @@ class INSLevelIntegrator {
   // Throws InputError (time.dt/time.cfl) before touching the state when max|u|Δt/h exceeds
   // options.max_cfl, and Error when the new velocity is not finite.
   void step(double t, double dt);
-  const VelocityBoundary<D>& boundary() const { return boundary_; }
+  const VelocityBoundary<D>& boundary() const { return bs_.boundary(); }
   const StepStats& stats() const { return stats_; }
   // max over cells of |D·u| for the current velocity (ghosts refreshed).
   double max_divergence();
@@ -87,13 +88,10 @@ class INSLevelIntegrator {
   void advance(double t, double dt);
   void fill_velocity_ghosts(amr::LevelData<D>& q, double time);
   void fill_scalar_ghosts(amr::LevelData<D>& q, const ScalarBc<D>& bc, double time);
-  void set_face_boundary_values(FaceField<D>& u, double time);
   void build_tangential_correction(amr::LevelData<D>& phi_lag, double dt);
-  void add_fringe_force(double t, double dt);
   CellPoisson<D>& helmholtz(int c, double dt);
-  std::int64_t face_key(int axis, int side, const amr::IntVect<D>& i) const;
 
-  enum class PhiData { zero, increment, full };  // what the φ Dirichlet datum on traction faces is
+  using PhiData = typename BoundaryState<D>::PhiData;
 
   amr::Level<D> level_;
   FluidProperties props_;
@@ -111,15 +109,10 @@ class INSLevelIntegrator {
   std::unique_ptr<CellPoisson<D>> poisson_;
   std::array<std::unique_ptr<CellPoisson<D>>, D> helmholtz_;
   double helmholtz_dt_ = -1;
-  // Boundary conditions.
-  VelocityBoundary<D> boundary_;
-  std::array<ScalarBc<D>, D> vel_bc_;
-  ScalarBc<D> p_bc_, phi_bc_;
-  PhiData phi_data_ = PhiData::zero;
-  double dt_ = 0, time_ = 0;
+  // Boundary conditions (shared with INSHierarchyIntegrator).
+  BoundaryState<D> bs_;
+  double time_ = 0;
   amr::LevelData<D> phi_inc_, phi_full_, fringe_;  // lagged φ of (2.53) and (2.55); fringe force
-  bool use_correction_ = false;
-  std::array<std::unordered_map<std::int64_t, double>, D> correction_;  // per component, per boundary face
 };
 
 }  // namespace valveflow::fluid

@@ -1,0 +1,121 @@
+// The Navier–Stokes step on hierarchies with physical boundaries (INSHierarchyIntegrator with a
+// VelocityBoundary): on one level it is INSLevelIntegrator's step to solver tolerance (walls, an
+// inflow region, a traction side); the exact Taylor–Green vortex with its velocity on every side of
+// [0,1]² converges at second order on 2 levels, with the fine box at a corner (touching two walls)
+// and in the interior, ratio 2 and 4.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "fluid/INSLevelIntegrator.h"
+#include "hypre_env.h"
+#include "ins_boundary_setup.h"
+
+using namespace valveflow;
+using namespace valveflow::amr;
+using namespace valveflow::fluid;
+using namespace valveflow::fluid::testing;
+
+namespace {
+
+double fit(double a, double c, double ratio) { return std::log(a / c) / std::log(ratio); }
+
+// Level 1 over [0, 1/2]² (touching the walls x = 0 and y = 0) or over [1/4, 3/4]² (away from them).
+Config<2> two_levels(int R, bool at_wall) {
+  Config<2> c;
+  c.n0 = 16;
+  c.ratios = {R};
+  c.boxes = {{at_wall ? Box<2>({0, 0}, {7, 7}) : Box<2>({4, 4}, {11, 11})}};
+  return c;
+}
+
+// The uniform grid of n cells with the level integrator: the reference the AMR errors are set against.
+TGDErrors uniform_errors(int n, double t_end) {
+  Config<2> c;
+  c.n0 = n;
+  auto h = make_hierarchy(c, 1);
+  INSLevelIntegrator<2> ins(h->level(0), FluidProperties{1.0, tgd_nu}, tgd_options(),
+                            tgd_boundary(h->geometry(0)));
+  ins.initialize([](const auto& x, int comp) { return tgd_u(x, comp, 0.0); });
+  const int steps = static_cast<int>(std::ceil(t_end / (0.5 / n) - 1e-9));
+  const double dt = t_end / steps;
+  for (int s = 0; s < steps; ++s) ins.step(s * dt, dt);
+  INSHierarchyIntegrator<2> wrap(*h, FluidProperties{1.0, tgd_nu}, tgd_options(),
+                                 tgd_boundary(h->geometry(0)));
+  wrap.fields()(wrap.velocity_field(), 0).copy_from(ins.velocity(), 0, 0, 2);
+  wrap.fields()(wrap.pressure_field(), 0).copy_from(ins.pressure(), 0, 0, 1);
+  TGDErrors e = tgd_errors(wrap, t_end, dt);
+  e.div = ins.max_divergence();
+  return e;
+}
+
+void expect_second_order(const Config<2>& c, double t_end) {
+  const TGDErrors a = tgd_run(c, 1, t_end), b = tgd_run(c, 2, t_end);
+  std::printf("u L1 %.3e %.3e  L2 %.3e %.3e  max %.3e %.3e | p L1 %.3e %.3e L2 %.3e %.3e | div %.3e %.3e\n",
+              a.u.L1, b.u.L1, a.u.L2, b.u.L2, a.u.max, b.u.max, a.p.L1, b.p.L1, a.p.L2, b.p.L2, a.div, b.div);
+  std::printf("orders: u L1 %.2f L2 %.2f max %.2f | p L1 %.2f L2 %.2f\n", fit(a.u.L1, b.u.L1, 2),
+              fit(a.u.L2, b.u.L2, 2), fit(a.u.max, b.u.max, 2), fit(a.p.L1, b.p.L1, 2),
+              fit(a.p.L2, b.p.L2, 2));
+  // The same resolution without refinement: the coarse and the fine spacing of the finer hierarchy.
+  const TGDErrors uc = uniform_errors(2 * c.n0, t_end), uf = uniform_errors(2 * c.n0 * c.ratios[0], t_end);
+  std::printf("uniform %d cells: u L1 %.3e L2 %.3e | uniform %d cells: u L1 %.3e L2 %.3e | AMR/coarse %.2f "
+              "AMR/fine %.2f\n",
+              2 * c.n0, uc.u.L1, uc.u.L2, 2 * c.n0 * c.ratios[0], uf.u.L1, uf.u.L2, b.u.L1 / uc.u.L1,
+              b.u.L1 / uf.u.L1);
+  EXPECT_LT(b.u.L1, uc.u.L1);
+  EXPECT_GT(b.u.L1, uf.u.L1);
+  EXPECT_GE(fit(a.u.L1, b.u.L1, 2), 1.9);
+  EXPECT_GE(fit(a.u.L2, b.u.L2, 2), 1.9);
+  EXPECT_LT(b.div, a.div);
+}
+
+}  // namespace
+
+TEST(INSHierarchyBoundary, OneLevelAgreesWithTheLevelIntegratorWithWallsInflowAndTraction) {
+  Config<2> c;
+  c.n0 = 32;
+  auto h = make_hierarchy(c, 1);
+  const double dt = 0.25 / 32;
+  INSHierarchyIntegrator<2> H(*h, FluidProperties{1.0, 0.02}, tgd_options(), mixed_boundary(h->geometry(0)));
+  INSLevelIntegrator<2> L(h->level(0), FluidProperties{1.0, 0.02}, tgd_options(),
+                          mixed_boundary(h->geometry(0)));
+  const auto u0 = [](const std::array<double, 2>& x, int comp) {
+    return comp == 0 ? 4 * x[1] * (1 - x[1]) * 0.5 : 0.0;
+  };
+  H.initialize(u0);
+  L.initialize(u0);
+  for (int s = 0; s < 8; ++s) {
+    H.step(s * dt, dt);
+    L.step(s * dt, dt);
+  }
+  const LevelData<2>& u = H.fields()(H.velocity_field(), 0);
+  const LevelData<2>& p = H.fields()(H.pressure_field(), 0);
+  double du = 0, dp = 0, umax = 0, pmax = 0;
+  for (int li = 0; li < u.num_local(); ++li)
+    for_each_cell(u.patch(li).box(), [&](const IntVect<2>& i) {
+      for (int k = 0; k < 2; ++k) {
+        du = std::max(du, std::abs(u.patch(li)(i, k) - L.velocity().patch(li)(i, k)));
+        umax = std::max(umax, std::abs(u.patch(li)(i, k)));
+      }
+      dp = std::max(dp, std::abs(p.patch(li)(i) - L.pressure().patch(li)(i)));
+      pmax = std::max(pmax, std::abs(p.patch(li)(i)));
+    });
+  std::printf("max|u| %.3e max|p| %.3e  |du| %.3e |dp| %.3e  div %.3e %.3e\n", umax, pmax, du, dp,
+              H.max_divergence(), L.max_divergence());
+  EXPECT_GT(umax, 0.3);
+  EXPECT_GT(pmax, 1e-3);
+  EXPECT_LT(du, 1e-7 * umax);
+  EXPECT_LT(dp, 1e-6 * pmax);
+}
+
+TEST(INSHierarchyBoundary, TaylorGreenDirichletSecondOrderFineBoxAtTheWallsRatio2) {
+  expect_second_order(two_levels(2, true), 0.125);
+}
+
+TEST(INSHierarchyBoundary, TaylorGreenDirichletSecondOrderFineBoxInsideRatio2) {
+  expect_second_order(two_levels(2, false), 0.125);
+}
+
+TEST(INSHierarchyBoundary, TaylorGreenDirichletSecondOrderFineBoxAtTheWallsRatio4) {
+  expect_second_order(two_levels(4, true), 0.0625);
+}
