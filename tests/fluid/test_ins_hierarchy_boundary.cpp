@@ -58,10 +58,11 @@ void expect_second_order(const Config<2>& c, double t_end) {
               fit(a.p.L2, b.p.L2, 2));
   // The same resolution without refinement: the coarse and the fine spacing of the finer hierarchy.
   const TGDErrors uc = uniform_errors(2 * c.n0, t_end), uf = uniform_errors(2 * c.n0 * c.ratios[0], t_end);
-  std::printf("uniform %d cells: u L1 %.3e L2 %.3e | uniform %d cells: u L1 %.3e L2 %.3e | AMR/coarse %.2f "
-              "AMR/fine %.2f\n",
-              2 * c.n0, uc.u.L1, uc.u.L2, 2 * c.n0 * c.ratios[0], uf.u.L1, uf.u.L2, b.u.L1 / uc.u.L1,
-              b.u.L1 / uf.u.L1);
+  std::printf(
+      "uniform %d cells: u L1 %.3e L2 %.3e | uniform %d cells: u L1 %.3e L2 %.3e | AMR/coarse %.2f "
+      "AMR/fine %.2f\n",
+      2 * c.n0, uc.u.L1, uc.u.L2, 2 * c.n0 * c.ratios[0], uf.u.L1, uf.u.L2, b.u.L1 / uc.u.L1,
+      b.u.L1 / uf.u.L1);
   EXPECT_LT(b.u.L1, uc.u.L1);
   EXPECT_GT(b.u.L1, uf.u.L1);
   EXPECT_GE(fit(a.u.L1, b.u.L1, 2), 1.9);
@@ -118,4 +119,43 @@ TEST(INSHierarchyBoundary, TaylorGreenDirichletSecondOrderFineBoxInsideRatio2) {
 
 TEST(INSHierarchyBoundary, TaylorGreenDirichletSecondOrderFineBoxAtTheWallsRatio4) {
   expect_second_order(two_levels(4, true), 0.0625);
+}
+
+namespace {
+// Poiseuille flow (NUMERICS §2.4) in [0,2]×[0,1] driven through traction sides, Stokes (no advection:
+// N vanishes for the exact solution), with a fine level over [1/2, 3/2]×[0, 1/2] on the wall y = 0.
+// Relative flux error Q = ∫u dA / L_x against G H³/12μ after the start-up has decayed.
+double poiseuille_flux_error(int ny) {
+  constexpr double Lx = 2, mu = 1, dp = 2, G = dp / Lx;
+  const int nx = 2 * ny;
+  amr::HierarchyParams<2> p;
+  p.max_levels = 2;
+  p.ratios = {2};
+  const Geometry<2> g(Box<2>({0, 0}, {nx - 1, ny - 1}), {0, 0}, {Lx, 1.0}, {false, false});
+  Hierarchy<2> h(g, p, Comm());
+  h.set_level(0, BoxList<2>{Box<2>({0, 0}, {nx / 2 - 1, ny - 1}), Box<2>({nx / 2, 0}, {nx - 1, ny - 1})});
+  h.set_level(1, BoxList<2>{Box<2>({nx / 2, 0}, {3 * nx / 2 - 1, ny - 1})});  // [1/2, 3/2] x [0, 1/2]
+  VelocityBoundary<2> bc(g);
+  for (int s = 0; s < 2; ++s) {
+    BoundaryRegion<2> r;
+    r.kind = BoundaryKind::traction;
+    r.pressure = s == 0 ? dp : 0.0;
+    r.key = s == 0 ? "inlet" : "outlet";
+    bc.add(0, s, r);
+  }
+  INSHierarchyIntegrator<2> ins(h, FluidProperties{1.0, mu}, tgd_options(AdvectionScheme::none), bc);
+  ins.initialize([](const auto&, int) { return 0.0; });
+  const double dt = 0.32 / ny, t_end = 2.0;
+  const int steps = static_cast<int>(std::lround(t_end / dt));
+  for (int s = 0; s < steps; ++s) ins.step(s * dt, dt);
+  const double Q = G / (12 * mu);
+  const double flux = amr::composite_integral<2>(h, ins.fields(), ins.velocity_field(), 0) / Lx;
+  return std::abs(flux - Q) / Q;
+}
+}  // namespace
+
+TEST(INSHierarchyBoundary, PoiseuilleChannelOnTwoLevelsHasSecondOrderFlux) {
+  const double a = poiseuille_flux_error(8), b = poiseuille_flux_error(16), c = poiseuille_flux_error(32);
+  std::printf("flux rel err %.3e %.3e %.3e  orders %.2f %.2f\n", a, b, c, std::log2(a / b), std::log2(b / c));
+  EXPECT_GE(std::log2(b / c), 1.9);
 }
