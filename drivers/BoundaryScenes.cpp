@@ -1,4 +1,5 @@
-// Scenes with physical boundaries on one level (fluid/VelocityBoundary.h):
+// Scenes with physical boundaries (fluid/VelocityBoundary.h), on one level or (amr.levels > 1) on a
+// hierarchy over amr.refine_boxes with INSHierarchyIntegrator:
 //   taylor_green_dirichlet  the exact 2D vortex of NUMERICS §2.2 on [0,1]² with its time-dependent
 //                           velocity on every side; summary.json has the u and p errors;
 //   lid_cavity              the lid-driven unit square (lid speed 1, ν = 1/Re) run to steady state;
@@ -14,6 +15,8 @@
 #include <sstream>
 
 #include "amr/Cluster.h"
+#include "amr/Composite.h"
+#include "amr/PointSampler.h"
 #include "drivers/BoundaryKeys.h"
 #include "drivers/FluidScene.h"
 #include "drivers/Runners.h"
@@ -44,7 +47,7 @@ struct Vortex {
 class TaylorGreenDirichletRunner : public SceneRunner {
  public:
   void run(const Scene& scene, RunContext& ctx) override {
-    FluidSetup<2> S = make_fluid_level<2>(scene, ctx, "taylor_green_dirichlet");
+    FluidSetup<2> S = make_fluid_level<2>(scene, ctx, "taylor_green_dirichlet", true);
     const auto& g = S.geom;
     for (int d = 0; d < 2; ++d)
       if (g.prob_lo[d] != 0.0 || g.prob_hi[d] != 1.0)
@@ -61,20 +64,28 @@ class TaylorGreenDirichletRunner : public SceneRunner {
         r.key = "scene";
         bc.add(a, s, r);
       }
-    INSLevelIntegrator<2> ins(*S.level, FluidProperties{rho, mu}, fluid_options(scene), bc);
-    ins.initialize([&](const std::array<double, 2>& x, int c) { return v.u(x, c, 0.0); });
+    const auto u0 = [&](const std::array<double, 2>& x, int c) { return v.u(x, c, 0.0); };
     const double t_end = scene.get_double("time.end");
-    const double dt0 = fluid_time_step(scene, g.dx(0), 1.0);
+    const double dt0 = fluid_time_step(scene, S.finest_dx, 1.0);
     const double dt = t_end / std::ceil(t_end / dt0 - 1e-9);
     std::int64_t step = 0;
     double t = 0;
-    advance_fluid<2>(scene, ctx, ins, dt, 0.0, step, t);
-    // p is p^{n+½}: compared at t − Δt/2.
-    const double tp = t - 0.5 * dt;
-    const auto [eu, ep] = exact_errors<2>(
-        ctx, ins, [&](const std::array<double, 2>& x, int c) { return v.u(x, c, t); },
-        [&](const std::array<double, 2>& x) { return v.p(x, tp); });
-    ctx.summary().set_state_digest(fmt::format("{:.12e}", eu.L2));
+    auto finish = [&](auto& ins) {
+      advance_fluid<2>(scene, ctx, ins, dt, 0.0, step, t);
+      // p is p^{n+½}: compared at t − Δt/2.
+      const double tp = t - 0.5 * dt;
+      const auto [eu, ep] = exact_errors<2>(
+          ctx, ins, [&](const std::array<double, 2>& x, int c) { return v.u(x, c, t); },
+          [&](const std::array<double, 2>& x) { return v.p(x, tp); });
+      ctx.summary().set_state_digest(fmt::format("{:.12e}", eu.L2));
+    };
+    if (S.amr()) {
+      finish(*make_fluid_hierarchy<2>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, u0));
+    } else {
+      INSLevelIntegrator<2> ins(*S.level, FluidProperties{rho, mu}, fluid_options(scene), bc);
+      ins.initialize(u0);
+      finish(ins);
+    }
   }
 };
 
@@ -120,34 +131,62 @@ class LidCavityRunner : public SceneRunner {
  public:
   void run(const Scene& scene, RunContext& ctx) override {
     if (scene.dim() == 3) return run_lid_cavity_3d(scene, ctx);
-    FluidSetup<2> S = make_fluid_level<2>(scene, ctx, "lid_cavity");
+    FluidSetup<2> S = make_fluid_level<2>(scene, ctx, "lid_cavity", true);
     const auto& g = S.geom;
     const double Re = scene.get_double("cavity.reynolds"), rho = scene.get_double("fluid.rho");
     const VelocityBoundary<2> bc = scene_boundary<2>(scene, g);
     // ν = U L / Re with U = 1 and L the side.
     const double side = g.prob_hi[0] - g.prob_lo[0];
-    INSLevelIntegrator<2> ins(*S.level, FluidProperties{rho, rho * side / Re}, fluid_options(scene), bc);
-    ins.initialize([](const std::array<double, 2>&, int) { return 0.0; });
-    const double dt = fluid_time_step(scene, g.dx(0), 1.0);
+    const FluidProperties props{rho, rho * side / Re};
+    const auto zero = [](const std::array<double, 2>&, int) { return 0.0; };
+    const double dt = fluid_time_step(scene, S.finest_dx, 1.0);
+    const double tol = scene.get_double("cavity.steady_tol");
     std::int64_t step = 0;
-    double t = 0;
-    const double change =
-        advance_fluid<2>(scene, ctx, ins, dt, scene.get_double("cavity.steady_tol"), step, t);
+    double t = 0, change = 0;
     // Centre lines: u on x = ½ and v on y = ½, as the mean of the two cell columns/rows beside them
     // (n even), with the wall values at the ends.
-    const int n0 = g.domain.size(0), n1 = g.domain.size(1);
-    const std::vector<double> u = gather_cells<2>(ins.velocity(), 0, *S.level),
-                              v = gather_cells<2>(ins.velocity(), 1, *S.level);
     std::vector<double> yu{0.0}, uc{0.0}, xv{0.0}, vc{0.0};
-    for (int j = 0; j < n1; ++j) {
-      yu.push_back((g.center(1, j) - g.prob_lo[1]) / side);
-      uc.push_back(0.5 * (u[j * n0 + n0 / 2 - 1] + u[j * n0 + n0 / 2]));
+    if (S.amr()) {
+      auto ins = make_fluid_hierarchy<2>(S, props, fluid_options(scene), bc, zero);
+      change = advance_fluid<2>(scene, ctx, *ins, dt, tol, step, t);
+      // Sampled on the finest level there (PointSampler: linear between the two cells beside the
+      // line, their mean) at the cell centres of the finest spacing.
+      const Hierarchy<2>& h = ins->hierarchy();
+      const int nf = h.geometry(h.max_levels() - 1).domain.size(0);
+      std::vector<PointSampler<2>::Point> pts;
+      for (int k = 0; k < nf; ++k) {
+        const double s = (k + 0.5) / nf;
+        pts.push_back({g.prob_lo[0] + 0.5 * side, g.prob_lo[1] + s * side});
+        pts.push_back({g.prob_lo[0] + s * side, g.prob_lo[1] + 0.5 * side});
+      }
+      std::vector<const Level<2>*> levels;
+      std::vector<const LevelData<2>*> data;
+      for (int l = 0; l < h.num_levels(); ++l) {
+        levels.push_back(&h.level(l));
+        data.push_back(&ins->fields()(ins->velocity_field(), l));
+      }
+      const std::vector<double> val = PointSampler<2>(levels, pts).sample(data, 0, 2);
+      for (int k = 0; k < nf; ++k) {
+        yu.push_back((k + 0.5) / nf), uc.push_back(val[(2 * k) * 2 + 0]);
+        xv.push_back((k + 0.5) / nf), vc.push_back(val[(2 * k + 1) * 2 + 1]);
+      }
+    } else {
+      INSLevelIntegrator<2> ins(*S.level, props, fluid_options(scene), bc);
+      ins.initialize(zero);
+      change = advance_fluid<2>(scene, ctx, ins, dt, tol, step, t);
+      const int n0 = g.domain.size(0), n1 = g.domain.size(1);
+      const std::vector<double> u = gather_cells<2>(ins.velocity(), 0, *S.level),
+                                v = gather_cells<2>(ins.velocity(), 1, *S.level);
+      for (int j = 0; j < n1; ++j) {
+        yu.push_back((g.center(1, j) - g.prob_lo[1]) / side);
+        uc.push_back(0.5 * (u[j * n0 + n0 / 2 - 1] + u[j * n0 + n0 / 2]));
+      }
+      for (int i = 0; i < n0; ++i) {
+        xv.push_back((g.center(0, i) - g.prob_lo[0]) / side);
+        vc.push_back(0.5 * (v[(n1 / 2 - 1) * n0 + i] + v[(n1 / 2) * n0 + i]));
+      }
     }
     yu.push_back(1.0), uc.push_back(1.0);
-    for (int i = 0; i < n0; ++i) {
-      xv.push_back((g.center(0, i) - g.prob_lo[0]) / side);
-      vc.push_back(0.5 * (v[(n1 / 2 - 1) * n0 + i] + v[(n1 / 2) * n0 + i]));
-    }
     xv.push_back(1.0), vc.push_back(0.0);
     if (ctx.is_root()) {
       std::ofstream pu(ctx.out_dir() / "probe_u_vertical.csv"), pv(ctx.out_dir() / "probe_v_horizontal.csv");
@@ -178,7 +217,7 @@ class LidCavityRunner : public SceneRunner {
 class PoiseuilleRunner : public SceneRunner {
  public:
   void run(const Scene& scene, RunContext& ctx) override {
-    FluidSetup<2> S = make_fluid_level<2>(scene, ctx, "poiseuille_channel");
+    FluidSetup<2> S = make_fluid_level<2>(scene, ctx, "poiseuille_channel", true);
     const auto& g = S.geom;
     const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
     const double dp = scene.get_double("channel.pressure_drop");
@@ -191,23 +230,42 @@ class PoiseuilleRunner : public SceneRunner {
       r.key = "channel.pressure_drop";
       bc.add(0, s, r);
     }
-    INSLevelIntegrator<2> ins(*S.level, FluidProperties{rho, mu}, fluid_options(scene), bc);
-    ins.initialize([](const std::array<double, 2>&, int) { return 0.0; });
+    const auto zero = [](const std::array<double, 2>&, int) { return 0.0; };
     const double Umax = G * H * H / (8 * mu), Q = G * H * H * H / (12 * mu);
-    const double dt = fluid_time_step(scene, std::min(g.dx(0), g.dx(1)), Umax);
+    const double dt = fluid_time_step(scene, S.finest_dx, Umax);
+    const double tol = scene.get_double("channel.steady_tol");
     std::int64_t step = 0;
-    double t = 0;
-    const double change =
-        advance_fluid<2>(scene, ctx, ins, dt, scene.get_double("channel.steady_tol"), step, t);
-    const int n0 = g.domain.size(0), n1 = g.domain.size(1);
-    const std::vector<double> u = gather_cells<2>(ins.velocity(), 0, *S.level);
-    double flux = 0, peak = 0;
-    for (int j = 0; j < n1; ++j)
-      for (int i = 0; i < n0; ++i) {
-        flux += u[j * n0 + i] * g.dx(1) / n0;
-        if (n1 % 2 == 0 ? (j == n1 / 2 - 1 || j == n1 / 2) : j == n1 / 2)
-          peak += u[j * n0 + i] / (n0 * (n1 % 2 == 0 ? 2 : 1));
+    double t = 0, change = 0, flux = 0, peak = 0;
+    if (S.amr()) {
+      auto ins = make_fluid_hierarchy<2>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, zero);
+      change = advance_fluid<2>(scene, ctx, *ins, dt, tol, step, t);
+      const Hierarchy<2>& h = ins->hierarchy();
+      // The flux averaged over x: the composite integral of u over the length; the peak the mean of
+      // the centre-line samples at the cell centres of level 0 in x.
+      flux = composite_integral<2>(h, ins->fields(), ins->velocity_field(), 0) / Lx;
+      std::vector<PointSampler<2>::Point> pts;
+      const int n0 = g.domain.size(0);
+      for (int i = 0; i < n0; ++i) pts.push_back({g.center(0, i), g.prob_lo[1] + 0.5 * H});
+      std::vector<const Level<2>*> levels;
+      std::vector<const LevelData<2>*> data;
+      for (int l = 0; l < h.num_levels(); ++l) {
+        levels.push_back(&h.level(l));
+        data.push_back(&ins->fields()(ins->velocity_field(), l));
       }
+      for (double v : PointSampler<2>(levels, pts).sample(data, 0, 1)) peak += v / n0;
+    } else {
+      INSLevelIntegrator<2> ins(*S.level, FluidProperties{rho, mu}, fluid_options(scene), bc);
+      ins.initialize(zero);
+      change = advance_fluid<2>(scene, ctx, ins, dt, tol, step, t);
+      const int n0 = g.domain.size(0), n1 = g.domain.size(1);
+      const std::vector<double> u = gather_cells<2>(ins.velocity(), 0, *S.level);
+      for (int j = 0; j < n1; ++j)
+        for (int i = 0; i < n0; ++i) {
+          flux += u[j * n0 + i] * g.dx(1) / n0;
+          if (n1 % 2 == 0 ? (j == n1 / 2 - 1 || j == n1 / 2) : j == n1 / 2)
+            peak += u[j * n0 + i] / (n0 * (n1 % 2 == 0 ? 2 : 1));
+        }
+    }
     ctx.summary().set_instrument("flux", flux);
     ctx.summary().set_instrument("flux_exact", Q);
     ctx.summary().set_instrument("flux_rel_error", std::abs(flux - Q) / Q);

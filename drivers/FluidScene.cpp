@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "amr/Cluster.h"
+#include "amr/Composite.h"
 #include "amr/Error.h"
 #include "amr/Loop.h"
 #include "drivers/SceneHierarchy.h"
@@ -26,10 +27,10 @@ AdvectionScheme scheme_of(const std::string& s) {
 }  // namespace
 
 template <int D>
-FluidSetup<D> make_fluid_level(const Scene& scene, RunContext& ctx, const std::string& kind) {
+FluidSetup<D> make_fluid_level(const Scene& scene, RunContext& ctx, const std::string& kind, bool allow_amr) {
   if (scene.dim() != D)
     throw InputError(fmt::format("{}: {} is a {}D scene (dim = {})", scene.where("dim"), kind, D, D));
-  if (scene.get_int("amr.levels") != 1)
+  if (!allow_amr && scene.get_int("amr.levels") != 1)
     throw InputError(scene.where("amr.levels") + ": " + kind +
                      " runs on a uniform grid so far (amr.levels = 1)");
   FluidSetup<D> s;
@@ -40,8 +41,27 @@ FluidSetup<D> make_fluid_level(const Scene& scene, RunContext& ctx, const std::s
                                    scene.where("domain.periodic"), kind));
   const auto params = scene_hierarchy_params<D>(scene);
   s.h = std::make_unique<Hierarchy<D>>(s.geom, params, ctx.comm());
+  const Geometry<D>& gf = s.h->geometry(params.max_levels - 1);
+  s.finest_dx = gf.dx(0);
+  for (int d = 1; d < D; ++d) s.finest_dx = std::min(s.finest_dx, gf.dx(d));
+  if (params.max_levels > 1) {
+    if (params.fixed_boxes.empty())
+      throw InputError(scene.where("amr.levels") + ": " + kind +
+                       " on more than one level needs amr.refine_boxes (the levels are fixed)");
+    return s;
+  }
   s.level = &s.h->set_level(0, chop(BoxList<D>{s.geom.domain}, params.max_box_size, params.blocking_factor));
   return s;
+}
+
+template <int D>
+std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy(
+    FluidSetup<D>& s, const FluidProperties& props, const INSOptions& options, VelocityBoundary<D> bc,
+    const std::function<double(const std::array<double, D>&, int)>& u0) {
+  auto ins = std::make_unique<INSHierarchyIntegrator<D>>(*s.h, props, options, std::move(bc));
+  ins->initialize(u0);
+  s.h->init_from_scratch(*ins, 0.0);
+  return ins;
 }
 
 INSOptions fluid_options(const Scene& scene) {
@@ -107,6 +127,82 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
 }
 
 template <int D>
+double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator<D>& ins, double dt,
+                     double steady_tol, std::int64_t& step, double& t) {
+  const Hierarchy<D>& h = ins.hierarchy();
+  const int uf = ins.velocity_field();
+  const double t_end = scene.get_double("time.end");
+  const std::int64_t max_steps = scene.get_int("time.max_steps");
+  const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
+  TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, {"max_du_dt", "max_div_u", "step_wall_s"});
+  std::vector<LevelData<D>> prev;
+  double change = INFINITY;
+  while (t < t_end - 1e-12 * dt && (max_steps <= 0 || step < max_steps)) {
+    prev.clear();
+    for (int l = 0; l < h.num_levels(); ++l) {
+      const LevelData<D>& u = ins.fields()(uf, l);
+      prev.emplace_back(u.layout(), u.owners(), D, 0, u.comm());
+      prev.back().copy_from(u, 0, 0, D);
+    }
+    const auto w0 = std::chrono::steady_clock::now();
+    ins.step(t, dt);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    ++step;
+    t += dt;
+    // Covered cells hold the fine averages: the largest change over all cells is the composite one
+    // up to that averaging.
+    double c = 0;
+    for (int l = 0; l < h.num_levels(); ++l)
+      for (int li = 0; li < prev[l].num_local(); ++li)
+        for_each_cell(prev[l].patch(li).box(), [&](const IntVect<D>& i) {
+          for (int k = 0; k < D; ++k)
+            c = std::max(c, std::abs(ins.fields()(uf, l).patch(li)(i, k) - prev[l].patch(li)(i, k)));
+        });
+    change = ctx.comm().max(c) / dt;
+    const double div = ins.max_divergence();
+    if (!std::isfinite(div))
+      throw Error(fmt::format("the run diverged at step {}, t = {}: |D·u| is not finite", step, t));
+    if (step % ts_every == 0) ts.row({static_cast<double>(step), t, dt, change, div, wall});
+    ctx.progress().update(t, step, dt);
+    if (steady_tol > 0 && change < steady_tol) break;
+  }
+  ctx.progress().finish(t, step, dt);
+  Summary& s = ctx.summary();
+  s.set_dim(D);
+  s.set_levels(h.num_levels());
+  s.set_cells(h.num_cells());
+  s.set_steps(step);
+  s.set_t_end(t);
+  s.set_max_div_u(ins.max_divergence());
+  s.set_instrument("max_du_dt", change);
+  return change;
+}
+
+template <int D>
+std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSHierarchyIntegrator<D>& ins,
+                                       const std::function<double(const std::array<double, D>&, int)>& u,
+                                       const std::function<double(const std::array<double, D>&)>& p) {
+  const Hierarchy<D>& h = ins.hierarchy();
+  const auto& f = ins.fields();
+  const Geometry<D>& g = h.geometry(0);
+  const double V = g.cell_volume() * static_cast<double>(g.domain.num_cells());
+  const auto eu = composite_vector_norms<D>(
+      h, f, ins.velocity_field(), 0, D,
+      [&](double val, const std::array<double, D>& x, int c) { return val - u(x, c); });
+  const double pm = composite_integral<D>(h, f, ins.pressure_field(), 0) / V;
+  const double pem = composite_integral<D>(h, f, ins.pressure_field(), 0,
+                                           [&](double, const std::array<double, D>& x) { return p(x); }) /
+                     V;
+  const auto ep = composite_norms<D>(
+      h, f, ins.pressure_field(), 0,
+      [&](double val, const std::array<double, D>& x) { return (val - pm) - (p(x) - pem); });
+  const ErrorNorms nu{eu.L1, eu.L2, eu.max}, np{ep.L1, ep.L2, ep.max};
+  ctx.summary().set_error("u", nu);
+  ctx.summary().set_error("p", np);
+  return {nu, np};
+}
+
+template <int D>
 std::vector<double> gather_cells(const LevelData<D>& q, int c, const Level<D>& level) {
   const Box<D>& dom = level.geom.domain;
   std::vector<double> v(static_cast<std::size_t>(dom.num_cells()), 0.0);
@@ -156,7 +252,16 @@ std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSLevelIntegrator<D>& i
 }
 
 #define VALVEFLOW_FLUID_SCENE(D)                                                                            \
-  template FluidSetup<D> make_fluid_level<D>(const Scene&, RunContext&, const std::string&);                \
+  template std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy<D>(                              \
+      FluidSetup<D>&, const FluidProperties&, const INSOptions&, VelocityBoundary<D>,                       \
+      const std::function<double(const std::array<double, D>&, int)>&);                                     \
+  template double advance_fluid<D>(const Scene&, RunContext&, INSHierarchyIntegrator<D>&, double, double,   \
+                                   std::int64_t&, double&);                                                 \
+  template std::array<ErrorNorms, 2> exact_errors<D>(                                                       \
+      RunContext&, INSHierarchyIntegrator<D>&,                                                              \
+      const std::function<double(const std::array<double, D>&, int)>&,                                      \
+      const std::function<double(const std::array<double, D>&)>&);                                          \
+  template FluidSetup<D> make_fluid_level<D>(const Scene&, RunContext&, const std::string&, bool);          \
   template double advance_fluid<D>(const Scene&, RunContext&, INSLevelIntegrator<D>&, double, double,       \
                                    std::int64_t&, double&);                                                 \
   template std::vector<double> gather_cells<D>(const LevelData<D>&, int, const Level<D>&);                  \

@@ -1,6 +1,7 @@
-// What the one-level fluid scenes share (BoundaryScenes.cpp, Scenes3D.cpp): the uniform level with
-// every axis non-periodic, the integrator options from the scene keys, the time step, the stepping loop
-// with its time series and summary, and error norms against an exact solution.
+// What the fluid scenes with physical boundaries share (BoundaryScenes.cpp, Scenes3D.cpp): the uniform
+// level, or with amr.levels > 1 a hierarchy over amr.refine_boxes, with every axis non-periodic, the
+// integrator options from the scene keys, the time step, the stepping loop with its time series and summary,
+// and error norms against an exact solution.
 #pragma once
 
 #include <array>
@@ -13,6 +14,7 @@
 #include "amr/Hierarchy.h"
 #include "drivers/Run.h"
 #include "drivers/Scene.h"
+#include "fluid/INSHierarchyIntegrator.h"
 #include "fluid/INSLevelIntegrator.h"
 
 namespace valveflow::driver {
@@ -21,13 +23,25 @@ template <int D>
 struct FluidSetup {
   amr::Geometry<D> geom;
   std::unique_ptr<amr::Hierarchy<D>> h;
-  const amr::Level<D>* level = nullptr;
+  const amr::Level<D>* level = nullptr;  // level 0 of a uniform grid; null for a hierarchy
+  double finest_dx = 0;                  // smallest spacing of the finest level
+  bool amr() const { return level == nullptr; }
 };
 
-// The uniform level of a `kind` scene in D dimensions with every axis non-periodic; InputError
-// (naming dim, amr.levels or domain.periodic) otherwise.
+// The uniform level of a `kind` scene in D dimensions with every axis non-periodic, or (amr.levels > 1)
+// the empty hierarchy whose levels come from amr.refine_boxes through init_from_scratch (see
+// make_fluid_hierarchy) when allow_amr; InputError (naming dim, amr.levels, amr.refine_boxes or
+// domain.periodic) otherwise.
 template <int D>
-FluidSetup<D> make_fluid_level(const Scene& scene, RunContext& ctx, const std::string& kind);
+FluidSetup<D> make_fluid_level(const Scene& scene, RunContext& ctx, const std::string& kind,
+                               bool allow_amr = false);
+
+// The hierarchy integrator of an amr() setup with the boundary bc, initialised with u0 and its levels
+// made (Hierarchy::init_from_scratch over the fixed refine boxes).
+template <int D>
+std::unique_ptr<fluid::INSHierarchyIntegrator<D>> make_fluid_hierarchy(
+    FluidSetup<D>& s, const fluid::FluidProperties& props, const fluid::INSOptions& options,
+    fluid::VelocityBoundary<D> bc, const std::function<double(const std::array<double, D>&, int)>& u0);
 
 // Advection scheme, solver tolerance and boundary.fringe_width.
 fluid::INSOptions fluid_options(const Scene& scene);
@@ -41,6 +55,10 @@ template <int D>
 double advance_fluid(const Scene& scene, RunContext& ctx, fluid::INSLevelIntegrator<D>& ins, double dt,
                      double steady_tol, std::int64_t& step, double& t);
 
+template <int D>
+double advance_fluid(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins, double dt,
+                     double steady_tol, std::int64_t& step, double& t);
+
 // Values of component c on all cells of the level in domain order, x fastest (on every rank).
 template <int D>
 std::vector<double> gather_cells(const amr::LevelData<D>& q, int c, const amr::Level<D>& level);
@@ -49,6 +67,12 @@ std::vector<double> gather_cells(const amr::LevelData<D>& q, int c, const amr::L
 // removed) at tp, against the exact u(x, c) and p(x); stored as summary errors "u" and "p".
 template <int D>
 std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, fluid::INSLevelIntegrator<D>& ins,
+                                       const std::function<double(const std::array<double, D>&, int)>& u,
+                                       const std::function<double(const std::array<double, D>&)>& p);
+
+// The same over the uncovered cells of a hierarchy (composite norms, amr/Composite.h).
+template <int D>
+std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins,
                                        const std::function<double(const std::array<double, D>&, int)>& u,
                                        const std::function<double(const std::array<double, D>&)>& p);
 
