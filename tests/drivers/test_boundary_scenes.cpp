@@ -77,3 +77,21 @@ TEST(BoundaryScenes, ADtPastTheCflLimitIsAnInputErrorNamingTheKey) {
   EXPECT_NE(text.find("time.dt"), std::string::npos) << text;
   EXPECT_EQ(text.find("nan"), std::string::npos) << text;
 }
+
+TEST(TaylorGreenDirichletScene, OnTwoLevelsAtTheWallsVelocityFallsAtSecondOrder) {
+  // amr.levels = 2 over the corner quarter [0, ½]² (touching the walls x = 0 and y = 0): the hierarchy
+  // integrator; the summary's errors are composite norms over uncovered cells.
+  valveflow::driver::testing::TempDir dir;
+  for (const char* n : {"16", "32"})
+    ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene("taylor_green_dirichlet_2d") + " --set grid.n=" + n +
+                            " --set amr.levels=2 --set \"amr.refine_boxes=[1, 0.0, 0.0, 0.5, 0.5]\" --out " +
+                            (dir.path() / n).string(),
+                        dir.path() / "log"),
+              0)
+        << slurp(dir.path() / "log");
+  const std::string a = slurp(dir.path() / "16" / "summary.json"),
+                    b = slurp(dir.path() / "32" / "summary.json");
+  EXPECT_EQ(json_number(b, "levels"), 2.0);
+  EXPECT_GE(std::log2(json_error(a, "u", "L1") / json_error(b, "u", "L1")), 1.9);
+  EXPECT_GE(std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), 1.9);
+}
