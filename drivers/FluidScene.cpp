@@ -184,20 +184,9 @@ template <int D>
 std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSHierarchyIntegrator<D>& ins,
                                        const std::function<double(const std::array<double, D>&, int)>& u,
                                        const std::function<double(const std::array<double, D>&)>& p) {
-  const Hierarchy<D>& h = ins.hierarchy();
-  const auto& f = ins.fields();
-  const Geometry<D>& g = h.geometry(0);
-  const double V = g.cell_volume() * static_cast<double>(g.domain.num_cells());
-  const auto eu = composite_vector_norms<D>(
-      h, f, ins.velocity_field(), 0, D,
-      [&](double val, const std::array<double, D>& x, int c) { return val - u(x, c); });
-  const double pm = composite_integral<D>(h, f, ins.pressure_field(), 0) / V;
-  const double pem = composite_integral<D>(h, f, ins.pressure_field(), 0,
-                                           [&](double, const std::array<double, D>& x) { return p(x); }) /
-                     V;
-  const auto ep = composite_norms<D>(
-      h, f, ins.pressure_field(), 0,
-      [&](double val, const std::array<double, D>& x) { return (val - pm) - (p(x) - pem); });
+  const fluid::FlowErrors e =
+      fluid::flow_errors<D>(ins.hierarchy(), ins.fields(), ins.velocity_field(), ins.pressure_field(), u, p);
+  const auto &eu = e.u, &ep = e.p;
   const ErrorNorms nu{eu.L1, eu.L2, eu.max}, np{ep.L1, ep.L2, ep.max};
   ctx.summary().set_error("u", nu);
   ctx.summary().set_error("p", np);
