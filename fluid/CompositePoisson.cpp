@@ -366,7 +366,10 @@ void CompositePoisson<D>::Impl::setup_solver() {
     HYPRE_ParCSRGMRESSetMaxIter(krylov, opt.max_iter);
     HYPRE_ParCSRGMRESSetTol(krylov, opt.rel_tol);
     HYPRE_ParCSRGMRESSetLogging(krylov, 1);
-    HYPRE_ParCSRGMRESSetPrintLevel(krylov, opt.print_level);
+    // hypre's GMRES stores the residual norm of each iteration (the history of solve()'s Error) only
+    // when its print level is positive, whatever the logging level; level 1 prints nothing per
+    // iteration (only a rare "false convergence" note), level 2 prints the iterations.
+    HYPRE_ParCSRGMRESSetPrintLevel(krylov, std::max(1, opt.print_level));
     HYPRE_ParCSRGMRESSetPrecond(krylov, HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup, amg);
     hypre_check(HYPRE_ParCSRGMRESSetup(krylov, parA, parb, parx), "HYPRE_ParCSRGMRESSetup");
   } else {

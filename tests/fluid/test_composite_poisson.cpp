@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "fluid/CompositePoisson.h"
 #include "tests/fluid/composite_setup.h"
@@ -192,14 +195,43 @@ TEST(CompositePoisson, GmresAndBicgstabReachTheToleranceAndAgree) {
   EXPECT_NEAR(rg.err, rb.err, 1e-8);
 }
 
+namespace {
+// The relative residuals "k:r" after "history:" in a non-convergence message.
+std::vector<double> history_of(const std::string& what) {
+  std::vector<double> h;
+  const std::size_t at = what.find("history:");
+  if (at == std::string::npos) return h;
+  const std::size_t end = what.find(". ", at);
+  std::istringstream in(what.substr(at + 8, end == std::string::npos ? std::string::npos : end - at - 8));
+  std::string item;
+  while (in >> item) {
+    const std::size_t colon = item.find(':');
+    if (colon == std::string::npos) break;
+    h.push_back(std::stod(item.substr(colon + 1)));
+  }
+  return h;
+}
+}  // namespace
+
 TEST(CompositePoisson, NonConvergenceThrowsWithResidualHistory) {
+  // hypre's GMRES keeps per-iteration norms only at a positive print level (logging alone leaves
+  // them zero): the message must carry the real, decreasing residuals of both Krylov methods.
   const Config<2> c = hierarchy_config<2>(2, {2}, false);
-  CompositePoissonOptions o;
-  o.max_iter = 2;
-  try {
-    solve_manufactured(c, 1, o);
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("history: 1:"), std::string::npos) << e.what();
+  for (auto krylov : {CompositePoissonOptions::Krylov::gmres, CompositePoissonOptions::Krylov::bicgstab}) {
+    CompositePoissonOptions o;
+    o.max_iter = 2;
+    o.krylov = krylov;
+    try {
+      solve_manufactured(c, 1, o);
+      FAIL() << "expected an Error";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      const std::vector<double> h = history_of(what);
+      ASSERT_EQ(h.size(), 2u) << what;
+      EXPECT_GT(h[0], 1e-8) << what;
+      EXPECT_LT(h[0], 1.0) << what;
+      EXPECT_GT(h[1], 1e-10) << what;  // not converged: above rel_tol
+      EXPECT_LT(h[1], h[0]) << what;
+    }
   }
 }
