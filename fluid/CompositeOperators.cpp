@@ -64,6 +64,28 @@ void divergence_of_faces(const amr::Hierarchy<D>& h, std::vector<FaceField<D>>& 
   average_down_all(h, out, oc, 1);
 }
 
+// Component c of phi alone, ghosts included (a view would do; the face kernels take component 0).
+template <int D>
+LevelData<D> component(const LevelData<D>& phi, int c) {
+  LevelData<D> one(phi.layout(), phi.owners(), 1, phi.ghost(), phi.comm());
+  for (int li = 0; li < one.num_local(); ++li)
+    one.patch(li).copy_from(phi.patch(li), one.patch(li).ghost_box(), c, 0, 1);
+  return one;
+}
+
+// g_d = ½(F_d(i) + F_d(i + e_d)) on every valid cell: the cell average of the face values.
+template <int D>
+void face_average_to_cells(const FaceField<D>& faces, LevelData<D>& g, int gc) {
+  for (int li = 0; li < g.num_local(); ++li) {
+    CellData<D>& out = g.patch(li);
+    for (int d = 0; d < D; ++d) {
+      const CellData<D>& f = faces[d].patch(li);
+      const IntVect<D> e = IntVect<D>::unit(d);
+      amr::for_each_cell(out.box(), [&](const IntVect<D>& i) { out(i, gc + d) = 0.5 * (f(i) + f(i + e)); });
+    }
+  }
+}
+
 }  // namespace
 
 template <int D>
@@ -124,10 +146,7 @@ void composite_laplacian(const amr::Hierarchy<D>& h, const LevelFields<D>& phi, 
     if (pc == 0) {
       subtract_face_gradient(faces[l], -1.0, *phi[l], h.level(l));
     } else {
-      LevelData<D> one(phi[l]->layout(), phi[l]->owners(), 1, phi[l]->ghost(), phi[l]->comm());
-      for (int li = 0; li < one.num_local(); ++li)
-        one.patch(li).copy_from(phi[l]->patch(li), one.patch(li).ghost_box(), pc, 0, 1);
-      subtract_face_gradient(faces[l], -1.0, one, h.level(l));
+      subtract_face_gradient(faces[l], -1.0, component(*phi[l], pc), h.level(l));
     }
   }
   divergence_of_faces(h, faces, lap, lc);
@@ -155,7 +174,25 @@ void composite_gradient(const amr::Hierarchy<D>& h, const LevelFields<D>& phi, i
   check_levels(h, phi, "composite_gradient");
   check_levels(h, g, "composite_gradient");
   fill_composite_ghosts(h, phi, pc, 1, as_boundary_fill<D>(bc), time);
-  for (int l = 0; l < h.num_levels(); ++l) gradient(*phi[l], pc, *g[l], gc, h.level(l));
+  // Martin–Colella's composite gradient: the average of the two face gradients of each cell, with
+  // the faces of L^comp — fine faces at the interface from the quadratic CF ghosts, coarse faces
+  // under a finer level refluxed to the fine average. Away from the interface this is the centred
+  // difference; in a coarse cell next to the interface it is O(H²), where the centred difference
+  // through the covered cell's average reads φ's cell average, not its centre value, and is O(H)
+  // (an error of (h²/8)Δφ/(2H) in a strip of cells, which the lagged pressure gradient G p^{n−½}
+  // carries into every step of the Navier–Stokes integrator).
+  std::vector<FaceField<D>> faces(h.num_levels());
+  for (int l = 0; l < h.num_levels(); ++l) {
+    faces[l].define(h.level(l), 1, 0);
+    faces[l].fill(0.0);
+    if (pc == 0)
+      subtract_face_gradient(faces[l], -1.0, *phi[l], h.level(l));
+    else
+      subtract_face_gradient(faces[l], -1.0, component(*phi[l], pc), h.level(l));
+  }
+  for (int l = h.finest_level(); l > 0; --l)
+    average_down_faces(faces[l], h.level(l), faces[l - 1], h.level(l - 1));
+  for (int l = 0; l < h.num_levels(); ++l) face_average_to_cells(faces[l], *g[l], gc);
   average_down_all(h, g, gc, D);
 }
 

@@ -54,8 +54,10 @@ void composite_divergence(const amr::Hierarchy<D>& h, const LevelFields<D>& u, i
                           const LevelFields<D>& div, int dc, const amr::PhysicalBoundaryFill<D>& bc,
                           double time);
 
-// g = G φ into components [gc, gc+D): centred differences on each level with CF ghosts and averaged
-// values in covered coarse cells; covered cells then get the average of the fine gradient.
+// g = G φ into components [gc, gc+D): on each level the average of a cell's two face gradients, with
+// the faces of L^comp (fine faces at the interface through the CF ghosts, coarse faces under a finer
+// level refluxed), i.e. the centred difference except in coarse cells next to a finer level, where it
+// stays O(H²) (Martin–Colella); covered cells then get the average of the fine gradient.
 template <int D>
 void composite_gradient(const amr::Hierarchy<D>& h, const LevelFields<D>& phi, int pc,
                         const LevelFields<D>& g, int gc, const std::type_identity_t<ScalarBc<D>>& bc,

@@ -38,7 +38,8 @@ TEST(TaylorGreenAmrScene, TwoLevelVelocityErrorFallsAtSecondOrder) {
               order, eu, ea / eu);
   EXPECT_GT(order, 1.85);
   EXPECT_LT(order, 2.3);
-  // Measured 7.4: the two-level error is twice the uniform n=32 error, so the coarse–fine interface,
-  // not the coarse region, dominates it (to be found); asserted as measured.
-  EXPECT_LT(ea / eu, 8.0);
+  // Measured 6.0 (7.4 before the face-averaged composite gradient): 1.6× the uniform n=32 error. The
+  // rest is the vortex sheet that the level-wise O(h²) truncation of G p and N leaves on an interface
+  // that cuts the vortex along a separatrix (docs/verification.md, "Navier–Stokes on a hierarchy").
+  EXPECT_LT(ea / eu, 6.3);
 }

@@ -174,6 +174,56 @@ void divergence_conservative(int R, bool periodic, int levels) {
   EXPECT_NEAR(total, boundary, 1e-12 * scale);
 }
 
+// Max truncation error of G on φ = Π sin(2π x_d + s_d) (periodic) at interface cells and elsewhere.
+// A coarse cell next to the interface must not difference through the covered cell's average (the
+// cell average is the centre value + (h²/8)Δφ, an O(H) error in the gradient): Martin–Colella's
+// face-averaged gradient with refluxed CF faces keeps O(H²) there.
+template <int D>
+std::array<double, 2> gradient_truncation(int R, int scale) {
+  auto h = make_hierarchy(l_shape<D>(R, true), scale);
+  auto f = [](const std::array<double, D>& x) {
+    double v = 1;
+    for (int d = 0; d < D; ++d) v *= std::sin(2 * M_PI * x[d] + 0.3 * (d + 1));
+    return v;
+  };
+  auto df = [](const std::array<double, D>& x, int a) {
+    double v = 1;
+    for (int d = 0; d < D; ++d)
+      v *= d == a ? 2 * M_PI * std::cos(2 * M_PI * x[d] + 0.3 * (d + 1))
+                  : std::sin(2 * M_PI * x[d] + 0.3 * (d + 1));
+    return v;
+  };
+  Field<D> phi(*h, 1, 1), g(*h, D, 0);
+  phi.set(*h, [&](const auto& x, int) { return f(x); });
+  composite_gradient<D>(*h, phi.ptrs(), 0, g.ptrs(), 0, neumann_of<D>([](const auto&, int) { return 0.0; }),
+                        0.0);
+  std::array<double, 2> e{0, 0};
+  for_each_uncovered(*h, g, [&](int l, int li, const IntVect<D>& i) {
+    const auto x = h->level(l).geom.center(i);
+    auto& slot = e[at_interface(*h, l, i) ? 0 : 1];
+    for (int d = 0; d < D; ++d) slot = std::max(slot, std::abs(g.data[l].patch(li)(i, d) - df(x, d)));
+  });
+  return e;
+}
+
+template <int D>
+void gradient_truncation_orders(int R) {
+  std::vector<double> hs, ecf, ein;
+  for (int s : {1, 2, 4}) {
+    const auto e = gradient_truncation<D>(R, s);
+    hs.push_back(1.0 / s);
+    ecf.push_back(e[0]);
+    ein.push_back(e[1]);
+  }
+  const double pcf = amr::testing::fitted_order(hs, ecf), pin = amr::testing::fitted_order(hs, ein);
+  std::printf(
+      "G truncation D=%d R=%d: interface %.3e %.3e %.3e (order %.2f), elsewhere %.3e %.3e %.3e (order "
+      "%.2f)\n",
+      D, R, ecf[0], ecf[1], ecf[2], pcf, ein[0], ein[1], ein[2], pin);
+  EXPECT_GT(pcf, 1.85);
+  EXPECT_GT(pin, 1.9);
+}
+
 template <int D>
 void gradient_exact_on_linears(int R) {
   auto h = make_hierarchy(l_shape<D>(R, false, 3), 1);
@@ -234,3 +284,6 @@ TEST(CompositeGradient, ExactOnLinearsOnThreeLevels) {
   gradient_exact_on_linears<2>(4);
   gradient_exact_on_linears<3>(2);
 }
+TEST(CompositeGradient, TruncationSecondOrderAtInterfaceCellsRatio2In2D) { gradient_truncation_orders<2>(2); }
+TEST(CompositeGradient, TruncationSecondOrderAtInterfaceCellsRatio4In2D) { gradient_truncation_orders<2>(4); }
+TEST(CompositeGradient, TruncationSecondOrderAtInterfaceCellsRatio2In3D) { gradient_truncation_orders<3>(2); }

@@ -49,12 +49,15 @@ void expect_second_order(const Config<2>& c) {
   std::printf("orders: u L1 %.2f L2 %.2f max %.2f | p L1 %.2f L2 %.2f | div %.2f\n", fit(a.u.L1, d.u.L1, 4),
               fit(a.u.L2, d.u.L2, 4), fit(a.u.max, d.u.max, 4), fit(a.p.L1, d.p.L1, 4),
               fit(a.p.L2, d.p.L2, 4), fit(a.div, d.div, 4));
-  EXPECT_GE(fit(a.u.L1, d.u.L1, 4), 1.9);
-  EXPECT_GE(fit(a.u.L2, d.u.L2, 4), 1.9);
+  // Measured (face-averaged composite gradient): u L1 2.19 / 2.23, L2 2.16 / 2.22 on two levels
+  // (ratio 4) / three levels (ratio 2).
+  EXPECT_GE(fit(a.u.L1, d.u.L1, 4), 2.1);
+  EXPECT_GE(fit(a.u.L2, d.u.L2, 4), 2.1);
   // The centred scheme's pressure converges at 1.6–1.7 on one level (test_taylor_green); on these
-  // hierarchies 1.40–1.49 was measured, below the 1.8 aimed at: asserted as measured.
-  EXPECT_GE(fit(a.p.L1, d.p.L1, 4), 1.35);
-  EXPECT_GE(fit(a.p.L2, d.p.L2, 4), 1.4);
+  // hierarchies, whose coarsest grids have 2–8 cells per wavelength of p, L1 1.41 / 1.49 and L2
+  // 1.46 / 1.50 were measured, below the 1.8 aimed at (docs/verification.md): asserted as measured.
+  EXPECT_GE(fit(a.p.L1, d.p.L1, 4), 1.38);
+  EXPECT_GE(fit(a.p.L2, d.p.L2, 4), 1.43);
   EXPECT_LT(b.div, a.div);
   EXPECT_LT(d.div, b.div);
 }
