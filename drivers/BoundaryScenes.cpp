@@ -71,10 +71,9 @@ class TaylorGreenDirichletRunner : public SceneRunner {
     advance_fluid<2>(scene, ctx, ins, dt, 0.0, step, t);
     // p is p^{n+½}: compared at t − Δt/2.
     const double tp = t - 0.5 * dt;
-    const auto [eu, ep] = exact_errors<2>(
+    exact_errors<2>(
         ctx, ins, [&](const std::array<double, 2>& x, int c) { return v.u(x, c, t); },
         [&](const std::array<double, 2>& x) { return v.p(x, tp); });
-    ctx.summary().set_state_digest(fmt::format("{:.12e}", eu.L2));
   }
 };
 
@@ -170,7 +169,6 @@ class LidCavityRunner : public SceneRunner {
       ctx.log()("lid_cavity Re {}: max deviation from Ghia u {:.4f} v {:.4f}", Re, du, dv);
     }
     ctx.summary().set_instrument("steady", change < scene.get_double("cavity.steady_tol") ? 1.0 : 0.0);
-    ctx.summary().set_state_digest(fmt::format("{:.12e}", uc[uc.size() / 2]));
   }
 };
 
@@ -215,7 +213,6 @@ class PoiseuilleRunner : public SceneRunner {
     ctx.summary().set_instrument("peak_velocity_exact", Umax);
     ctx.summary().set_instrument("peak_rel_error", std::abs(peak - Umax) / Umax);
     ctx.summary().set_instrument("steady", change < scene.get_double("channel.steady_tol") ? 1.0 : 0.0);
-    ctx.summary().set_state_digest(fmt::format("{:.12e}", flux));
   }
 };
 

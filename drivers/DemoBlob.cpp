@@ -20,6 +20,7 @@
 #include "amr/GhostFill.h"
 #include "amr/VizOutput.h"
 #include "drivers/Probes.h"
+#include "drivers/RunCheckpoint.h"
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
@@ -170,21 +171,15 @@ std::vector<Level<D>> levels_of(const Hierarchy<D>& h) {
 }
 
 template <int D>
-void write_checkpoint(const std::filesystem::path& dir, const Hierarchy<D>& h, Blob<D>& blob, double t,
-                      std::int64_t step, double dt) {
-  std::filesystem::create_directories(dir);
-  CheckpointWriter<D> w((dir / fmt::format("chk_{:08d}.h5", step)).string(), h.geometry(0), h.comm());
-  for (int l = 0; l < h.num_levels(); ++l) {
-    w.add_level(l, h.level(l));
-    w.add_field("phi", l, blob.fields()(blob.phi(), l));
-  }
-  CheckpointMeta meta;
-  meta.time = t;
-  meta.step = step;
-  meta.scalars["dt"] = dt;
-  meta.strings["scene"] = "demo_blob";
-  w.set_meta(meta);
-  w.commit();
+void write_checkpoint(RunContext& ctx, const Hierarchy<D>& h, Blob<D>& blob, double t, std::int64_t step,
+                      double dt) {
+  write_run_checkpoint<D>(ctx, "demo_blob", h.geometry(0), step, t, dt,
+                          [&](CheckpointWriter<D>& w, CheckpointMeta&) {
+                            for (int l = 0; l < h.num_levels(); ++l) {
+                              w.add_level(l, h.level(l));
+                              w.add_field("phi", l, blob.fields()(blob.phi(), l));
+                            }
+                          });
 }
 
 template <int D>
@@ -205,23 +200,18 @@ void run_blob(const Scene& scene, RunContext& ctx) {
   double t = 0;
   std::int64_t step = 0;
   if (ctx.restart()) {
-    const std::string path = ctx.restart()->string();
-    if (CheckpointReader<D>::dimension_of(path) != D)
-      throw InputError(fmt::format("checkpoint {} is {}-dimensional, the scene is {}-dimensional", path,
-                                   CheckpointReader<D>::dimension_of(path), D));
-    CheckpointReader<D> in(path, ctx.comm());
-    if (!(in.geometry().domain == h.geometry(0).domain))
-      throw InputError(fmt::format("checkpoint {} has a different level-0 grid than the scene", path));
+    const auto reader = open_restart<D>(ctx, "demo_blob", h.geometry(0));
+    const CheckpointReader<D>& in = *reader;
     if (in.num_levels() > h.max_levels())
-      throw InputError(fmt::format("checkpoint {} has {} levels, the scene allows {}", path, in.num_levels(),
-                                   h.max_levels()));
+      throw InputError(fmt::format("checkpoint {} has {} levels, the scene allows {}", in.path(),
+                                   in.num_levels(), h.max_levels()));
     for (int l = 0; l < in.num_levels(); ++l) {
       blob.fields().make_level(l, h.set_level(l, in.level_boxes(l)));
       in.read_field("phi", l, blob.fields()(blob.phi(), l));
     }
     t = in.meta().time;
     step = in.meta().step;
-    ctx.log()("restarted from {} at step {}, t = {}", path, step, t);
+    ctx.log()("restarted from {} at step {}, t = {}", in.path(), step, t);
   } else {
     h.init_from_scratch(blob, 0.0);
   }
@@ -271,7 +261,7 @@ void run_blob(const Scene& scene, RunContext& ctx) {
     if (probes.due(step, t_prev, t)) probe();
     if (step % ts_every == 0) record();
     if (viz_every > 0 && step % viz_every == 0) write_viz();
-    if (chk_every > 0 && step % chk_every == 0) write_checkpoint(ctx.checkpoint_dir(), h, blob, t, step, dt);
+    if (chk_every > 0 && step % chk_every == 0) write_checkpoint(ctx, h, blob, t, step, dt);
     ctx.progress().update(t, step, this_dt);
     if (ctx.stop_requested()) {
       ctx.log()("demo_blob: stop requested at step {}, t = {}; writing a checkpoint", step, t);
@@ -279,7 +269,7 @@ void run_blob(const Scene& scene, RunContext& ctx) {
     }
   }
   ctx.progress().finish(t, step, dt);
-  write_checkpoint(ctx.checkpoint_dir(), h, blob, t, step, dt);
+  write_checkpoint(ctx, h, blob, t, step, dt);
   if (step % ts_every != 0) record();
 
   const Norms err =

@@ -7,8 +7,10 @@
 #include <cmath>
 
 #include "amr/Cluster.h"
+#include "amr/Digest.h"
 #include "amr/Error.h"
 #include "amr/Loop.h"
+#include "drivers/FluidRun.h"
 #include "drivers/SceneHierarchy.h"
 
 namespace valveflow::driver {
@@ -50,16 +52,18 @@ INSOptions fluid_options(const Scene& scene) {
   o.solver.rel_tol = scene.get_double("solver.rel_tol");
   o.solver.max_iter = static_cast<int>(scene.get_int("solver.max_iterations"));
   o.fringe_width = static_cast<int>(scene.get_int("boundary.fringe_width"));
+  o.max_cfl = scene.get_double("fluid.max_cfl");
   return o;
 }
 
 double fluid_time_step(const Scene& scene, double h, double U) {
   const double dt =
       scene.get_double("time.dt") > 0 ? scene.get_double("time.dt") : scene.get_double("time.cfl") * h / U;
-  if (dt * U / h > 1.0)
-    throw InputError(
-        fmt::format("{}: dt = {} gives a Courant number U dt/h = {} above 1; lower time.dt or time.cfl",
-                    scene.where("time.dt"), dt, dt * U / h));
+  const double max_cfl = scene.get_double("fluid.max_cfl");
+  if (dt * U / h > max_cfl)
+    throw InputError(fmt::format(
+        "{}: dt = {} gives a Courant number U dt/h = {} above fluid.max_cfl = {}; lower time.dt or time.cfl",
+        scene.where("time.dt"), dt, dt * U / h, max_cfl));
   return dt;
 }
 
@@ -68,18 +72,21 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
                      double steady_tol, std::int64_t& step, double& t) {
   const Level<D>& level = ins.level();
   const double t_end = scene.get_double("time.end");
-  const std::int64_t max_steps = scene.get_int("time.max_steps");
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
+  FluidRun<D, INSLevelIntegrator<D>> run(scene, ctx, ins, dt, false);
+  run.restore();
   TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, {"max_du_dt", "max_div_u", "step_wall_s"});
   LevelData<D> prev(level.layout, level.owners, D, 0, level.comm);
   double change = INFINITY;
-  while (t < t_end - 1e-12 * dt && (max_steps <= 0 || step < max_steps)) {
+  auto w0 = std::chrono::steady_clock::now();
+  typename FluidRun<D, INSLevelIntegrator<D>>::Hooks hooks;
+  hooks.more = [&] { return run.t() < t_end - 1e-12 * dt; };
+  hooks.before = [&] {
     prev.copy_from(ins.velocity(), 0, 0, D);
-    const auto w0 = std::chrono::steady_clock::now();
-    ins.step(t, dt);
+    w0 = std::chrono::steady_clock::now();
+  };
+  hooks.after = [&] {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    ++step;
-    t += dt;
     double c = 0;
     for (int li = 0; li < prev.num_local(); ++li)
       for_each_cell(prev.patch(li).box(), [&](const IntVect<D>& i) {
@@ -87,14 +94,13 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
           c = std::max(c, std::abs(ins.velocity().patch(li)(i, k) - prev.patch(li)(i, k)));
       });
     change = ctx.comm().max(c) / dt;
-    const double div = ins.max_divergence();
-    if (!std::isfinite(div))
-      throw Error(fmt::format("the run diverged at step {}, t = {}: |D·u| is not finite", step, t));
-    if (step % ts_every == 0) ts.row({static_cast<double>(step), t, dt, change, div, wall});
-    ctx.progress().update(t, step, dt);
-    if (steady_tol > 0 && change < steady_tol) break;
-  }
-  ctx.progress().finish(t, step, dt);
+    if (run.step() % ts_every == 0)
+      ts.row({static_cast<double>(run.step()), run.t(), dt, change, ins.max_divergence(), wall});
+    return !(steady_tol > 0 && change < steady_tol);
+  };
+  run.run(hooks);
+  step = run.step();
+  t = run.t();
   Summary& s = ctx.summary();
   s.set_dim(D);
   s.set_levels(1);
@@ -103,7 +109,29 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
   s.set_t_end(t);
   s.set_max_div_u(ins.max_divergence());
   s.set_instrument("max_du_dt", change);
+  s.set_state_digest(level_digest<D>(level, {&ins.velocity(), &ins.pressure()}));
   return change;
+}
+
+template <int D>
+std::string level_digest(const Level<D>& level, const std::vector<const LevelData<D>*>& fields) {
+  // Per box (all fields, components, cells), then the box digests in box order: the same on any
+  // number of ranks.
+  std::vector<std::uint64_t> mine(level.size(), 0), boxes(level.size(), 0);
+  for (int b = 0; b < level.size(); ++b) {
+    if (!level.owns(b)) continue;
+    Digest d;
+    for (const LevelData<D>* f : fields) {
+      const CellData<D>& p = f->patch(f->local_index(b));
+      for (int c = 0; c < p.ncomp(); ++c)
+        for_each_cell(p.box(), [&](const IntVect<D>& i) { d.add(p(i, c)); });
+    }
+    mine[b] = d.value();
+  }
+  MPI_Allreduce(mine.data(), boxes.data(), level.size(), MPI_UINT64_T, MPI_SUM, level.comm.get());
+  Digest all;
+  for (auto v : boxes) all.add(v);
+  return all.hex();
 }
 
 template <int D>
@@ -159,6 +187,7 @@ std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSLevelIntegrator<D>& i
   template FluidSetup<D> make_fluid_level<D>(const Scene&, RunContext&, const std::string&);                \
   template double advance_fluid<D>(const Scene&, RunContext&, INSLevelIntegrator<D>&, double, double,       \
                                    std::int64_t&, double&);                                                 \
+  template std::string level_digest<D>(const Level<D>&, const std::vector<const LevelData<D>*>&);           \
   template std::vector<double> gather_cells<D>(const LevelData<D>&, int, const Level<D>&);                  \
   template std::array<ErrorNorms, 2> exact_errors<D>(                                                       \
       RunContext&, INSLevelIntegrator<D>&, const std::function<double(const std::array<double, D>&, int)>&, \

@@ -36,10 +36,15 @@ fluid::INSOptions fluid_options(const Scene& scene);
 double fluid_time_step(const Scene& scene, double h, double U);
 
 // Advances to time.end (or time.max_steps), or until max|Δu|/Δt < steady_tol when that is positive,
-// writing timeseries.csv and the common summary entries. Returns the last max|Δu|/Δt.
+// writing timeseries.csv and the common summary entries, state_digest (u and p) included. Continues
+// from --restart and writes checkpoints (FluidRun.h). Returns the last max|Δu|/Δt.
 template <int D>
 double advance_fluid(const Scene& scene, RunContext& ctx, fluid::INSLevelIntegrator<D>& ins, double dt,
                      double steady_tol, std::int64_t& step, double& t);
+
+// A digest of the valid cells of `fields` on `level`, box by box in box order (any rank count).
+template <int D>
+std::string level_digest(const amr::Level<D>& level, const std::vector<const amr::LevelData<D>*>& fields);
 
 // Values of component c on all cells of the level in domain order, x fastest (on every rank).
 template <int D>

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <limits>
 
-#include "drivers/Probes.h"
 #include "drivers/BoundaryKeys.h"
+#include "drivers/Probes.h"
 #include "drivers/Run.h"
 
 namespace valveflow::driver {
@@ -174,6 +174,11 @@ std::vector<KeyDecl> common_keys() {
       string_key("fluid.advection", "xsppm7",
                  "advection scheme: Godunov with xsPPM7 or PPM edge values, centred, or none (Stokes)")
           .one_of({"xsppm7", "ppm", "centered", "none"}),
+      double_key(
+          "fluid.max_cfl", 1.0, "-",
+          "largest advective Courant number max|u| dt/h a step accepts (the Godunov schemes are stable "
+          "to 1); above 1 only to study an unstable run")
+          .in(Range::above(0)),
       double_key("solver.rel_tol", 1e-10, "-", "relative residual tolerance of every Poisson/Helmholtz solve")
           .in(Range::open_closed(0, 1)),
       int_key("solver.max_iterations", 100, "-", "iterations before a solve counts as failed")

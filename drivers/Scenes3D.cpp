@@ -74,10 +74,9 @@ class EthierSteinmanRunner : public SceneRunner {
     advance_fluid<3>(scene, ctx, ins, dt, 0.0, step, t);
     // p^{n+½} compared at t − Δt/2; the exact p is kinematic, so times ρ.
     const double tp = t - 0.5 * dt;
-    const auto [eu, ep] = exact_errors<3>(
+    exact_errors<3>(
         ctx, ins, [&](const std::array<double, 3>& x, int c) { return es.u(x, c, t); },
         [&](const std::array<double, 3>& x) { return rho * es.p(x, tp); });
-    ctx.summary().set_state_digest(fmt::format("{:.12e}", eu.L2));
   }
 };
 
@@ -170,7 +169,6 @@ class PoiseuillePipeRunner : public SceneRunner {
           [&](const std::array<double, 3>& x, int c) { return c == 0 ? duct.u(x[1] - y0, x[2] - z0) : 0.0; },
           [&](const std::array<double, 3>& x) { return p_in - duct.G * (x[0] - x0); });
     }
-    ctx.summary().set_state_digest(fmt::format("{:.12e}", q_mid));
   }
 
  private:
@@ -246,7 +244,6 @@ void run_lid_cavity_3d(const Scene& scene, RunContext& ctx) {
   ctx.summary().set_instrument("z_mirror_asymmetry", asym / std::max(umax, 1e-300));
   ctx.summary().set_instrument("centerline_u_min", umin);
   ctx.summary().set_instrument("steady", change < tol ? 1.0 : 0.0);
-  ctx.summary().set_state_digest(fmt::format("{:.12e}", mid4(u, 1, n1 / 2)));
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include "amr/Cluster.h"
 #include "amr/Composite.h"
 #include "amr/Digest.h"
+#include "drivers/FluidRun.h"
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
@@ -59,27 +60,6 @@ struct Vortex {
 
 // |ω| from centred differences inside each patch (edge cells of a patch use one-sided ones): cells
 // of level l above `threshold` are tagged.
-// Steps `ins` with a fixed Δt until `steps` (or time.max_steps) are done: before() ahead of each step
-// (a regrid, say), record() every ts_every steps, progress lines; a non-finite |D·u| stops the run.
-template <typename Integrator, typename Record, typename Before>
-void advance_fixed_steps(RunContext& ctx, Integrator& ins, std::int64_t steps, std::int64_t max_steps,
-                         double dt, std::int64_t ts_every, std::int64_t& step, double& t, double& step_wall,
-                         Record&& record, Before&& before) {
-  while (step < steps && (max_steps <= 0 || step < max_steps)) {
-    const auto w0 = std::chrono::steady_clock::now();
-    before();
-    ins.step(t, dt);
-    step_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    ++step;
-    t = step * dt;
-    if (!std::isfinite(ins.max_divergence()))
-      throw Error(fmt::format("the run diverged at step {}, t = {}: |D·u| is not finite", step, t));
-    if (step % ts_every == 0) record();
-    ctx.progress().update(t, step, dt);
-  }
-  ctx.progress().finish(t, step, dt);
-}
-
 template <int D>
 void tag_vorticity(const LevelData<D>& u, const Geometry<D>& g, double threshold,
                    std::vector<IntVect<D>>& tags) {
@@ -126,13 +106,13 @@ void run_tg_amr(const Scene& scene, RunContext& ctx) {
   opts.scheme = scheme_of(scene.get_string("fluid.advection"));
   opts.solver.rel_tol = scene.get_double("solver.rel_tol");
   opts.solver.max_iter = static_cast<int>(scene.get_int("solver.max_iterations"));
+  opts.max_cfl = scene.get_double("fluid.max_cfl");
   INSHierarchyIntegrator<D> ins(h, props, opts);
   ins.initialize([&](const std::array<double, D>& x, int c) { return v.u(x, c, 0.0); });
   if (tag_w > 0)
     ins.set_tagger([&](int l, const FieldSet<D>& f, std::vector<IntVect<D>>& tags) {
       tag_vorticity(f(ins.velocity_field(), l), h.level(l).geom, tag_w, tags);
     });
-  h.init_from_scratch(ins, 0.0);
 
   const double t_end = scene.get_double("time.end");
   const double hf = h.geometry(h.max_levels() - 1).dx(0);  // the time step follows the finest spacing
@@ -140,20 +120,33 @@ void run_tg_amr(const Scene& scene, RunContext& ctx) {
       scene.get_double("time.dt") > 0 ? scene.get_double("time.dt") : scene.get_double("time.cfl") * hf / v.U;
   const std::int64_t steps_needed = static_cast<std::int64_t>(std::ceil(t_end / dt0 - 1e-9));
   const double dt = t_end / static_cast<double>(steps_needed);
-  const std::int64_t max_steps = scene.get_int("time.max_steps");
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
   const std::int64_t regrid_every = scene.get_int("amr.regrid_interval");
+  FluidRun<D, INSHierarchyIntegrator<D>> run(scene, ctx, ins, dt, true);
+  if (!run.restore()) h.init_from_scratch(ins, 0.0);
   TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, {"max_div_u", "levels", "cells", "step_wall_s"});
-  double t = 0, step_wall = 0;
-  std::int64_t step = 0;
+  double t = run.t(), step_wall = 0;
+  std::int64_t step = run.step();
   auto record = [&] {
     ts.row({static_cast<double>(step), t, dt, ins.max_divergence(), static_cast<double>(h.num_levels()),
             static_cast<double>(h.num_cells()), step_wall});
   };
-  record();
-  advance_fixed_steps(ctx, ins, steps_needed, max_steps, dt, ts_every, step, t, step_wall, record, [&] {
+  if (!run.restarted()) record();
+  auto w0 = std::chrono::steady_clock::now();
+  typename FluidRun<D, INSHierarchyIntegrator<D>>::Hooks hooks;
+  hooks.more = [&] { return run.step() < steps_needed; };
+  hooks.before = [&] {
+    w0 = std::chrono::steady_clock::now();
     if (regrid_every > 0 && step > 0 && step % regrid_every == 0) ins.regrid(0, t);
-  });
+  };
+  hooks.after = [&] {
+    step_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    step = run.step();
+    t = run.t();
+    if (step % ts_every == 0) record();
+    return true;
+  };
+  run.run(hooks);
 
   Summary& s = ctx.summary();
   s.set_dim(D);
@@ -212,6 +205,7 @@ void run_tg(const Scene& scene, RunContext& ctx) {
   opts.scheme = scheme_of(scene.get_string("fluid.advection"));
   opts.solver.rel_tol = scene.get_double("solver.rel_tol");
   opts.solver.max_iter = static_cast<int>(scene.get_int("solver.max_iterations"));
+  opts.max_cfl = scene.get_double("fluid.max_cfl");
   INSLevelIntegrator<D> ins(level, props, opts);
   ins.initialize([&](const std::array<double, D>& x, int c) { return v.u(x, c, 0.0); });
 
@@ -221,14 +215,15 @@ void run_tg(const Scene& scene, RunContext& ctx) {
       scene.get_double("time.dt") > 0 ? scene.get_double("time.dt") : scene.get_double("time.cfl") * h0 / v.U;
   const std::int64_t steps_needed = static_cast<std::int64_t>(std::ceil(t_end / dt0 - 1e-9));
   const double dt = t_end / static_cast<double>(steps_needed);  // ends exactly at time.end
-  const std::int64_t max_steps = scene.get_int("time.max_steps");
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
   const double vol = geom.cell_volume();
 
+  FluidRun<D, INSLevelIntegrator<D>> run(scene, ctx, ins, dt, true);
+  run.restore();
   TimeSeries& ts =
       ctx.open_timeseries({"step", "t", "dt"}, {"kinetic_energy", "max_div_u", "iterations", "step_wall_s"});
-  double t = 0, step_wall = 0;
-  std::int64_t step = 0;
+  double t = run.t(), step_wall = 0;
+  std::int64_t step = run.step();
   auto energy = [&] {
     double e = 0;
     for (int c = 0; c < D; ++c) {
@@ -249,8 +244,19 @@ void run_tg(const Scene& scene, RunContext& ctx) {
                                 s.pressure_iterations),
             step_wall});
   };
-  record();
-  advance_fixed_steps(ctx, ins, steps_needed, max_steps, dt, ts_every, step, t, step_wall, record, [] {});
+  if (!run.restarted()) record();
+  auto w0 = std::chrono::steady_clock::now();
+  typename FluidRun<D, INSLevelIntegrator<D>>::Hooks hooks;
+  hooks.more = [&] { return run.step() < steps_needed; };
+  hooks.before = [&] { w0 = std::chrono::steady_clock::now(); };
+  hooks.after = [&] {
+    step_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    step = run.step();
+    t = run.t();
+    if (step % ts_every == 0) record();
+    return true;
+  };
+  run.run(hooks);
 
   Summary& s = ctx.summary();
   s.set_dim(D);

@@ -8,6 +8,7 @@
 #include "fluid/Advection.h"
 #include "fluid/CompositeOperators.h"
 #include "fluid/Operators.h"
+#include "fluid/StateCheckpoint.h"
 #include "fluid/Stopwatch.h"
 
 namespace valveflow::fluid {
@@ -19,7 +20,6 @@ using amr::IntVect;
 using amr::LevelData;
 
 namespace {
-
 
 template <int D>
 ScalarBc<D> periodic_only() {
@@ -440,6 +440,50 @@ template <int D>
 void INSHierarchyIntegrator<D>::clear_level(int l) {
   fields_.clear_level(l);
   grids_changed();
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::save(amr::CheckpointWriter<D>& out, amr::CheckpointMeta& meta) const {
+  const bool centered = options_.scheme == AdvectionScheme::centered;
+  for (int l = 0; l < h_.num_levels(); ++l) {
+    out.add_level(l, h_.level(l));
+    out.add_field("u", l, fields_(u_, l));
+    out.add_field("p", l, fields_(p_, l));
+    // φ is never reset between solves: the last one's solution is the next one's initial guess.
+    out.add_field("phi", l, fields_(phi_, l));
+    if (centered) out.add_field("N_prev", l, fields_(N_prev_, l));
+  }
+  meta.strings["integrator"] = "ins_hierarchy";
+  meta.scalars["ins.have_pressure"] = have_pressure_ ? 1.0 : 0.0;
+  meta.scalars["ins.have_previous_N"] = centered && have_previous_N_ ? 1.0 : 0.0;
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::restore(const amr::CheckpointReader<D>& in) {
+  require_integrator(in, "ins_hierarchy", "hierarchy fluid");
+  const int nl = in.num_levels();
+  if (nl > h_.max_levels())
+    throw InputError("checkpoint '" + in.path() + "' has " + std::to_string(nl) +
+                     " levels, the scene allows " + std::to_string(h_.max_levels()) + " (amr.levels)");
+  for (int l = 1; l < nl; ++l)
+    if (in.ratio(l) != h_.ratio(l))
+      throw InputError("checkpoint '" + in.path() + "' refines level " + std::to_string(l) + " by " +
+                       std::to_string(in.ratio(l)) + ", the scene by " + std::to_string(h_.ratio(l)) +
+                       " (amr.ratio)");
+  for (int l = h_.finest_level(); l >= nl; --l) fields_.clear_level(l);
+  h_.truncate(nl - 1);
+  const bool centered = options_.scheme == AdvectionScheme::centered;
+  const bool with_N = centered && in.has_field("N_prev", 0);
+  for (int l = 0; l < nl; ++l) {
+    fields_.make_level(l, h_.set_level(l, in.level_boxes(l)));
+    in.read_field("u", l, fields_(u_, l));
+    in.read_field("p", l, fields_(p_, l));
+    in.read_field("phi", l, fields_(phi_, l));
+    if (with_N) in.read_field("N_prev", l, fields_(N_prev_, l));
+  }
+  grids_changed();
+  have_pressure_ = meta_scalar(in, "ins.have_pressure") != 0;
+  have_previous_N_ = with_N && meta_scalar(in, "ins.have_previous_N") != 0;
 }
 
 template class INSHierarchyIntegrator<2>;

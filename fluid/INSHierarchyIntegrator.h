@@ -22,6 +22,7 @@
 #include <memory>
 #include <vector>
 
+#include "amr/Checkpoint.h"
 #include "amr/FieldSet.h"
 #include "amr/Hierarchy.h"
 #include "fluid/CompositePoisson.h"
@@ -71,6 +72,14 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   const HierarchyStepStats& stats() const { return stats_; }
   // max over uncovered cells of |D·u| (composite divergence of the current velocity).
   double max_divergence();
+
+  // Checkpoint (docs/checkpoint-format.md, "Fluid state"): every level's boxes, u, p^{n−½}, the last
+  // projection's φ (the initial guess of the next solve), N^{n−1} with the centred scheme, and the
+  // flags in meta. restore() replaces the hierarchy's levels with the checkpoint's (owners balanced
+  // for this communicator) and reads the fields; InputError naming the file when the checkpoint holds
+  // no hierarchy fluid state or its levels do not fit the hierarchy's parameters.
+  void save(amr::CheckpointWriter<D>& out, amr::CheckpointMeta& meta) const;
+  void restore(const amr::CheckpointReader<D>& in);
 
   // HierarchyHooks.
   void tag_cells(int l, std::vector<amr::IntVect<D>>& tags, double time) override;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fluid/Operators.h"
+#include "fluid/StateCheckpoint.h"
 #include "fluid/Stopwatch.h"
 
 namespace valveflow::fluid {
@@ -442,6 +443,50 @@ double INSLevelIntegrator<D>::max_divergence() {
   fill_velocity_ghosts(u_, time_);
   divergence(u_, 0, div_, 0, level_);
   return div_.max_abs(0);
+}
+
+template <int D>
+void INSLevelIntegrator<D>::save(amr::CheckpointWriter<D>& out, amr::CheckpointMeta& meta) const {
+  const bool centered = options_.scheme == AdvectionScheme::centered;
+  out.add_level(0, level_);
+  out.add_field("u", 0, u_);
+  out.add_field("p", 0, p_);
+  // Both φ are read by the next step twice: the tangential correction of u* and ũ*, and as the initial
+  // guesses of the projections (2.53) and (2.55), whose iterates depend on them.
+  out.add_field("phi_inc", 0, phi_inc_);
+  out.add_field("phi_full", 0, phi_full_);
+  if (centered) out.add_field("N_prev", 0, N_prev_);
+  meta.strings["integrator"] = "ins_level";
+  meta.scalars["ins.have_pressure"] = have_pressure_ ? 1.0 : 0.0;
+  meta.scalars["ins.have_previous_N"] = centered && have_previous_N_ ? 1.0 : 0.0;
+  // dt_ is the Δt of the φ increment datum p_b(t) − p_b(t − Δt); time_ the time of u (ghost fills of
+  // max_divergence).
+  meta.scalars["ins.dt"] = dt_;
+  meta.scalars["ins.time"] = time_;
+}
+
+template <int D>
+void INSLevelIntegrator<D>::restore(const amr::CheckpointReader<D>& in) {
+  require_integrator(in, "ins_level", "one-level fluid");
+  if (in.num_levels() != 1 || in.level_boxes(0) != level_.layout.boxes())
+    throw InputError("checkpoint '" + in.path() + "' has " + std::to_string(in.num_levels()) +
+                     " level(s) and " + std::to_string(in.level_boxes(0).size()) +
+                     " boxes on level 0, this grid one level of " + std::to_string(level_.layout.size()) +
+                     " boxes: restart with the grid.n, domain and amr.max_box_size of the run that wrote it");
+  in.read_field("u", 0, u_);
+  in.read_field("p", 0, p_);
+  in.read_field("phi_inc", 0, phi_inc_);
+  in.read_field("phi_full", 0, phi_full_);
+  have_pressure_ = meta_scalar(in, "ins.have_pressure") != 0;
+  // N^{n−1} only when this run is centred too; otherwise Adams–Bashforth starts afresh.
+  have_previous_N_ = false;
+  if (options_.scheme == AdvectionScheme::centered && in.has_field("N_prev", 0)) {
+    in.read_field("N_prev", 0, N_prev_);
+    have_previous_N_ = meta_scalar(in, "ins.have_previous_N") != 0;
+  }
+  dt_ = meta_scalar(in, "ins.dt");
+  time_ = meta_scalar(in, "ins.time");
+  use_correction_ = false;
 }
 
 template class INSLevelIntegrator<2>;

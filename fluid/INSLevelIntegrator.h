@@ -21,6 +21,7 @@
 #include <memory>
 #include <unordered_map>
 
+#include "amr/Checkpoint.h"
 #include "amr/Level.h"
 #include "amr/LevelData.h"
 #include "fluid/Advection.h"
@@ -82,6 +83,14 @@ class INSLevelIntegrator {
   // max over cells of |D·u| for the current velocity (ghosts refreshed).
   double max_divergence();
   const amr::Level<D>& level() const { return level_; }
+
+  // Checkpoint (docs/checkpoint-format.md, "Fluid state"): adds level 0 and everything the next step
+  // reads — u, p^{n−½}, the lagged φ of both projections (the Brown–Cortez–Minion correction and the
+  // initial guesses of their solves), N^{n−1} with the centred scheme — and the flags, Δt and time to
+  // meta. restore() reads them back (any rank count); InputError naming the file when the checkpoint
+  // holds no one-level fluid state or its level 0 has other boxes than this level.
+  void save(amr::CheckpointWriter<D>& out, amr::CheckpointMeta& meta) const;
+  void restore(const amr::CheckpointReader<D>& in);
 
  private:
   void advance(double t, double dt);

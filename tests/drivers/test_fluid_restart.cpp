@@ -1,0 +1,197 @@
+// Checkpoint and restart of the fluid scenes end to end: a run of 2N steps and a run restarted from
+// the step-N checkpoint of the first end in the same state bit for bit (summary.json's
+// state_digest), for each integrator and each kind of state it carries — Godunov advection on one
+// level, a hierarchy regridded between the checkpoint and the end, the Adams–Bashforth history of the
+// centred scheme with walls (the lagged φ of the tangential correction), traction sides, 3D. A
+// checkpoint of another scene kind, dimension or grid is refused naming the file; a run that
+// diverges names the step and keeps its last, finite, checkpoint; an interrupted run continues.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "RunOutputs.h"
+#include "TempDir.h"
+#include "amr/Checkpoint.h"
+#include "amr/Loop.h"
+
+namespace fs = std::filesystem;
+using namespace valveflow::driver::testing;
+
+namespace {
+
+const std::string scenes = VALVEFLOW_SOURCE_DIR "/drivers/scenes/";
+
+std::string json_string(const std::string& json, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex("\"" + key + "\": \"([^\"]*)\""))) return "";
+  return m[1];
+}
+
+std::string cmd(const std::string& scene, const std::string& sets, const fs::path& out) {
+  return valveflow_exe + " run " + scenes + scene + ".toml " + sets +
+         " --set output.progress_interval=0 --out " + out.string();
+}
+
+// Exit status of a run, its stderr in `err`.
+int run_err(const std::string& command, const fs::path& err_file, std::string& err) {
+  const int rc = std::system((command + " > /dev/null 2> " + err_file.string()).c_str());
+  err = slurp(err_file);
+  return WEXITSTATUS(rc);
+}
+
+std::string digest_of(const fs::path& out) {
+  return json_string(slurp(out / "summary.json"), "state_digest");
+}
+
+// 2N steps straight, and N steps then a restart from the step-N checkpoint to 2N: the same state.
+void expect_restart_bit_for_bit(const std::string& scene, const std::string& sets, int n) {
+  TempDir dir;
+  const auto a = dir / "a", b = dir / "b";
+  const std::string steps = " --set time.max_steps=" + std::to_string(2 * n);
+  ASSERT_EQ(run_quiet(cmd(scene, sets + steps + " --set output.checkpoint_interval=" + std::to_string(n), a)),
+            0);
+  const fs::path chk = a / "checkpoints" /
+                       ("chk_" + std::string(8 - std::to_string(n).size(), '0') + std::to_string(n) + ".h5");
+  ASSERT_TRUE(fs::exists(chk)) << chk;
+  ASSERT_EQ(run_quiet(cmd(scene, sets + steps, b) + " --restart " + chk.string()), 0);
+  const std::string full = digest_of(a);
+  ASSERT_EQ(full.size(), 16u);
+  EXPECT_EQ(digest_of(b), full) << scene << " " << sets;
+  EXPECT_EQ(json_number(slurp(b / "summary.json"), "steps"), 2 * n);
+  EXPECT_EQ(json_number(slurp(b / "summary.json"), "t_end"), json_number(slurp(a / "summary.json"), "t_end"));
+}
+
+}  // namespace
+
+TEST(FluidRestart, TaylorGreenXsppm7OnOneLevelIsBitForBit) {
+  expect_restart_bit_for_bit("taylor_green_2d", "--set grid.n=32 --set fluid.advection=xsppm7", 5);
+}
+
+TEST(FluidRestart, TaylorGreenOnARegriddedHierarchyIsBitForBit) {
+  // Regrids at steps 3, 6 and 9: after the checkpoint at step 5, and one at the restart step itself.
+  expect_restart_bit_for_bit("taylor_green_2d_amr",
+                             "--set grid.n=16 --set amr.refine_boxes=[] --set taylor_green.tag_vorticity=5 "
+                             "--set amr.regrid_interval=3",
+                             5);
+}
+
+TEST(FluidRestart, LidCavityCenteredWithAdamsBashforthHistoryIsBitForBit) {
+  expect_restart_bit_for_bit("lid_cavity_2d", "--set grid.n=16 --set fluid.advection=centered", 5);
+}
+
+TEST(FluidRestart, PoiseuilleChannelWithTractionSidesIsBitForBit) {
+  expect_restart_bit_for_bit("poiseuille_channel_2d", "--set grid.n=16", 5);
+}
+
+TEST(FluidRestart, EthierSteinman3dIsBitForBit) {
+  expect_restart_bit_for_bit("ethier_steinman_3d", "--set grid.n=8 --set time.dt=0.002", 4);
+}
+
+TEST(FluidRestart, RegriddingAtTheRestartStepMatchesToo) {
+  // The checkpoint at step 6 is followed at once by the regrid of step 6.
+  expect_restart_bit_for_bit("taylor_green_2d_amr",
+                             "--set grid.n=16 --set amr.refine_boxes=[] --set taylor_green.tag_vorticity=5 "
+                             "--set amr.regrid_interval=3",
+                             6);
+}
+
+TEST(FluidRestart, CheckpointOfAnotherSceneKindDimensionOrGridIsAnInputErrorNamingTheFile) {
+  TempDir dir;
+  const auto a = dir / "a";
+  ASSERT_EQ(run_quiet(cmd("taylor_green_2d", "--set grid.n=16 --set time.max_steps=2", a)), 0);
+  const std::string chk = (a / "checkpoints" / "chk_00000002.h5").string();
+  ASSERT_TRUE(fs::exists(chk));
+  std::string err;
+  // Another scene kind on the same grid.
+  EXPECT_EQ(
+      run_err(cmd("lid_cavity_2d", "--set grid.n=16", dir / "b") + " --restart " + chk, dir / "e1", err), 2);
+  EXPECT_NE(err.find(chk), std::string::npos) << err;
+  EXPECT_NE(err.find("scene kind 'taylor_green'"), std::string::npos) << err;
+  // Another dimension.
+  EXPECT_EQ(
+      run_err(cmd("taylor_green_3d", "--set grid.n=8", dir / "c") + " --restart " + chk, dir / "e2", err), 2);
+  EXPECT_NE(err.find(chk), std::string::npos) << err;
+  EXPECT_NE(err.find("2-dimensional"), std::string::npos) << err;
+  // Another grid.
+  EXPECT_EQ(
+      run_err(cmd("taylor_green_2d", "--set grid.n=32", dir / "d") + " --restart " + chk, dir / "e3", err),
+      2);
+  EXPECT_NE(err.find(chk), std::string::npos) << err;
+  EXPECT_NE(err.find("level-0 grid"), std::string::npos) << err;
+  // The same kind on a hierarchy: a one-level state does not fit.
+  EXPECT_EQ(run_err(cmd("taylor_green_2d_amr", "--set grid.n=16", dir / "f") + " --restart " + chk,
+                    dir / "e4", err),
+            2);
+  EXPECT_NE(err.find(chk), std::string::npos) << err;
+  EXPECT_NE(err.find("ins_hierarchy"), std::string::npos) << err;
+}
+
+TEST(FluidRestart, DivergedRunNamesTheStepAndKeepsItsLastFiniteCheckpoint) {
+  // Δt = 10 on a 16² cavity with the CFL check lifted: Courant number 160; the velocity overflows in
+  // the third step (measured), after checkpoints at steps 1 and 2.
+  TempDir dir;
+  const auto a = dir / "a";
+  std::string err;
+  const int rc = run_err(cmd("lid_cavity_2d",
+                             "--set grid.n=16 --set time.dt=10 --set fluid.max_cfl=1e300 "
+                             "--set output.checkpoint_interval=1 --set time.max_steps=50",
+                             a),
+                         dir / "err", err);
+  EXPECT_EQ(rc, 1);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(err, m, std::regex("diverged at step ([0-9]+), t = ([0-9.e+]+)"))) << err;
+  const int bad = std::stoi(m[1]);
+  EXPECT_EQ(std::stod(m[2]), 10.0 * bad);
+  EXPECT_GE(bad, 2);
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(a / "checkpoints"))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  ASSERT_EQ(names.size(), static_cast<std::size_t>(bad - 1));  // no checkpoint of the failed step, no .tmp
+  const std::string last = (a / "checkpoints" / names.back()).string();
+  EXPECT_NE(err.find(last + ", is kept"), std::string::npos) << err;
+  // The kept checkpoint holds a finite velocity.
+  using namespace valveflow::amr;
+  const CheckpointReader<2> in(last, valveflow::Comm::self());
+  EXPECT_EQ(in.meta().step, bad - 1);
+  const Level<2> level{in.geometry(), Layout<2>(in.level_boxes(0)), Owners(in.level_boxes(0).size(), 0), 1,
+                       valveflow::Comm::self()};
+  LevelData<2> u(level.layout, level.owners, 2, 0, level.comm);
+  in.read_field("u", 0, u);
+  double umax = 0;
+  bool finite = true;
+  for (int li = 0; li < u.num_local(); ++li)
+    for_each_cell(u.patch(li).box(), [&](const IntVect<2>& i) {
+      for (int c = 0; c < 2; ++c) {
+        finite = finite && std::isfinite(u.patch(li)(i, c));
+        umax = std::max(umax, std::abs(u.patch(li)(i, c)));
+      }
+    });
+  EXPECT_TRUE(finite);
+  EXPECT_GT(umax, 0.0);
+}
+
+TEST(FluidRestart, InterruptWritesACheckpointThatContinuesTheRun) {
+  TempDir dir;
+  const auto a = dir / "a", b = dir / "b";
+  // Far too long to finish; SIGINT after 2 s: exit 3, "interrupted", a checkpoint that restarts.
+  const std::string sets = "--set grid.n=64 --set time.end=1e6 --set channel.steady_tol=1e-300";
+  const int rc = run_quiet("timeout --preserve-status -s INT 2 " + cmd("poiseuille_channel_2d", sets, a));
+  ASSERT_EQ(WEXITSTATUS(rc), 3);
+  EXPECT_EQ(json_string(slurp(a / "summary.json"), "status"), "interrupted");
+  const double steps = json_number(slurp(a / "summary.json"), "steps");
+  std::vector<fs::path> chk;
+  for (const auto& e : fs::directory_iterator(a / "checkpoints")) chk.push_back(e.path());
+  ASSERT_EQ(chk.size(), 1u);
+  ASSERT_EQ(run_quiet(cmd("poiseuille_channel_2d",
+                          sets + " --set time.max_steps=" + std::to_string(static_cast<long>(steps) + 2), b) +
+                      " --restart " + chk[0].string()),
+            0);
+  EXPECT_EQ(json_string(slurp(b / "summary.json"), "status"), "finished");
+  EXPECT_EQ(json_number(slurp(b / "summary.json"), "steps"), steps + 2);
+}
