@@ -30,6 +30,7 @@
 #include <memory>
 #include <vector>
 
+#include "amr/Checkpoint.h"
 #include "amr/FieldSet.h"
 #include "amr/Hierarchy.h"
 #include "fluid/BoundaryState.h"
@@ -73,6 +74,9 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   // Rebuilds levels lbase+1.. (Hierarchy::regrid with these hooks), then projects the velocity
   // again on the new composite grid and makes new solvers. Returns true when any level changed.
   bool regrid(int lbase, double time);
+  // Makes the levels from scratch (Hierarchy::init_from_scratch with these hooks): the start of a run
+  // that is not a restart.
+  void init_from_scratch(double time) { h_.init_from_scratch(*this, time); }
   // Projects u on the composite grid by the approximate projection (2.48) of the step, twice (used
   // after a regrid; see the .cpp).
   void project_velocity(double time);
@@ -86,6 +90,14 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   const VelocityBoundary<D>& boundary() const { return bs_->boundary(); }
   // max over uncovered cells of |D·u| (composite divergence of the current velocity).
   double max_divergence();
+
+  // Checkpoint (docs/checkpoint-format.md, "Fluid state"): every level's boxes, u, p^{n−½}, the last
+  // projection's φ (the initial guess of the next solve), N^{n−1} with the centred scheme, and the
+  // flags in meta. restore() replaces the hierarchy's levels with the checkpoint's (owners balanced
+  // for this communicator) and reads the fields; InputError naming the file when the checkpoint holds
+  // no hierarchy fluid state or its levels do not fit the hierarchy's parameters.
+  void save(amr::CheckpointWriter<D>& out, amr::CheckpointMeta& meta) const;
+  void restore(const amr::CheckpointReader<D>& in);
 
   // HierarchyHooks.
   void tag_cells(int l, std::vector<amr::IntVect<D>>& tags, double time) override;

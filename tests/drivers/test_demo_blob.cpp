@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "RunOutputs.h"
 #include "TempDir.h"
 
 namespace fs = std::filesystem;
@@ -98,10 +99,11 @@ TEST(DemoBlob, RestartFromAnotherDimensionIsAnInputError) {
 TEST(DemoBlob, InterruptWritesACheckpointAndTheRunContinuesFromIt) {
   valveflow::driver::testing::TempDir dir;
   const auto a = dir.path() / "a";
-  // A run far too long to finish, stopped by SIGINT after a second: exit code 3, a checkpoint, a
+  // A run far too long to finish, stopped by SIGINT half a second into stepping: exit code 3, a checkpoint, a
   // summary that says so; the checkpoint restarts.
-  const int rc = run("timeout --preserve-status -s INT 1 " + exe + " run " + scene +
-                     " --set grid.n=128 --set time.end=100 --out " + a.string());
+  const int rc = valveflow::driver::testing::interrupt_run(
+      exe + " run " + scene + " --set grid.n=128 --set time.end=100 --out " + a.string(),
+      a / "timeseries.csv", 0.5);
   ASSERT_EQ(WEXITSTATUS(rc), 3);
   EXPECT_EQ(json_string(slurp(a / "summary.json"), "status"), "interrupted");
   std::vector<fs::path> chk;
