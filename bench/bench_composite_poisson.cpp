@@ -14,8 +14,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "amr/BoxList.h"
-#include "amr/Hierarchy.h"
+#include "bench/nested_hierarchy.h"
 #include "fluid/CompositePoisson.h"
 #include "fluid/Hypre.h"
 
@@ -26,29 +25,8 @@ using namespace valveflow::fluid;
 namespace {
 
 template <int D>
-std::unique_ptr<Hierarchy<D>> nested(int n, int levels, const Comm& comm) {
-  std::array<double, D> lo{}, hi;
-  hi.fill(1.0);
-  const Box<D> dom(IntVect<D>::zero(), IntVect<D>::constant(n - 1));
-  HierarchyParams<D> p;
-  p.max_levels = levels;
-  p.ratios.assign(std::max(levels - 1, 1), 2);
-  auto h = std::make_unique<Hierarchy<D>>(Geometry<D>(dom, lo, hi, {}), p, comm);
-  h->set_level(0, tile(dom, 32));
-  // Level l covers the middle 2^-l of the domain per axis: cells [m/4, 3m/4) of level l−1's m-cell
-  // index range, refined.
-  for (int l = 1; l < levels; ++l) {
-    const int m = n << (l - 1);  // cells per axis of the whole domain on level l−1
-    const Box<D> region(IntVect<D>::constant(m / 2 - m / (1 << (l + 1))),
-                        IntVect<D>::constant(m / 2 + m / (1 << (l + 1)) - 1));
-    h->set_level(l, tile(region.refine(2), 32));
-  }
-  return h;
-}
-
-template <int D>
 void run(int n, int levels, CompositePoissonOptions::Krylov krylov, const Comm& comm) {
-  const auto h = nested<D>(n, levels, comm);
+  const auto h = bench::nested<D>(n, levels, comm);
   std::vector<LevelData<D>> phi, f;
   for (int l = 0; l < h->num_levels(); ++l) {
     phi.emplace_back(h->level(l).layout, h->level(l).owners, 1, 1, comm);

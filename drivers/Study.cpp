@@ -96,12 +96,14 @@ std::vector<std::string> split_values(std::string_view list, std::string_view wh
   return values;
 }
 
-StudyAxis parse_vary(std::string_view arg) {
-  const std::string where = fmt::format("--vary {}", arg);
+namespace {
+
+// "key=v1,v2,..." alone; `where` names the whole --vary argument.
+StudyAxis parse_one_vary(std::string_view arg, const std::string& where) {
   const auto eq = arg.find('=');
   if (eq == std::string_view::npos)
     throw InputError(fmt::format("{}: expected key=v1,v2,..., e.g. --vary grid.n=32,64,128", where));
-  StudyAxis axis{trim(arg.substr(0, eq)), split_values(arg.substr(eq + 1), where)};
+  StudyAxis axis{trim(arg.substr(0, eq)), split_values(arg.substr(eq + 1), where), {}};
   if (!find_key(axis.key)) {
     const std::string s = suggest_key(axis.key);
     throw InputError(fmt::format("{}: unknown key '{}'{}", where, axis.key,
@@ -113,6 +115,53 @@ StudyAxis parse_vary(std::string_view arg) {
         fmt::format("{}: the study chooses each run's output.dir (DIR/<key>=<value>); "
                     "give the study's own directory with --out",
                     where));
+  return axis;
+}
+
+// Splits at the ';' outside brackets and quotes.
+std::vector<std::string_view> split_tied(std::string_view arg) {
+  std::vector<std::string_view> parts;
+  int depth = 0;
+  char quote = 0;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < arg.size(); ++i) {
+    const char c = arg[i];
+    if (quote) {
+      if (c == quote && (quote == '\'' || arg[i - 1] != '\\')) quote = 0;
+      continue;
+    }
+    if (c == '"' || c == '\'') quote = c;
+    if (c == '[') ++depth;
+    if (c == ']') --depth;
+    if (c == ';' && depth <= 0) {
+      parts.push_back(arg.substr(start, i - start));
+      start = i + 1;
+    }
+  }
+  parts.push_back(arg.substr(start));
+  return parts;
+}
+
+// The key of an axis, then the keys tied to it: the order of the columns and of StudyPoint::values.
+void append_keys(const StudyAxis& a, std::vector<std::string>& keys) {
+  keys.push_back(a.key);
+  for (const auto& w : a.with) keys.push_back(w.key);
+}
+
+}  // namespace
+
+StudyAxis parse_vary(std::string_view arg) {
+  const std::string where = fmt::format("--vary {}", arg);
+  const auto parts = split_tied(arg);
+  StudyAxis axis = parse_one_vary(parts[0], where);
+  for (std::size_t k = 1; k < parts.size(); ++k) {
+    StudyAxis w = parse_one_vary(parts[k], where);
+    if (w.values.size() != axis.values.size())
+      throw InputError(
+          fmt::format("{}: keys varied together need as many values each; '{}' has {} and '{}' has {}", where,
+                      axis.key, axis.values.size(), w.key, w.values.size()));
+    axis.with.push_back(std::move(w));
+  }
   return axis;
 }
 
@@ -149,13 +198,21 @@ StudyPlan plan_study(const StudyOptions& options) {
   std::set<std::string> seen;
   for (const auto& v : options.vary) {
     StudyAxis axis = parse_vary(v);
-    if (!seen.insert(axis.key).second)
-      throw InputError(
-          fmt::format("--vary {}: key '{}' is varied twice; give all its values in one --vary", v, axis.key));
-    // Each value alone, so that a bad one is named as such.
-    for (const auto& value : axis.values) {
+    std::vector<std::string> keys;
+    append_keys(axis, keys);
+    for (const auto& k : keys)
+      if (!seen.insert(k).second)
+        throw InputError(
+            fmt::format("--vary {}: key '{}' is varied twice; give all its values in one --vary", v, k));
+    // Each value alone (with the values tied to it), so that a bad one is named as such.
+    for (std::size_t i = 0; i < axis.values.size(); ++i) {
       std::vector<std::string> o = options.sets;
-      o.push_back(axis.key + "=" + value);
+      o.push_back(axis.key + "=" + axis.values[i]);
+      std::string value = axis.values[i];
+      for (const auto& w : axis.with) {
+        o.push_back(w.key + "=" + w.values[i]);
+        value += "; " + w.key + "=" + w.values[i];
+      }
       try {
         (void)Scene::load(options.scene_file, o);
       } catch (const InputError& e) {
@@ -164,6 +221,14 @@ StudyPlan plan_study(const StudyOptions& options) {
     }
     plan.axes.push_back(std::move(axis));
   }
+  // Orders are taken along the last key of the table, within groups sharing all the others: a key
+  // tied to the last axis would split every group.
+  if (!plan.axes.back().with.empty())
+    throw InputError(fmt::format(
+        "--vary {}: keys varied together must not be the last --vary, along which the orders are taken; "
+        "give them first (e.g. --vary \"amr.levels=1,2;amr.refine_boxes=[],[1,0.25,0.25,0.75,0.75]\" "
+        "--vary grid.n=32,64)",
+        options.vary.back()));
 
   // The cartesian product, last axis fastest; each combination must make a valid scene too.
   std::vector<std::size_t> index(plan.axes.size(), 0);
@@ -172,11 +237,14 @@ StudyPlan plan_study(const StudyOptions& options) {
     StudyPoint p;
     p.overrides = options.sets;
     std::vector<std::string> parts;
-    for (std::size_t a = 0; a < plan.axes.size(); ++a) {
-      const std::string& value = plan.axes[a].values[index[a]];
+    auto add = [&](const std::string& key, const std::string& value) {
       p.values.push_back(value);
-      p.overrides.push_back(plan.axes[a].key + "=" + value);
-      parts.push_back(path_safe(plan.axes[a].key + "=" + value));
+      p.overrides.push_back(key + "=" + value);
+      parts.push_back(path_safe(key + "=" + value));
+    };
+    for (std::size_t a = 0; a < plan.axes.size(); ++a) {
+      add(plan.axes[a].key, plan.axes[a].values[index[a]]);
+      for (const auto& w : plan.axes[a].with) add(w.key, w.values[index[a]]);
     }
     p.name = fmt::format("{}", fmt::join(parts, ","));
     if (!names.insert(p.name).second)
@@ -222,7 +290,7 @@ int run_study(const StudyPlan& plan, std::FILE* log, std::FILE* out) {
   });
 
   std::vector<std::string> keys;
-  for (const auto& a : plan.axes) keys.push_back(a.key);
+  for (const auto& a : plan.axes) append_keys(a, keys);
   StudyTable table(keys);
   for (std::size_t i = 0; i < plan.points.size(); ++i) {
     StudyRow row;
@@ -235,7 +303,7 @@ int run_study(const StudyPlan& plan, std::FILE* log, std::FILE* out) {
   }
   std::vector<std::string> sets;
   for (const auto& o : plan.points.front().overrides) sets.push_back(o);
-  sets.resize(sets.size() - plan.axes.size());
+  sets.resize(sets.size() - keys.size());
   std::vector<std::string> notes = {
       fmt::format("Scene `{}`{}; {} rank{} per run, {} run{} at a time; {}, {}.", plan.scene_file.string(),
                   sets.empty() ? std::string() : fmt::format(" with `--set {}`", fmt::join(sets, " --set ")),

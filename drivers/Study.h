@@ -31,10 +31,13 @@ struct StudyOptions {
 struct StudyAxis {
   std::string key;
   std::vector<std::string> values;  // as given, trimmed
+  // Keys varied together with this one (`--vary "k1=a,b;k2=x,y"`): value i of each goes with value i
+  // of `key`, so the axis is a series of scenes, not a product.
+  std::vector<StudyAxis> with;
 };
 
 struct StudyPoint {
-  std::vector<std::string> values;     // one per axis
+  std::vector<std::string> values;     // one per key: each axis's key, then the keys tied to it
   std::vector<std::string> overrides;  // the --set list of the run: the study's, then key=value per axis
   std::string name;                    // directory under DIR: key=value[,key=value...]
   double h = 0;                        // finest grid spacing of the resolved scene
@@ -50,7 +53,9 @@ struct StudyPlan {
 // Splits "v1,v2,..." at the commas outside brackets and quotes, so that `domain.hi=[1,1],[2,1]` is
 // two arrays; throws InputError for an empty value.
 std::vector<std::string> split_values(std::string_view list, std::string_view where);
-// Parses one --vary argument, checking that the key is declared (and not output.dir).
+// Parses one --vary argument, checking that each key is declared (and not output.dir): "key=v1,v2,..."
+// or several such lists joined by ';' outside brackets and quotes, of as many values each, varied
+// together.
 StudyAxis parse_vary(std::string_view arg);
 // domain extent along x / (grid.n * amr.ratio^(amr.levels - 1)): the spacing of the finest level.
 double finest_spacing(const Scene& scene);

@@ -3,7 +3,7 @@
 #include <HYPRE.h>
 #include <HYPRE_IJ_mv.h>
 #include <HYPRE_parcsr_ls.h>
-#include <krylov.h>  // hypre_GMRESData / hypre_BiCGSTABData: the residual norms hypre logs
+#include <krylov.h>  // hypre_(Flex)GMRESData / hypre_BiCGSTABData: the residual norms hypre logs
 
 #include <algorithm>
 #include <chrono>
@@ -63,6 +63,7 @@ struct CompositePoisson<D>::Impl {
   std::vector<amr::BoxList<D>> covered;  // per level: the cells under level l+1
   HYPRE_BigInt ilower = 0, iupper = -1, nglobal = 0;
   std::vector<double> vol;  // per local row: the cell volume (row scale)
+  double vol_norm = 0;      // ||V||₂ over all ranks
 
   // CF ghost stencils per fine level and box, keyed by ghost cell (level 0: none).
   using Stencil = typename amr::CoarseFineInterp<D>::GhostStencil;
@@ -308,6 +309,9 @@ void CompositePoisson<D>::Impl::assemble(double time) {
     merge(t);
   });
   singular = alpha == 0 && !comm.any(dirichlet);
+  double v2 = 0;
+  for (double v : vol) v2 += v * v;
+  vol_norm = std::sqrt(comm.sum(v2));
 
   std::vector<HYPRE_Int> diag(rows.size()), offd(rows.size()), ncols(rows.size());
   std::vector<HYPRE_BigInt> rowid(rows.size()), cols;
@@ -347,36 +351,77 @@ void CompositePoisson<D>::Impl::assemble(double time) {
 
 template <int D>
 void CompositePoisson<D>::Impl::setup_solver() {
+  using O = CompositePoissonOptions;
   hypre_check(HYPRE_BoomerAMGCreate(&amg), "HYPRE_BoomerAMGCreate");
   HYPRE_BoomerAMGSetMaxIter(amg, 1);  // one V-cycle per preconditioner application
   HYPRE_BoomerAMGSetTol(amg, 0.0);
-  HYPRE_BoomerAMGSetCoarsenType(amg, 10);  // HMIS
-  HYPRE_BoomerAMGSetInterpType(amg, 6);    // extended+i
-  HYPRE_BoomerAMGSetPMaxElmts(amg, 4);
-  HYPRE_BoomerAMGSetRelaxType(amg, 6);  // symmetric hybrid Gauss–Seidel
-  HYPRE_BoomerAMGSetNumSweeps(amg, 1);
-  HYPRE_BoomerAMGSetStrongThreshold(amg,
-                                    opt.strong_threshold >= 0 ? opt.strong_threshold : (D == 2 ? 0.25 : 0.5));
+  HYPRE_BoomerAMGSetCoarsenType(amg, opt.coarsening == O::Coarsening::hmis   ? 10
+                                     : opt.coarsening == O::Coarsening::pmis ? 8
+                                                                             : 6);
+  HYPRE_BoomerAMGSetInterpType(amg, opt.interpolation == O::Interpolation::ext_i      ? 6
+                                    : opt.interpolation == O::Interpolation::ext_i_cc ? 7
+                                                                                      : 8);
+  HYPRE_BoomerAMGSetPMaxElmts(amg, opt.interp_max_elements);
+  // Down- and up-cycle smoothers.
+  int down = 6, up = 6;
+  switch (opt.relaxation) {
+    case O::Relaxation::hybrid_sym_gs:
+      down = up = 6;
+      break;
+    case O::Relaxation::hybrid_gs:
+      down = 3, up = 4;
+      break;
+    case O::Relaxation::l1_sym_gs:
+      down = up = 8;
+      break;
+    case O::Relaxation::l1_gs:
+      down = 13, up = 14;
+      break;
+    case O::Relaxation::l1_jacobi:
+      down = up = 18;
+      break;
+  }
+  HYPRE_BoomerAMGSetRelaxType(amg, down);  // also sets Gaussian elimination on the coarsest level
+  HYPRE_BoomerAMGSetCycleRelaxType(amg, down, 1);
+  HYPRE_BoomerAMGSetCycleRelaxType(amg, up, 2);
+  HYPRE_BoomerAMGSetCycleNumSweeps(amg, opt.sweeps, 1);
+  HYPRE_BoomerAMGSetCycleNumSweeps(amg, opt.sweeps, 2);
+  HYPRE_BoomerAMGSetRelaxOrder(amg, opt.cf_relax_order ? 1 : 0);
+  HYPRE_BoomerAMGSetAggNumLevels(amg, opt.aggressive_levels);
+  if (opt.strong_threshold >= 0) HYPRE_BoomerAMGSetStrongThreshold(amg, opt.strong_threshold);
   HYPRE_BoomerAMGSetPrintLevel(amg, 0);
   // A singular coarsest matrix defeats Gaussian elimination: relax there instead.
   if (singular) HYPRE_BoomerAMGSetCycleRelaxType(amg, 6, 3);
-  if (opt.krylov == CompositePoissonOptions::Krylov::gmres) {
-    hypre_check(HYPRE_ParCSRGMRESCreate(comm.get(), &krylov), "HYPRE_ParCSRGMRESCreate");
-    HYPRE_ParCSRGMRESSetKDim(krylov, opt.gmres_restart);
-    HYPRE_ParCSRGMRESSetMaxIter(krylov, opt.max_iter);
-    HYPRE_ParCSRGMRESSetTol(krylov, opt.rel_tol);
-    HYPRE_ParCSRGMRESSetLogging(krylov, 1);
-    HYPRE_ParCSRGMRESSetPrintLevel(krylov, opt.print_level);
-    HYPRE_ParCSRGMRESSetPrecond(krylov, HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup, amg);
-    hypre_check(HYPRE_ParCSRGMRESSetup(krylov, parA, parb, parx), "HYPRE_ParCSRGMRESSetup");
-  } else {
-    hypre_check(HYPRE_ParCSRBiCGSTABCreate(comm.get(), &krylov), "HYPRE_ParCSRBiCGSTABCreate");
-    HYPRE_ParCSRBiCGSTABSetMaxIter(krylov, opt.max_iter);
-    HYPRE_ParCSRBiCGSTABSetTol(krylov, opt.rel_tol);
-    HYPRE_ParCSRBiCGSTABSetLogging(krylov, 1);
-    HYPRE_ParCSRBiCGSTABSetPrintLevel(krylov, opt.print_level);
-    HYPRE_ParCSRBiCGSTABSetPrecond(krylov, HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup, amg);
-    hypre_check(HYPRE_ParCSRBiCGSTABSetup(krylov, parA, parb, parx), "HYPRE_ParCSRBiCGSTABSetup");
+  switch (opt.krylov) {
+    case O::Krylov::gmres:
+      hypre_check(HYPRE_ParCSRGMRESCreate(comm.get(), &krylov), "HYPRE_ParCSRGMRESCreate");
+      HYPRE_ParCSRGMRESSetKDim(krylov, opt.gmres_restart);
+      HYPRE_ParCSRGMRESSetMaxIter(krylov, opt.max_iter);
+      HYPRE_ParCSRGMRESSetTol(krylov, opt.rel_tol);
+      HYPRE_ParCSRGMRESSetLogging(krylov, 1);
+      HYPRE_ParCSRGMRESSetPrintLevel(krylov, opt.print_level);
+      HYPRE_ParCSRGMRESSetPrecond(krylov, HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup, amg);
+      hypre_check(HYPRE_ParCSRGMRESSetup(krylov, parA, parb, parx), "HYPRE_ParCSRGMRESSetup");
+      break;
+    case O::Krylov::flexgmres:
+      hypre_check(HYPRE_ParCSRFlexGMRESCreate(comm.get(), &krylov), "HYPRE_ParCSRFlexGMRESCreate");
+      HYPRE_ParCSRFlexGMRESSetKDim(krylov, opt.gmres_restart);
+      HYPRE_ParCSRFlexGMRESSetMaxIter(krylov, opt.max_iter);
+      HYPRE_ParCSRFlexGMRESSetTol(krylov, opt.rel_tol);
+      HYPRE_ParCSRFlexGMRESSetLogging(krylov, 1);
+      HYPRE_ParCSRFlexGMRESSetPrintLevel(krylov, opt.print_level);
+      HYPRE_ParCSRFlexGMRESSetPrecond(krylov, HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup, amg);
+      hypre_check(HYPRE_ParCSRFlexGMRESSetup(krylov, parA, parb, parx), "HYPRE_ParCSRFlexGMRESSetup");
+      break;
+    case O::Krylov::bicgstab:
+      hypre_check(HYPRE_ParCSRBiCGSTABCreate(comm.get(), &krylov), "HYPRE_ParCSRBiCGSTABCreate");
+      HYPRE_ParCSRBiCGSTABSetMaxIter(krylov, opt.max_iter);
+      HYPRE_ParCSRBiCGSTABSetTol(krylov, opt.rel_tol);
+      HYPRE_ParCSRBiCGSTABSetLogging(krylov, 1);
+      HYPRE_ParCSRBiCGSTABSetPrintLevel(krylov, opt.print_level);
+      HYPRE_ParCSRBiCGSTABSetPrecond(krylov, HYPRE_BoomerAMGSolve, HYPRE_BoomerAMGSetup, amg);
+      hypre_check(HYPRE_ParCSRBiCGSTABSetup(krylov, parA, parb, parx), "HYPRE_ParCSRBiCGSTABSetup");
+      break;
   }
 }
 
@@ -389,6 +434,16 @@ CompositePoisson<D>::CompositePoisson(const amr::Hierarchy<D>& h, double alpha, 
   if (!(beta > 0)) throw InputError("CompositePoisson: beta must be > 0, got " + std::to_string(beta));
   if (!(options.rel_tol > 0) || options.max_iter < 1 || options.gmres_restart < 1)
     throw InputError("CompositePoisson: rel_tol must be > 0, max_iter and gmres_restart >= 1");
+  if (!(options.abs_tol >= 0)) throw InputError("CompositePoisson: abs_tol must be >= 0");
+  if (options.sweeps < 1 || options.interp_max_elements < 0 || options.aggressive_levels < 0 ||
+      options.strong_threshold >= 1)
+    throw InputError(
+        "CompositePoisson: sweeps must be >= 1, interp_max_elements and aggressive_levels >= 0, "
+        "strong_threshold < 1 (or < 0 for the default), got sweeps = " +
+        std::to_string(options.sweeps) +
+        ", interp_max_elements = " + std::to_string(options.interp_max_elements) +
+        ", aggressive_levels = " + std::to_string(options.aggressive_levels) +
+        ", strong_threshold = " + std::to_string(options.strong_threshold));
   if (!bc) throw InputError("CompositePoisson: a boundary condition callback is required");
   if (!HypreSession::active()) throw Error("CompositePoisson: create a HypreSession (HYPRE_Init) first");
   Impl& s = *impl_;
@@ -403,6 +458,7 @@ CompositePoisson<D>::CompositePoisson(const amr::Hierarchy<D>& h, double alpha, 
   s.build_ghost_stencils();
   s.assemble(time);
   s.setup_solver();
+  set_abs_tol(options.abs_tol);
   s.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -410,10 +466,17 @@ template <int D>
 CompositePoisson<D>::~CompositePoisson() {
   Impl& s = *impl_;
   if (s.krylov) {
-    if (s.opt.krylov == CompositePoissonOptions::Krylov::gmres)
-      HYPRE_ParCSRGMRESDestroy(s.krylov);
-    else
-      HYPRE_ParCSRBiCGSTABDestroy(s.krylov);
+    switch (s.opt.krylov) {
+      case CompositePoissonOptions::Krylov::gmres:
+        HYPRE_ParCSRGMRESDestroy(s.krylov);
+        break;
+      case CompositePoissonOptions::Krylov::flexgmres:
+        HYPRE_ParCSRFlexGMRESDestroy(s.krylov);
+        break;
+      case CompositePoissonOptions::Krylov::bicgstab:
+        HYPRE_ParCSRBiCGSTABDestroy(s.krylov);
+        break;
+    }
   }
   if (s.amg) HYPRE_BoomerAMGDestroy(s.amg);
   if (s.vb) HYPRE_IJVectorDestroy(s.vb);
@@ -464,16 +527,25 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
   SolveInfo info;
   HYPRE_Int its = 0, code = 0;
   const double* norms = nullptr;
-  if (s.opt.krylov == CompositePoissonOptions::Krylov::gmres) {
-    code = HYPRE_ParCSRGMRESSolve(s.krylov, s.parA, s.parb, s.parx);
-    HYPRE_ParCSRGMRESGetNumIterations(s.krylov, &its);
-    HYPRE_ParCSRGMRESGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
-    norms = reinterpret_cast<const hypre_GMRESData*>(s.krylov)->norms;
-  } else {
-    code = HYPRE_ParCSRBiCGSTABSolve(s.krylov, s.parA, s.parb, s.parx);
-    HYPRE_ParCSRBiCGSTABGetNumIterations(s.krylov, &its);
-    HYPRE_ParCSRBiCGSTABGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
-    norms = reinterpret_cast<const hypre_BiCGSTABData*>(s.krylov)->norms;
+  switch (s.opt.krylov) {
+    case CompositePoissonOptions::Krylov::gmres:
+      code = HYPRE_ParCSRGMRESSolve(s.krylov, s.parA, s.parb, s.parx);
+      HYPRE_ParCSRGMRESGetNumIterations(s.krylov, &its);
+      HYPRE_ParCSRGMRESGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
+      norms = reinterpret_cast<const hypre_GMRESData*>(s.krylov)->norms;
+      break;
+    case CompositePoissonOptions::Krylov::flexgmres:
+      code = HYPRE_ParCSRFlexGMRESSolve(s.krylov, s.parA, s.parb, s.parx);
+      HYPRE_ParCSRFlexGMRESGetNumIterations(s.krylov, &its);
+      HYPRE_ParCSRFlexGMRESGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
+      norms = reinterpret_cast<const hypre_FlexGMRESData*>(s.krylov)->norms;
+      break;
+    case CompositePoissonOptions::Krylov::bicgstab:
+      code = HYPRE_ParCSRBiCGSTABSolve(s.krylov, s.parA, s.parb, s.parx);
+      HYPRE_ParCSRBiCGSTABGetNumIterations(s.krylov, &its);
+      HYPRE_ParCSRBiCGSTABGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
+      norms = reinterpret_cast<const hypre_BiCGSTABData*>(s.krylov)->norms;
+      break;
   }
   info.iterations = its;
   if (norms) {
@@ -483,13 +555,21 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
     for (int k = 1; k <= its; ++k) info.history.push_back(bn > 0 ? norms[k] / bn : norms[k]);
   }
   if (code != 0) HYPRE_ClearAllErrors();
-  if (code != 0 || !(info.rel_residual <= s.opt.rel_tol)) {
+  double bnorm = 0;
+  for (double v : rhs) bnorm += v * v;
+  bnorm = std::sqrt(s.comm.sum(bnorm));
+  const bool converged =
+      info.rel_residual <= s.opt.rel_tol || info.rel_residual * bnorm <= s.opt.abs_tol * s.vol_norm;
+  if (!converged) {
     std::ostringstream m;
     m << s.describe() << ": "
-      << (s.opt.krylov == CompositePoissonOptions::Krylov::gmres ? "GMRES" : "BiCGSTAB")
+      << (s.opt.krylov == CompositePoissonOptions::Krylov::gmres       ? "GMRES"
+          : s.opt.krylov == CompositePoissonOptions::Krylov::flexgmres ? "FlexGMRES"
+                                                                       : "BiCGSTAB")
       << "+BoomerAMG did not reach the relative residual " << s.opt.rel_tol << " in " << its
       << " iterations (max_iter = " << s.opt.max_iter
-      << "): final ||b - A phi|| / ||b|| = " << info.rel_residual << "; history:";
+      << "): final ||b - A phi|| / ||b|| = " << info.rel_residual << " (abs_tol " << s.opt.abs_tol
+      << " per cell); history:";
     for (std::size_t k = 0; k < info.history.size(); ++k) m << ' ' << k + 1 << ':' << info.history[k];
     m << ". Raise max_iter or loosen rel_tol, or check the problem is well posed.";
     throw Error(m.str());
@@ -521,6 +601,25 @@ void CompositePoisson<D>::apply(const LevelFields<D>& phi, const LevelFields<D>&
   composite_laplacian<D>(*s.h, phi, phi_comp, r, r_comp, s.bc, time);
   for (int l = 0; l < s.h->num_levels(); ++l)
     axpby(s.alpha, *phi[l], phi_comp, -s.beta, *r[l], r_comp, *r[l], r_comp, 1);
+}
+
+template <int D>
+void CompositePoisson<D>::set_abs_tol(double abs_tol) {
+  Impl& s = *impl_;
+  if (!(abs_tol >= 0)) throw InputError("CompositePoisson::set_abs_tol: abs_tol must be >= 0");
+  s.opt.abs_tol = abs_tol;
+  const double a = abs_tol * s.vol_norm;  // on the volume-scaled residual hypre sees
+  switch (s.opt.krylov) {
+    case CompositePoissonOptions::Krylov::gmres:
+      HYPRE_ParCSRGMRESSetAbsoluteTol(s.krylov, a);
+      break;
+    case CompositePoissonOptions::Krylov::flexgmres:
+      HYPRE_ParCSRFlexGMRESSetAbsoluteTol(s.krylov, a);
+      break;
+    case CompositePoissonOptions::Krylov::bicgstab:
+      HYPRE_ParCSRBiCGSTABSetAbsoluteTol(s.krylov, a);
+      break;
+  }
 }
 
 template <int D>

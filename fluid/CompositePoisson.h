@@ -8,7 +8,7 @@
 // (BoundaryConditions.h). Each row is scaled by its cell volume (the finite-volume form, which makes
 // the coefficients of the uniform parts level-independent in 2D).
 //
-// The matrix is not symmetric (the CF stencils), so it is solved by hypre ParCSR GMRES (or BiCGSTAB)
+// The matrix is not symmetric (the CF stencils), so it is solved by hypre ParCSR GMRES (FlexGMRES, BiCGSTAB)
 // preconditioned by one BoomerAMG V-cycle; matrix, preconditioner and Krylov set-up are built once per
 // hierarchy layout, α, β and boundary-condition types and reused by every solve. The singular problem
 // (α = 0, no Dirichlet face) is solved with the right-hand side projected onto the range (the volume-
@@ -24,14 +24,34 @@
 
 namespace valveflow::fluid {
 
+// The BoomerAMG settings are hypre's (reference manual, HYPRE_BoomerAMGSet*); the defaults are the
+// fastest to 1e-10 of the sweep in docs/performance.md ("Composite Poisson solve").
 struct CompositePoissonOptions {
-  enum class Krylov { gmres, bicgstab };
+  enum class Krylov { gmres, bicgstab, flexgmres };
+  enum class Coarsening { hmis, pmis, falgout };  // hypre coarsen types 10, 8, 6
+  // hypre interp types 6 (extended+i), 7 (extended+i, only without a common C point), 8 (standard)
+  enum class Interpolation { ext_i, ext_i_cc, standard };
+  // Smoother on every level but the coarsest: hybrid symmetric Gauss–Seidel (hypre relax type 6),
+  // hybrid Gauss–Seidel forward down / backward up (3 / 4), l1-scaled hybrid symmetric GS (8),
+  // l1-scaled GS forward down / backward up (13 / 14), l1-scaled Jacobi (18).
+  enum class Relaxation { hybrid_sym_gs, hybrid_gs, l1_sym_gs, l1_gs, l1_jacobi };
   double rel_tol = 1e-10;  // ||b − Aφ||₂ ≤ rel_tol ||b||₂ in the volume-scaled rows
+  // ... or ||b − Aφ||₂ ≤ abs_tol ||V||₂ (V the cell volumes): a residual of abs_tol in every cell of the
+  // unscaled equation. For right-hand sides that are themselves tiny (the divergence of a nearly
+  // divergence-free field), where a relative tolerance asks for less than round-off.
+  double abs_tol = 0.0;
   int max_iter = 100;
   Krylov krylov = Krylov::gmres;
   int gmres_restart = 50;
-  double strong_threshold = -1;  // BoomerAMG strength threshold; < 0: 0.25 in 2D, 0.5 in 3D
-  int print_level = 0;           // hypre's Krylov printing
+  double strong_threshold = 0.25;  // BoomerAMG strength threshold (< 0: hypre's default, 0.25)
+  Coarsening coarsening = Coarsening::hmis;
+  Interpolation interpolation = Interpolation::ext_i;
+  int interp_max_elements = 6;  // truncation of interpolation rows (P_max); 0: none
+  Relaxation relaxation = Relaxation::hybrid_sym_gs;
+  int sweeps = 1;               // pre- and post-smoothing sweeps per level
+  int aggressive_levels = 0;    // levels of aggressive coarsening (multipass interpolation)
+  bool cf_relax_order = false;  // relax C points first on the way down, F first on the way up
+  int print_level = 0;          // hypre's Krylov printing
 };
 
 template <int D>
@@ -56,6 +76,9 @@ class CompositePoisson {
   // r = (α I − β L^comp) φ matrix-free (composite_laplacian with bc at `time`); fills phi's ghosts.
   void apply(const LevelFields<D>& phi, const LevelFields<D>& r, double time, int phi_comp = 0,
              int r_comp = 0) const;
+
+  // Changes abs_tol for the following solves.
+  void set_abs_tol(double abs_tol);
 
   bool singular() const;
   std::int64_t num_unknowns() const;  // uncovered cells of all levels

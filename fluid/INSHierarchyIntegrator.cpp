@@ -20,7 +20,6 @@ using amr::LevelData;
 
 namespace {
 
-
 template <int D>
 ScalarBc<D> periodic_only() {
   return [](int, int, const std::array<double, D>&, double) -> FaceBc {
@@ -95,7 +94,12 @@ INSHierarchyIntegrator<D>::INSHierarchyIntegrator(amr::Hierarchy<D>& h, const Fl
   grad_ = add("grad", D, 0);
   lap_ = add("lap", D, 0);
   div_ = add("div", 1, 0);
+  // One potential per solve, each the warm start of the same solve of the next step: the MAC φ
+  // (≈ Δt p / ρ), the increment φ of (2.53) and the pressure-like φ̃ of (2.55) differ in size and shape,
+  // so a shared one started each solve from another problem's solution.
+  phi_mac_ = add("phi_mac", 1, 1);
   phi_ = add("phi", 1, 1);
+  phi_pres_ = add("phi_pres", 1, 1);
   u0_ = add("u0", D, 0);
   for (int l = 0; l < h.num_levels(); ++l) fields_.make_level(l, h.level(l));
 }
@@ -175,9 +179,22 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
 }
 
 template <int D>
+double INSHierarchyIntegrator<D>::divergence_scale() const {
+  double umax = 0, hmin = h_.geometry(h_.finest_level()).dx(0);
+  for (int l = 0; l < h_.num_levels(); ++l)
+    for (int c = 0; c < D; ++c) umax = std::max(umax, fields_(u_, l).max_abs(c));
+  for (int d = 1; d < D; ++d) hmin = std::min(hmin, h_.geometry(h_.finest_level()).dx(d));
+  return std::max(umax, 1e-30) / hmin;
+}
+
+template <int D>
 void INSHierarchyIntegrator<D>::advance(double t, double dt) {
   const double rho = props_.rho, mu = props_.mu;
   const int nl = h_.num_levels();
+  // The divergences the projections remove are O(h²) small (for a Taylor–Green vortex, zero to
+  // round-off): their solves also stop at a residual of rel_tol times the natural size of a
+  // divergence, |u|/h per cell (ρ/Δt times that for (2.53) and (2.55)), as in INSLevelIntegrator.
+  div_tol_ = options_.solver.rel_tol * divergence_scale();
   const ScalarBc<D> bc = periodic_only<D>();
   composite_gradient<D>(h_, F(p_), 0, F(grad_), 0, bc, t);                              // G p^{n−½}
   for (int c = 0; c < D; ++c) composite_laplacian<D>(h_, F(u_), c, F(lap_), c, bc, t);  // L u^n
@@ -230,6 +247,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
     composite_divergence<D>(h_, F(u_star_), 0, F(div_), 0, {}, t + dt);
     for (int l = 0; l < nl; ++l)
       axpby(-rho / dt, fields_(div_, l), 0, 0.0, fields_(div_, l), 0, fields_(div_, l), 0, 1);
+    poisson().set_abs_tol(div_tol_ * rho / dt);
     stats_.projection_iterations = poisson().solve(F(phi_), F(div_), t + dt).iterations;
     composite_gradient<D>(h_, F(phi_), 0, F(grad_), 0, bc, t + dt);
     for (int l = 0; l < nl; ++l)
@@ -241,10 +259,11 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
     composite_divergence<D>(h_, F(u_tilde_), 0, F(div_), 0, {}, t + dt);
     for (int l = 0; l < nl; ++l)
       axpby(-rho / dt, fields_(div_, l), 0, 0.0, fields_(div_, l), 0, fields_(div_, l), 0, 1);
-    stats_.pressure_iterations = poisson().solve(F(phi_), F(div_), t + dt).iterations;
-    composite_laplacian<D>(h_, F(phi_), 0, F(lap_), 0, bc, t + dt);
+    poisson().set_abs_tol(div_tol_ * rho / dt);
+    stats_.pressure_iterations = poisson().solve(F(phi_pres_), F(div_), t + dt).iterations;
+    composite_laplacian<D>(h_, F(phi_pres_), 0, F(lap_), 0, bc, t + dt);
     for (int l = 0; l < nl; ++l)
-      axpby(1.0, fields_(phi_, l), 0, -0.5 * dt * mu / rho, fields_(lap_, l), 0, fields_(p_, l), 0, 1);
+      axpby(1.0, fields_(phi_pres_, l), 0, -0.5 * dt * mu / rho, fields_(lap_, l), 0, fields_(p_, l), 0, 1);
   }
   // Covered cells hold the fine average, so the next step's coarse stencils read the fine solution.
   fields_.average_down(u_);
@@ -291,12 +310,13 @@ void INSHierarchyIntegrator<D>::mac_project(double t) {
     face_divergence(u_adv_[l], div, 0, h_.level(l));
     axpby(-1.0, div, 0, 0.0, div, 0, div, 0, 1);
   }
-  stats_.mac_iterations = poisson().solve(F(phi_), F(div_), t).iterations;
+  poisson().set_abs_tol(div_tol_);
+  stats_.mac_iterations = poisson().solve(F(phi_mac_), F(div_), t).iterations;
   {
     Stopwatch g(stats_.ghost_s);
-    fill_composite_ghosts<D>(h_, F(phi_), 0, 1, {}, t);
+    fill_composite_ghosts<D>(h_, F(phi_mac_), 0, 1, {}, t);
   }
-  for (int l = 0; l < nl; ++l) subtract_face_gradient(u_adv_[l], 1.0, fields_(phi_, l), h_.level(l));
+  for (int l = 0; l < nl; ++l) subtract_face_gradient(u_adv_[l], 1.0, fields_(phi_mac_, l), h_.level(l));
   reflux_faces(h_, u_adv_);
   for (int l = 0; l < nl; ++l) u_adv_[l].fill_boundary(h_.level(l).geom);
 }
@@ -380,6 +400,7 @@ void INSHierarchyIntegrator<D>::project_velocity(double time) {
     composite_divergence<D>(h_, F(u_), 0, F(div_), 0, {}, time);
     for (int l = 0; l < nl; ++l)
       axpby(-1.0, fields_(div_, l), 0, 0.0, fields_(div_, l), 0, fields_(div_, l), 0, 1);
+    poisson().set_abs_tol(options_.solver.rel_tol * divergence_scale());
     stats_.projection_iterations += poisson().solve(F(phi_), F(div_), time).iterations;
     composite_gradient<D>(h_, F(phi_), 0, F(grad_), 0, bc, time);
     for (int l = 0; l < nl; ++l)

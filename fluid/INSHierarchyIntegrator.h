@@ -81,6 +81,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
 
  private:
   void advance(double t, double dt);
+  double divergence_scale() const;  // max |u| / h_min over the hierarchy
   void predict_advective_velocity(double t, double dt);
   void mac_project(double t);
   void advection_step(double dt);
@@ -95,7 +96,8 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   INSOptions options_;
   CompositePoissonOptions solver_;
   amr::FieldSet<D> fields_;
-  int u_, p_, q_pred_, u_star_, u_tilde_, rhs_, N_, N_now_, N_prev_, grad_, lap_, div_, phi_, u0_;
+  int u_, p_, q_pred_, u_star_, u_tilde_, rhs_, N_, N_now_, N_prev_, grad_, lap_, div_, phi_mac_, phi_,
+      phi_pres_, u0_;
   std::vector<FaceField<D>> u_adv_;  // per level
   VectorFunction u_init_;
   ScalarFunction p_init_;
@@ -105,6 +107,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   HierarchyStepStats stats_;
   std::unique_ptr<CompositePoisson<D>> poisson_, helmholtz_;
   double helmholtz_dt_ = -1;
+  double div_tol_ = 0;  // absolute tolerance of the MAC projection this step (see advance)
 };
 
 }  // namespace valveflow::fluid

@@ -1,6 +1,6 @@
-// `valveflow study`: splitting --vary lists, the plan (cartesian product, finest spacing, validation
-// before anything is written), the orders, reading summary.json back, and whole studies through the
-// executable — the demo_blob refinement table against a direct computation from its summaries,
+// `valveflow study`: splitting --vary lists, the plan (cartesian product, keys varied together, finest
+// spacing, validation before anything is written), the orders, reading summary.json back, and whole studies
+// through the executable — the demo_blob refinement table against a direct computation from its summaries,
 // failed runs, bad input and runs under mpiexec.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -106,6 +106,33 @@ TEST(StudyPlan, ProductRunsLastKeyFastestWithTheFinestSpacingAndWritesNothing) {
   o.vary = {"grid.n=16,17"};
   o.sets = {"domain.hi=[2,1]"};
   EXPECT_THROW(plan_study(o), InputError);  // 8.5 cells along y: valid alone, not with this domain
+  EXPECT_FALSE(std::filesystem::exists(o.out_dir));
+}
+
+TEST(StudyPlan, KeysVariedTogetherMakeOneAxisOfTiedValues) {
+  testing::TempDir tmp;
+  StudyOptions o;
+  o.scene_file = demo_scene;
+  // A series of two scenes (uniform, then 2 levels of ratio 4) times two base grids: 4 runs, not 8.
+  o.vary = {"amr.levels=1,2;amr.ratio=2,4", "grid.n=16,32"};
+  o.out_dir = tmp / "study";
+  const StudyPlan plan = plan_study(o);
+  ASSERT_EQ(plan.points.size(), 4u);
+  EXPECT_EQ(plan.points[3].name, "amr.levels=2,amr.ratio=4,grid.n=32");
+  EXPECT_EQ(plan.points[2].values, (std::vector<std::string>{"2", "4", "16"}));
+  EXPECT_EQ(plan.points[1].overrides, (std::vector<std::string>{"amr.levels=1", "amr.ratio=2", "grid.n=32"}));
+  const double h[] = {1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128};
+  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(plan.points[i].h, h[i]);
+  // Brackets keep their ';' and ',' (the split is outside them).
+  const StudyAxis a = parse_vary("amr.levels=1,2;amr.refine_boxes=[],[1,0.25,0.25,0.75,0.75]");
+  ASSERT_EQ(a.with.size(), 1u);
+  EXPECT_EQ(a.with[0].values, (std::vector<std::string>{"[]", "[1,0.25,0.25,0.75,0.75]"}));
+  EXPECT_THROW(parse_vary("amr.levels=1,2;amr.ratio=2"), InputError);     // 2 values against 1
+  EXPECT_THROW(parse_vary("amr.levels=1,2;amr.ratioo=2,4"), InputError);  // unknown tied key
+  o.vary = {"grid.n=16,32", "amr.levels=1,2;amr.ratio=2,4"};
+  EXPECT_THROW(plan_study(o), InputError);  // tied keys on the last axis would split the order groups
+  o.vary = {"amr.levels=1,2;grid.n=16,32", "grid.n=8"};
+  EXPECT_THROW(plan_study(o), InputError);  // grid.n varied twice
   EXPECT_FALSE(std::filesystem::exists(o.out_dir));
 }
 

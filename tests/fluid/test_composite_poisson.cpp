@@ -117,6 +117,8 @@ Result solve_manufactured(const Config<D>& c, int scale, const CompositePoissonO
 template <int D>
 void converges(int levels, std::vector<int> ratios, bool periodic, int cmp_scale) {
   const Config<D> c = hierarchy_config<D>(levels, ratios, periodic);
+  int rtot = 1;
+  for (int l = 0; l + 1 < levels; ++l) rtot *= ratios[l];
   std::vector<double> hs, es;
   for (int s : {1, 2, 4}) {
     const Result r = solve_manufactured(c, s);
@@ -125,8 +127,13 @@ void converges(int levels, std::vector<int> ratios, bool periodic, int cmp_scale
         "matrix-free residual %.1e\n",
         D, levels, ratios[0], ratios.size() > 1 ? ratios[1] : 0, periodic ? "periodic" : "Dirichlet", s,
         static_cast<long long>(r.unknowns), r.iterations, r.err, r.residual);
-    EXPECT_LT(r.residual, 1e-7) << "the assembled matrix is not the matrix-free composite operator";
-    EXPECT_LE(r.iterations, 25);
+    // The solver stops at ||r̃||₂ ≤ tol ||b̃||₂ in volume-scaled rows r̃ = V r, so the unscaled max-norm
+    // residual is bounded by tol · sqrt(N) · V_max / V_min relative to max |f|; a matrix that is not the
+    // matrix-free operator leaves O(1) relative residuals at the interface.
+    const double bound = 1e-10 * std::sqrt(static_cast<double>(r.unknowns)) * std::pow(rtot, D);
+    EXPECT_LT(r.residual, bound) << "the assembled matrix is not the matrix-free composite operator";
+    // The project's target, 1e-10 in at most 10 V-cycles (measured 7–9, docs/performance.md).
+    EXPECT_LE(r.iterations, 10);
     hs.push_back(1.0 / s);
     es.push_back(r.err);
   }
@@ -136,8 +143,6 @@ void converges(int levels, std::vector<int> ratios, bool periodic, int cmp_scale
   Config<D> uni;
   uni.n0 = c.n0;
   uni.periodic = c.periodic;
-  int rtot = 1;
-  for (int l = 0; l + 1 < levels; ++l) rtot *= ratios[l];
   // A bump inside the finest level: AMR against the uniform grid of the finest spacing.
   Bump<D> bump;
   const Box<D> top = scaled(c.boxes.back()[0], cmp_scale).refine(ratios[levels - 2]);
@@ -183,13 +188,47 @@ TEST(CompositePoisson, OneLevelAgreesWithCellPoisson) {
   }
 }
 
-TEST(CompositePoisson, GmresAndBicgstabReachTheToleranceAndAgree) {
+TEST(CompositePoisson, GmresFlexGmresAndBicgstabReachTheToleranceAndAgree) {
   const Config<2> c = hierarchy_config<2>(3, {2, 4}, false);
-  CompositePoissonOptions g, b;
+  CompositePoissonOptions g, f, b;
+  f.krylov = CompositePoissonOptions::Krylov::flexgmres;
   b.krylov = CompositePoissonOptions::Krylov::bicgstab;
-  const Result rg = solve_manufactured(c, 2, g), rb = solve_manufactured(c, 2, b);
-  std::printf("GMRES %d iterations, BiCGSTAB %d iterations\n", rg.iterations, rb.iterations);
+  const Result rg = solve_manufactured(c, 2, g), rf = solve_manufactured(c, 2, f),
+               rb = solve_manufactured(c, 2, b);
+  std::printf("GMRES %d iterations, FlexGMRES %d, BiCGSTAB %d\n", rg.iterations, rf.iterations,
+              rb.iterations);
   EXPECT_NEAR(rg.err, rb.err, 1e-8);
+  EXPECT_NEAR(rg.err, rf.err, 1e-8);
+  // Measured 7, 7 and 4 (two V-cycles per BiCGSTAB iteration).
+  EXPECT_LE(rg.iterations, 8);
+  EXPECT_LE(rf.iterations, 8);
+  EXPECT_LE(rb.iterations, 5);
+}
+
+TEST(CompositePoisson, AbsoluteToleranceStopsARightHandSideAtRoundOff) {
+  // The singular periodic problem with f = 1 + 1e-12 g: removing the mean leaves 1e-12 g plus
+  // round-off of the constant that is not in the range, so rel_tol = 1e-10 of the remainder cannot be
+  // met; abs_tol = 1e-14 per cell (100 ulp of the constant) can.
+  const Config<2> c = hierarchy_config<2>(2, {2}, true);
+  auto h = make_hierarchy(c, 2);
+  const ScalarBc<2> bc = [](int, int, const std::array<double, 2>&, double) {
+    return FaceBc{BcType::dirichlet, 0.0};
+  };
+  CompositePoissonOptions o;
+  o.abs_tol = 1e-14;
+  CompositePoisson<2> solver(*h, 0.0, 1.0, bc, o);
+  ASSERT_TRUE(solver.singular());
+  Field<2> phi(*h, 1, 1), f(*h, 1, 0);
+  f.set(*h, [](const auto& x, int) {
+    return 1.0 + 1e-12 * std::sin(2 * M_PI * x[0]) * std::sin(2 * M_PI * x[1]);
+  });
+  const SolveInfo info = solver.solve(phi.ptrs(), f.ptrs(), 0.0);
+  std::printf("abs_tol 1e-14: %d iterations, relative residual %.2e\n", info.iterations, info.rel_residual);
+  EXPECT_LE(info.iterations, 10);
+  EXPECT_GT(info.rel_residual, 1e-10);  // stopped by abs_tol, not by rel_tol
+  solver.set_abs_tol(0.0);
+  for (auto& p : phi.data) p.fill(0.0);
+  EXPECT_THROW(solver.solve(phi.ptrs(), f.ptrs(), 0.0), Error);
 }
 
 TEST(CompositePoisson, NonConvergenceThrowsWithResidualHistory) {
