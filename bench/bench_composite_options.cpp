@@ -3,11 +3,13 @@
 // reference (the defaults before the sweep: GMRES, HMIS, extended+i with P_max 4, one sweep of hybrid
 // symmetric Gauss–Seidel, strength 0.25 in 2D / 0.5 in 3D), on a fixed hierarchy of bench/nested_hierarchy.h,
 // −L φ = f from a zero guess to the relative residual 1e-10. Dirichlet: f = Π sin(π x_d); periodic (the
-// singular problem of the integrator's projections): f = Π sin(2π x_d). The solves of the reference and
+// singular problem of the integrator's projections): f = Π sin(2π x_d); helmholtz: periodic, the
+// integrator's Crank–Nicolson problem (ρ/Δt − (μ/2) L) φ = f with ρ = 1, μ = 0.01, Δt = 0.25 h_fine (the
+// step of bench_ins_hierarchy). The solves of the reference and
 // of the variant alternate, 5 of each, so that the ratio of their medians holds on a busy machine; the
 // reference is set up again next to each variant for the ratio of set-up times.
 //
-//   bench_composite_options [dim=3] [n=32] [levels=2] [dirichlet|periodic] [variant ...]
+//   bench_composite_options [dim=3] [n=32] [levels=2] [dirichlet|periodic|helmholtz] [variant ...]
 //
 // A variant is a comma-separated list of key=value: krylov=gmres|fgmres|bicgstab, coarsen=hmis|pmis|
 // falgout, interp=exti|exticc|std, pmax=N, theta=X, relax=hsgs|hgs|l1sgs|l1gs|l1jac, sweeps=N, agg=N,
@@ -144,12 +146,18 @@ double median(std::vector<double> v) {
 }
 
 template <int D>
-void run(int n, int levels, bool periodic, const std::vector<std::string>& variants, const Comm& comm) {
+void run(int n, int levels, bool periodic, bool helmholtz, const std::vector<std::string>& variants,
+         const Comm& comm) {
   Problem<D> p = make_problem<D>(n, levels, periodic, comm);
-  CompositePoisson<D> ref(*p.h, 0.0, 1.0, p.bc, reference(D));
+  const double hf = 1.0 / (n << (levels - 1));
+  const double alpha = helmholtz ? 1.0 / (0.25 * hf) : 0.0, beta = helmholtz ? 0.005 : 1.0;
+  CompositePoisson<D> ref(*p.h, alpha, beta, p.bc, reference(D));
   if (comm.rank() == 0) {
     std::printf("%dD, base %d^%d, %d levels, %s, %lld unknowns, %d rank(s)\n\n", D, n, D, levels,
-                periodic ? "periodic" : "Dirichlet", static_cast<long long>(ref.num_unknowns()), comm.size());
+                helmholtz  ? "periodic Helmholtz"
+                : periodic ? "periodic"
+                           : "Dirichlet",
+                static_cast<long long>(ref.num_unknowns()), comm.size());
     std::printf(
         "| variant | set-up s | solve s | iterations | V-cycles | reference solve s | solve / reference | "
         "set-up / reference |\n|---|---|---|---|---|---|---|---|\n");
@@ -161,11 +169,11 @@ void run(int n, int levels, bool periodic, const std::vector<std::string>& varia
     double setup = 0, ref_setup = 0;
     {
       // The reference's set-up again, next to the variant's, for the ratio.
-      CompositePoisson<D> again(*p.h, 0.0, 1.0, p.bc, reference(D));
+      CompositePoisson<D> again(*p.h, alpha, beta, p.bc, reference(D));
       ref_setup = comm.max(again.setup_seconds());
     }
     try {
-      s = std::make_unique<CompositePoisson<D>>(*p.h, 0.0, 1.0, p.bc, o);
+      s = std::make_unique<CompositePoisson<D>>(*p.h, alpha, beta, p.bc, o);
       setup = comm.max(s->setup_seconds());
     } catch (const std::exception& e) {
       if (comm.rank() == 0) std::printf("| %s | set-up failed: %s |\n", v.c_str(), e.what());
@@ -203,8 +211,10 @@ int main(int argc, char** argv) {
   const int dim = argc >= 2 ? std::atoi(argv[1]) : 3;
   const int n = argc >= 3 ? std::atoi(argv[2]) : 32;
   const int levels = argc >= 4 ? std::atoi(argv[3]) : 2;
-  const bool periodic = argc >= 5 && std::string(argv[4]) == "periodic";
-  if (argc >= 5 && !periodic && std::string(argv[4]) != "dirichlet") bad("expected dirichlet or periodic");
+  const std::string bc = argc >= 5 ? argv[4] : "dirichlet";
+  if (bc != "dirichlet" && bc != "periodic" && bc != "helmholtz")
+    bad("expected dirichlet, periodic or helmholtz, got " + bc);
+  const bool helmholtz = bc == "helmholtz", periodic = helmholtz || bc == "periodic";
   std::vector<std::string> variants(argv + std::min(argc, 5), argv + argc);
   if (variants.empty())
     variants = {"ref",           "theta=0.25", "theta=0.6",   "coarsen=pmis",  "coarsen=falgout",
@@ -212,9 +222,9 @@ int main(int argc, char** argv) {
                 "relax=l1sgs",   "relax=l1gs", "relax=l1jac", "sweeps=2",      "relax=l1jac,sweeps=2",
                 "agg=1",         "agg=2",      "cf=1",        "krylov=fgmres", "krylov=bicgstab"};
   if (dim == 2)
-    run<2>(n, levels, periodic, variants, comm);
+    run<2>(n, levels, periodic, helmholtz, variants, comm);
   else if (dim == 3)
-    run<3>(n, levels, periodic, variants, comm);
+    run<3>(n, levels, periodic, helmholtz, variants, comm);
   else
     bad("dim must be 2 or 3");
   return 0;

@@ -155,8 +155,13 @@ CompositePoisson<D>& INSHierarchyIntegrator<D>::helmholtz(double dt) {
   if (!helmholtz_ || dt != helmholtz_dt_) {
     Stopwatch w(stats_.setup_s);
     helmholtz_.reset();
-    helmholtz_ = std::make_unique<CompositePoisson<D>>(h_, props_.rho / dt, 0.5 * props_.mu,
-                                                       periodic_only<D>(), solver_);
+    // The operator is diagonally dominant at an advective Δt (3–4 iterations with any setting): one
+    // level of aggressive coarsening makes each cycle cheaper at the same iterations, 0.65–0.77 of the
+    // solve time (docs/performance.md, "Composite Poisson solve").
+    CompositePoissonOptions o = solver_;
+    o.aggressive_levels = 1;
+    helmholtz_ =
+        std::make_unique<CompositePoisson<D>>(h_, props_.rho / dt, 0.5 * props_.mu, periodic_only<D>(), o);
     helmholtz_dt_ = dt;
   }
   return *helmholtz_;
