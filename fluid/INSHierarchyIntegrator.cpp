@@ -165,8 +165,13 @@ CompositePoisson<D>& INSHierarchyIntegrator<D>::helmholtz(int c, double dt) {
     Stopwatch w(stats_.setup_s);
     if (dt != helmholtz_dt_)
       for (auto& H : helmholtz_) H.reset();
-    helmholtz_[k] = std::make_unique<CompositePoisson<D>>(h_, props_.rho / dt, 0.5 * props_.mu,
-                                                          bs_->helmholtz_bc(k), solver_);
+    // The operator is diagonally dominant at an advective Δt (3–4 iterations with any setting): one
+    // level of aggressive coarsening makes each cycle cheaper at the same iterations, 0.65–0.77 of the
+    // solve time (docs/performance.md, "Composite Poisson solve").
+    CompositePoissonOptions o = solver_;
+    o.aggressive_levels = 1;
+    helmholtz_[k] =
+        std::make_unique<CompositePoisson<D>>(h_, props_.rho / dt, 0.5 * props_.mu, bs_->helmholtz_bc(k), o);
     helmholtz_dt_ = dt;
   }
   return *helmholtz_[k];
@@ -209,11 +214,24 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
 }
 
 template <int D>
+double INSHierarchyIntegrator<D>::divergence_scale() const {
+  double umax = 0, hmin = h_.geometry(h_.finest_level()).dx(0);
+  for (int l = 0; l < h_.num_levels(); ++l)
+    for (int c = 0; c < D; ++c) umax = std::max(umax, fields_(u_, l).max_abs(c));
+  for (int d = 1; d < D; ++d) hmin = std::min(hmin, h_.geometry(h_.finest_level()).dx(d));
+  return std::max(umax, 1e-30) / hmin;
+}
+
+template <int D>
 void INSHierarchyIntegrator<D>::advance(double t, double dt) {
   using PhiData = typename BoundaryState<D>::PhiData;
   const double rho = props_.rho, mu = props_.mu;
   const double th = t + 0.5 * dt;
   const int nl = h_.num_levels();
+  // The divergences the projections remove are O(h²) small (for a Taylor–Green vortex, zero to
+  // round-off): their solves also stop at a residual of rel_tol times the natural size of a
+  // divergence, |u|/h per cell (ρ/Δt times that for (2.53) and (2.55)), as in INSLevelIntegrator.
+  div_tol_ = options_.solver.rel_tol * divergence_scale();
   step_time_ = t;
   BoundaryState<D>& bs = *bs_;
   composite_gradient<D>(h_, F(p_), 0, F(grad_), 0, bs.pressure_bc(), t - 0.5 * dt);  // G p^{n−½}
@@ -269,6 +287,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
     for (int l = 0; l < nl; ++l)
       axpby(-rho / dt, fields_(div_, l), 0, 0.0, fields_(div_, l), 0, fields_(div_, l), 0, 1);
     bs.set_phi_data(PhiData::increment, dt);
+    poisson().set_abs_tol(div_tol_ * rho / dt);
     stats_.projection_iterations = poisson().solve(F(phi_inc_), F(div_), th).iterations;
     composite_gradient<D>(h_, F(phi_inc_), 0, F(grad_), 0, bs.phi_bc(), th);
     for (int l = 0; l < nl; ++l)
@@ -281,6 +300,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
     for (int l = 0; l < nl; ++l)
       axpby(-rho / dt, fields_(div_, l), 0, 0.0, fields_(div_, l), 0, fields_(div_, l), 0, 1);
     bs.set_phi_data(PhiData::full, dt);
+    poisson().set_abs_tol(div_tol_ * rho / dt);
     stats_.pressure_iterations = poisson().solve(F(phi_full_), F(div_), th).iterations;
     composite_laplacian<D>(h_, F(phi_full_), 0, F(lap_), 0, bs.phi_bc(), th);
     for (int l = 0; l < nl; ++l)
@@ -335,6 +355,7 @@ void INSHierarchyIntegrator<D>::mac_project(double t) {
   // φ = 0 on traction faces; the face velocity on Dirichlet faces is the boundary velocity again after.
   bs_->set_phi_data(BoundaryState<D>::PhiData::zero, 0.0);
   for (int l = 0; l < nl; ++l) fields_(phi_, l).fill(0.0);
+  poisson().set_abs_tol(div_tol_);
   stats_.mac_iterations = poisson().solve(F(phi_), F(div_), t).iterations;
   {
     Stopwatch g(stats_.ghost_s);
@@ -428,6 +449,7 @@ void INSHierarchyIntegrator<D>::project_velocity(double time) {
     composite_divergence<D>(h_, F(u_), 0, F(div_), 0, bs_->velocity_fill(), time);
     for (int l = 0; l < nl; ++l)
       axpby(-1.0, fields_(div_, l), 0, 0.0, fields_(div_, l), 0, fields_(div_, l), 0, 1);
+    poisson().set_abs_tol(options_.solver.rel_tol * divergence_scale());
     stats_.projection_iterations += poisson().solve(F(phi_), F(div_), time).iterations;
     composite_gradient<D>(h_, F(phi_), 0, F(grad_), 0, bc, time);
     for (int l = 0; l < nl; ++l)

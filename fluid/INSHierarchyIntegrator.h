@@ -108,6 +108,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
 
  private:
   void advance(double t, double dt);
+  double divergence_scale() const;  // max |u| / h_min over the hierarchy
   void predict_advective_velocity(double t, double dt);
   void mac_project(double t);
   void advection_step(double dt);
@@ -140,6 +141,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   int phi_inc_ = -1, phi_full_ = -1;
   double time_ = 0, step_time_ = 0;
   double helmholtz_dt_ = -1;
+  double div_tol_ = 0;  // absolute tolerance of the MAC projection this step (see advance)
 };
 
 }  // namespace valveflow::fluid
