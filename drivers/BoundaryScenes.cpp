@@ -8,6 +8,7 @@
 //                           (NUMERICS §2.4), run to steady state; flux and peak velocity errors.
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -160,14 +161,30 @@ class LidCavityRunner : public SceneRunner {
     if (col >= 0) {
       const GhiaTable gu = read_ghia("ghia1982_u_vertical_centerline.csv"),
                       gv = read_ghia("ghia1982_v_horizontal_centerline.csv");
-      double du = 0, dv = 0;
-      for (std::size_t k = 0; k < gu.s.size(); ++k)
-        du = std::max(du, std::abs(interp(yu, uc, gu.s[k]) - gu.col[col][k]));
-      for (std::size_t k = 0; k < gv.s.size(); ++k)
-        dv = std::max(dv, std::abs(interp(xv, vc, gv.s[k]) - gv.col[col][k]));
-      ctx.summary().set_instrument("ghia_max_dev_u", du);
-      ctx.summary().set_instrument("ghia_max_dev_v", dv);
-      ctx.log()("lid_cavity Re {}: max deviation from Ghia u {:.4f} v {:.4f}", Re, du, dv);
+      // Largest and RMS deviation over the stations inside the cavity (the wall values are imposed).
+      // Re 400, x = 0.9063 of Table II is left out: it breaks the monotone profile and reads as a
+      // misprint (regression_data/ghia1982_v_horizontal_centerline.csv explains).
+      auto deviation = [&](const GhiaTable& ref, const std::vector<double>& z, const std::vector<double>& f,
+                           bool is_v) {
+        double dmax = 0, sum2 = 0;
+        int n = 0;
+        for (std::size_t k = 0; k < ref.s.size(); ++k) {
+          if (ref.s[k] <= 0.0 || ref.s[k] >= 1.0) continue;
+          if (is_v && col == 1 && std::abs(ref.s[k] - 0.9063) < 1e-6) continue;
+          const double d = std::abs(interp(z, f, ref.s[k]) - ref.col[col][k]);
+          dmax = std::max(dmax, d);
+          sum2 += d * d;
+          ++n;
+        }
+        return std::array<double, 2>{dmax, std::sqrt(sum2 / n)};
+      };
+      const auto du = deviation(gu, yu, uc, false), dv = deviation(gv, xv, vc, true);
+      ctx.summary().set_instrument("ghia_max_dev_u", du[0]);
+      ctx.summary().set_instrument("ghia_max_dev_v", dv[0]);
+      ctx.summary().set_instrument("ghia_rms_dev_u", du[1]);
+      ctx.summary().set_instrument("ghia_rms_dev_v", dv[1]);
+      ctx.log()("lid_cavity Re {}: deviation from Ghia u max {:.4f} rms {:.4f}, v max {:.4f} rms {:.4f}", Re,
+                du[0], du[1], dv[0], dv[1]);
     }
     ctx.summary().set_instrument("steady", change < scene.get_double("cavity.steady_tol") ? 1.0 : 0.0);
     ctx.summary().set_state_digest(fmt::format("{:.12e}", uc[uc.size() / 2]));
@@ -248,7 +265,9 @@ RunnerInfo lid_cavity_runner() {
       "run until max|Δu|/Δt < `cavity.steady_tol` or time.end. Writes the centre-line profiles to "
       "probe_u_vertical.csv and probe_v_horizontal.csv and, for Re 100, 400 or 1000, the largest deviation "
       "from "
-      "Ghia et al. (1982) (regression_data/) as the instruments ghia_max_dev_u/v.";
+      "Ghia et al. (1982) (regression_data/) as the instruments ghia_max_dev_u/v and the RMS deviation as "
+      "ghia_rms_dev_u/v, over their stations inside the cavity (Re 400's misprinted v at x = 0.9063 left "
+      "out).";
   r.keys = {
       double_key("cavity.reynolds", 100.0, "-", "Reynolds number U L / ν of the cavity").in(Range::above(0)),
       double_key("cavity.steady_tol", 1e-5, "1/s", "steady when max|Δu|/Δt falls below this")

@@ -9,6 +9,7 @@
 #include "amr/Cluster.h"
 #include "amr/Error.h"
 #include "amr/Loop.h"
+#include "drivers/CflPolicy.h"
 #include "drivers/SceneHierarchy.h"
 
 namespace valveflow::driver {
@@ -50,13 +51,15 @@ INSOptions fluid_options(const Scene& scene) {
   o.solver.rel_tol = scene.get_double("solver.rel_tol");
   o.solver.max_iter = static_cast<int>(scene.get_int("solver.max_iterations"));
   o.fringe_width = static_cast<int>(scene.get_int("boundary.fringe_width"));
+  o.implicit_predictor_above = scene.get_double("fluid.implicit_predictor_above");
   return o;
 }
 
 double fluid_time_step(const Scene& scene, double h, double U) {
   const double dt =
       scene.get_double("time.dt") > 0 ? scene.get_double("time.dt") : scene.get_double("time.cfl") * h / U;
-  if (dt * U / h > 1.0)
+  // With time.cfl_violation = "reduce" the step loop lowers Δt against the actual max|u| instead.
+  if (dt * U / h > 1.0 && scene.get_string("time.cfl_violation") != "reduce")
     throw InputError(
         fmt::format("{}: dt = {} gives a Courant number U dt/h = {} above 1; lower time.dt or time.cfl",
                     scene.where("time.dt"), dt, dt * U / h));
@@ -70,11 +73,14 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
   const double t_end = scene.get_double("time.end");
   const std::int64_t max_steps = scene.get_int("time.max_steps");
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
-  TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, {"max_du_dt", "max_div_u", "step_wall_s"});
+  TimeSeries& ts =
+      ctx.open_timeseries({"step", "t", "dt"}, {"max_du_dt", "max_div_u", "kinetic_energy", "step_wall_s"});
   LevelData<D> prev(level.layout, level.owners, D, 0, level.comm);
   double change = INFINITY;
+  CflPolicy cfl(scene);
   while (t < t_end - 1e-12 * dt && (max_steps <= 0 || step < max_steps)) {
     prev.copy_from(ins.velocity(), 0, 0, D);
+    dt = cfl.step_dt(ctx, ins, t, dt);
     const auto w0 = std::chrono::steady_clock::now();
     ins.step(t, dt);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
@@ -90,7 +96,8 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
     const double div = ins.max_divergence();
     if (!std::isfinite(div))
       throw Error(fmt::format("the run diverged at step {}, t = {}: |D·u| is not finite", step, t));
-    if (step % ts_every == 0) ts.row({static_cast<double>(step), t, dt, change, div, wall});
+    if (step % ts_every == 0)
+      ts.row({static_cast<double>(step), t, dt, change, div, kinetic_energy(ins), wall});
     ctx.progress().update(t, step, dt);
     if (steady_tol > 0 && change < steady_tol) break;
   }
@@ -103,7 +110,20 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
   s.set_t_end(t);
   s.set_max_div_u(ins.max_divergence());
   s.set_instrument("max_du_dt", change);
+  cfl.record(s);
   return change;
+}
+
+template <int D>
+double kinetic_energy(const INSLevelIntegrator<D>& ins) {
+  const LevelData<D>& u = ins.velocity();
+  const double vol = ins.level().geom.cell_volume();
+  double e = 0;
+  for (int li = 0; li < u.num_local(); ++li)
+    for_each_cell(u.patch(li).box(), [&](const IntVect<D>& i) {
+      for (int c = 0; c < D; ++c) e += 0.5 * ins.density() * u.patch(li)(i, c) * u.patch(li)(i, c) * vol;
+    });
+  return ins.level().comm.sum(e);
 }
 
 template <int D>
@@ -159,6 +179,7 @@ std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSLevelIntegrator<D>& i
   template FluidSetup<D> make_fluid_level<D>(const Scene&, RunContext&, const std::string&);                \
   template double advance_fluid<D>(const Scene&, RunContext&, INSLevelIntegrator<D>&, double, double,       \
                                    std::int64_t&, double&);                                                 \
+  template double kinetic_energy<D>(const INSLevelIntegrator<D>&);                                          \
   template std::vector<double> gather_cells<D>(const LevelData<D>&, int, const Level<D>&);                  \
   template std::array<ErrorNorms, 2> exact_errors<D>(                                                       \
       RunContext&, INSLevelIntegrator<D>&, const std::function<double(const std::array<double, D>&, int)>&, \

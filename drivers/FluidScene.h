@@ -32,14 +32,20 @@ FluidSetup<D> make_fluid_level(const Scene& scene, RunContext& ctx, const std::s
 // Advection scheme, solver tolerance and boundary.fringe_width.
 fluid::INSOptions fluid_options(const Scene& scene);
 
-// Δt from time.dt, else time.cfl·h/U for the velocity scale U; InputError when U Δt/h > 1.
+// Δt from time.dt, else time.cfl·h/U for the velocity scale U; InputError when U Δt/h > 1 unless
+// time.cfl_violation = "reduce" (advance_fluid then lowers Δt against the actual max|u|).
 double fluid_time_step(const Scene& scene, double h, double U);
 
 // Advances to time.end (or time.max_steps), or until max|Δu|/Δt < steady_tol when that is positive,
-// writing timeseries.csv and the common summary entries. Returns the last max|Δu|/Δt.
+// writing timeseries.csv (with the kinetic energy) and the common summary entries; Δt follows
+// time.cfl_violation (CflPolicy.h). Returns the last max|Δu|/Δt.
 template <int D>
 double advance_fluid(const Scene& scene, RunContext& ctx, fluid::INSLevelIntegrator<D>& ins, double dt,
                      double steady_tol, std::int64_t& step, double& t);
+
+// Σ ½ρ|u|² over the level's cells, times the cell volume (on every rank).
+template <int D>
+double kinetic_energy(const fluid::INSLevelIntegrator<D>& ins);
 
 // Values of component c on all cells of the level in domain order, x fastest (on every rank).
 template <int D>

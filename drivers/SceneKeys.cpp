@@ -9,8 +9,8 @@
 #include <cmath>
 #include <limits>
 
-#include "drivers/Probes.h"
 #include "drivers/BoundaryKeys.h"
+#include "drivers/Probes.h"
 #include "drivers/Run.h"
 
 namespace valveflow::driver {
@@ -137,6 +137,11 @@ std::vector<KeyDecl> common_keys() {
       double_key("time.cfl", 0.5, "-", "CFL number of the adaptive time step").in(Range::open_closed(0, 1)),
       double_key("time.dt", 0.0, "s", "fixed time step; 0 chooses it from time.cfl").in(Range::at_least(0)),
       int_key("time.max_steps", 0, "-", "stop after this many steps (0: no limit)").in(Range::at_least(0)),
+      string_key("time.cfl_violation", "stop",
+                 "when a step's max|u| dt/h would exceed the limit 1 (fluid scenes on one level): stop with "
+                 "an error naming time.dt, or reduce dt to time.cfl h/max|u| from then on (logged; counted "
+                 "as the instrument cfl_reductions)")
+          .one_of({"stop", "reduce"}),
 
       int_key("amr.levels", 1, "-", "number of levels (1: uniform grid)").in(Range::closed(1, 10)),
       int_key("amr.ratio", 2, "-", "refinement ratio between consecutive levels").one_of({"2", "4"}),
@@ -174,6 +179,11 @@ std::vector<KeyDecl> common_keys() {
       string_key("fluid.advection", "xsppm7",
                  "advection scheme: Godunov with xsPPM7 or PPM edge values, centred, or none (Stokes)")
           .one_of({"xsppm7", "ppm", "centered", "none"}),
+      double_key(
+          "fluid.implicit_predictor_above", 4.0, "-",
+          "viscous number nu dt/h^2 above which the one-level integrator takes the viscous term of its "
+          "Godunov predictor implicitly (0: always; a large value: never)")
+          .in(Range::at_least(0)),
       double_key("solver.rel_tol", 1e-10, "-", "relative residual tolerance of every Poisson/Helmholtz solve")
           .in(Range::open_closed(0, 1)),
       int_key("solver.max_iterations", 100, "-", "iterations before a solve counts as failed")

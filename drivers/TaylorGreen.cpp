@@ -11,6 +11,7 @@
 #include "amr/Cluster.h"
 #include "amr/Composite.h"
 #include "amr/Digest.h"
+#include "drivers/CflPolicy.h"
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
@@ -212,6 +213,7 @@ void run_tg(const Scene& scene, RunContext& ctx) {
   opts.scheme = scheme_of(scene.get_string("fluid.advection"));
   opts.solver.rel_tol = scene.get_double("solver.rel_tol");
   opts.solver.max_iter = static_cast<int>(scene.get_int("solver.max_iterations"));
+  opts.implicit_predictor_above = scene.get_double("fluid.implicit_predictor_above");
   INSLevelIntegrator<D> ins(level, props, opts);
   ins.initialize([&](const std::array<double, D>& x, int c) { return v.u(x, c, 0.0); });
 
@@ -219,8 +221,14 @@ void run_tg(const Scene& scene, RunContext& ctx) {
   const double h0 = geom.dx(0);
   const double dt0 =
       scene.get_double("time.dt") > 0 ? scene.get_double("time.dt") : scene.get_double("time.cfl") * h0 / v.U;
-  const std::int64_t steps_needed = static_cast<std::int64_t>(std::ceil(t_end / dt0 - 1e-9));
-  const double dt = t_end / static_cast<double>(steps_needed);  // ends exactly at time.end
+  std::int64_t steps_needed = static_cast<std::int64_t>(std::ceil(t_end / dt0 - 1e-9));
+  double dt = t_end / static_cast<double>(steps_needed);  // ends exactly at time.end
+  // time.cfl_violation = "reduce": checked once, since max|u| of the decaying vortex never grows.
+  CflPolicy cfl(scene);
+  if (const double dr = cfl.step_dt(ctx, ins, 0.0, dt); dr < dt) {
+    steps_needed = static_cast<std::int64_t>(std::ceil(t_end / dr - 1e-9));
+    dt = t_end / static_cast<double>(steps_needed);
+  }
   const std::int64_t max_steps = scene.get_int("time.max_steps");
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
   const double vol = geom.cell_volume();
@@ -259,6 +267,7 @@ void run_tg(const Scene& scene, RunContext& ctx) {
   s.set_steps(step);
   s.set_t_end(t);
   s.set_max_div_u(ins.max_divergence());
+  cfl.record(s);
   if constexpr (D == 2) {
     // Volume-weighted norms; the pressure (at t − Δt/2) is compared with both means removed.
     const double tp = t - 0.5 * dt;

@@ -226,21 +226,32 @@ CellPoisson<D>& INSLevelIntegrator<D>::helmholtz(int c, double dt) {
 }
 
 template <int D>
+CellPoisson<D>& INSLevelIntegrator<D>::predictor_helmholtz(int c, double dt) {
+  // (2ρ/Δt − μL) q_c = rhs with the velocity conditions of component c (at t^{n+½}).
+  if (!predictor_[c] || dt != predictor_dt_) {
+    for (int k = 0; k < D; ++k)
+      predictor_[k] = std::make_unique<CellPoisson<D>>(level_, 2.0 * props_.rho / dt, props_.mu, vel_bc_[k],
+                                                       options_.solver);
+    predictor_dt_ = dt;
+  }
+  return *predictor_[c];
+}
+
+template <int D>
 void INSLevelIntegrator<D>::step(double t, double dt) {
   stats_ = StepStats{};
   {
     // Advective CFL limit, checked before the state is touched: a step past it would blow up.
-    double umax = 0, hmin = level_.geom.dx(0);
+    double umax = 0;
     for (int c = 0; c < D; ++c) umax = std::max(umax, u_.max_abs(c));
-    for (int d = 1; d < D; ++d) hmin = std::min(hmin, level_.geom.dx(d));
     if (!std::isfinite(umax))
       throw Error("INSLevelIntegrator: the velocity is not finite at t = " + std::to_string(t));
-    const double cfl = umax * dt / hmin;
+    const double cfl = courant_number(dt), dt_max = options_.max_cfl * dt / std::max(cfl, 1e-300);
     if (!(dt > 0) || cfl > options_.max_cfl)
       throw InputError("time.dt = " + std::to_string(dt) + " at t = " + std::to_string(t) +
                        " gives an advective Courant number max|u| dt/h = " + std::to_string(cfl) + " above " +
                        std::to_string(options_.max_cfl) + "; lower time.dt or time.cfl below " +
-                       std::to_string(options_.max_cfl * hmin / std::max(umax, 1e-300)) + " s (time.dt)");
+                       std::to_string(dt_max) + " s (time.dt), or set time.cfl_violation = \"reduce\"");
   }
   if (!have_pressure_) {
     // The initial pressure (§2.5): take the first step with the latest p^{1/2} as p^{-1/2}, a few times.
@@ -290,16 +301,29 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
   {
     Stopwatch w(stats_.advection_s);
     // Cell values pushed half a step by the non-advective terms, so the traced face states are at
-    // t^{n+½} to second order: q = u + (Δt/2ρ)(−Gp + μLu + f).
+    // t^{n+½} to second order: q = u + (Δt/2ρ)(−Gp + μLu + f), or with the viscous term implicit
+    // (INSOptions::implicit_predictor_above) (2ρ/Δt − μL) q = (2ρ/Δt) u − Gp + f.
+    const bool implicit = implicit_predictor(dt);
     for (int li = 0; li < u_.num_local(); ++li) {
       const CellData<D>& u = u_.patch(li);
       CellData<D>& q = q_pred_.patch(li);
+      CellData<D>& r = rhs_.patch(li);
       for (int c = 0; c < D; ++c)
         amr::for_each_cell(u.box(), [&](const IntVect<D>& i) {
-          double s = -grad_.patch(li)(i, c) + mu * lap_.patch(li)(i, c) + force(li, i, c);
-          q(i, c) = u(i, c) + 0.5 * dt / rho * s;
+          if (implicit) {
+            r(i, c) = 2.0 * rho / dt * u(i, c) - grad_.patch(li)(i, c) + force(li, i, c);
+            q(i, c) = u(i, c);
+          } else {
+            const double s = -grad_.patch(li)(i, c) + mu * lap_.patch(li)(i, c) + force(li, i, c);
+            q(i, c) = u(i, c) + 0.5 * dt / rho * s;
+          }
         });
     }
+  }
+  if (implicit_predictor(dt)) {
+    Stopwatch w(stats_.helmholtz_s);
+    for (int c = 0; c < D; ++c)
+      stats_.helmholtz_iterations += predictor_helmholtz(c, dt).solve(q_pred_, rhs_, th, c, c).iterations;
   }
   fill_velocity_ghosts(q_pred_, th);
   {
@@ -442,6 +466,26 @@ double INSLevelIntegrator<D>::max_divergence() {
   fill_velocity_ghosts(u_, time_);
   divergence(u_, 0, div_, 0, level_);
   return div_.max_abs(0);
+}
+
+template <int D>
+double INSLevelIntegrator<D>::courant_number(double dt) const {
+  double umax = 0, hmin = level_.geom.dx(0);
+  for (int c = 0; c < D; ++c) umax = std::max(umax, u_.max_abs(c));
+  for (int d = 1; d < D; ++d) hmin = std::min(hmin, level_.geom.dx(d));
+  return umax * dt / hmin;
+}
+
+template <int D>
+double INSLevelIntegrator<D>::viscous_number(double dt) const {
+  double hmin = level_.geom.dx(0);
+  for (int d = 1; d < D; ++d) hmin = std::min(hmin, level_.geom.dx(d));
+  return props_.mu / props_.rho * dt / (hmin * hmin);
+}
+
+template <int D>
+bool INSLevelIntegrator<D>::implicit_predictor(double dt) const {
+  return options_.scheme != AdvectionScheme::none && viscous_number(dt) > options_.implicit_predictor_above;
 }
 
 template class INSLevelIntegrator<2>;

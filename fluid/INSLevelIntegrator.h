@@ -43,6 +43,13 @@ struct INSOptions {
   int fringe_width = 0;
   // Largest advective Courant number max|u|Δt/h a step accepts (the Godunov scheme is stable to 1).
   double max_cfl = 1.0;
+  // Viscous number νΔt/h² above which the predictor's viscous term (the q of the face-state tracing)
+  // comes from a backward-Euler half step, (I − (Δt/2)νL) q = u + (Δt/2ρ)(−Gp + f), instead of the
+  // explicit u + (Δt/2ρ)(−Gp + μLu + f): the explicit one amplifies the grid-scale modes of q by
+  // |1 − 2Dν Δt/h²| and blows the lid cavity up in its first step from νΔt/h² ≈ 4 (docs/
+  // verification.md § Stability). Both are O(Δt²) at t^{n+½}, but near Dirichlet sides the implicit one
+  // converges more slowly (measured there), so it is used only past the explicit one's limit. 0: always.
+  double implicit_predictor_above = 4.0;
 };
 
 // Solver iterations and time of one step, by stage. The stages do not overlap: advection_s includes the
@@ -82,6 +89,13 @@ class INSLevelIntegrator {
   // max over cells of |D·u| for the current velocity (ghosts refreshed).
   double max_divergence();
   const amr::Level<D>& level() const { return level_; }
+  // max|u|Δt/h of the current velocity (smallest spacing); the step refuses Δt when it exceeds max_cfl().
+  double courant_number(double dt) const;
+  double max_cfl() const { return options_.max_cfl; }
+  double density() const { return props_.rho; }
+  // νΔt/h² (smallest spacing) and whether the predictor takes its viscous term implicitly for it.
+  double viscous_number(double dt) const;
+  bool implicit_predictor(double dt) const;
 
  private:
   void advance(double t, double dt);
@@ -91,6 +105,7 @@ class INSLevelIntegrator {
   void build_tangential_correction(amr::LevelData<D>& phi_lag, double dt);
   void add_fringe_force(double t, double dt);
   CellPoisson<D>& helmholtz(int c, double dt);
+  CellPoisson<D>& predictor_helmholtz(int c, double dt);
   std::int64_t face_key(int axis, int side, const amr::IntVect<D>& i) const;
 
   enum class PhiData { zero, increment, full };  // what the φ Dirichlet datum on traction faces is
@@ -111,6 +126,8 @@ class INSLevelIntegrator {
   std::unique_ptr<CellPoisson<D>> poisson_;
   std::array<std::unique_ptr<CellPoisson<D>>, D> helmholtz_;
   double helmholtz_dt_ = -1;
+  std::array<std::unique_ptr<CellPoisson<D>>, D> predictor_;  // (2ρ/Δt − μL), implicit predictor
+  double predictor_dt_ = -1;
   // Boundary conditions.
   VelocityBoundary<D> boundary_;
   std::array<ScalarBc<D>, D> vel_bc_;

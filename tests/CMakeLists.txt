@@ -35,7 +35,13 @@ function(valveflow_add_tests layer_dir libs)
     else()
       set_target_properties(${name} PROPERTIES CROSSCOMPILING_EMULATOR
         "${CMAKE_COMMAND};-E;env;${VALVEFLOW_TEST_ENV}")
-      gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+      # test_*_long.cpp: runs of many minutes, labelled `long`; they skip unless VALVEFLOW_LONG_TESTS=1
+      # (README, "Long tests").
+      set(props TIMEOUT 300)
+      if(name MATCHES "_long$")
+        set(props TIMEOUT 5400 LABELS long)
+      endif()
+      gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
     endif()
   endforeach()
 endfunction()

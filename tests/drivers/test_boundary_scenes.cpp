@@ -1,6 +1,7 @@
 // The scenes with physical boundaries through the executable: the lid-driven cavity at Re 100 on 64²
-// against Ghia et al. (1982), the traction-driven channel against exact Poiseuille flow, the Dirichlet
-// Taylor–Green vortex at second order, and a time step past the CFL limit refused with its key.
+// and Re 400 on 32² against Ghia, Ghia & Shin (1982), the traction-driven channel against exact
+// Poiseuille flow, the Dirichlet Taylor–Green vortex at second order, a time step past the CFL limit
+// refused with its key or reduced (time.cfl_violation), and the implicit predictor at a large νΔt/h².
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "RunOutputs.h"
+#include "StabilityRuns.h"
 #include "TempDir.h"
 
 namespace {
@@ -76,4 +78,89 @@ TEST(BoundaryScenes, ADtPastTheCflLimitIsAnInputErrorNamingTheKey) {
   const std::string text = slurp(log);
   EXPECT_NE(text.find("time.dt"), std::string::npos) << text;
   EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+}
+
+TEST(LidCavityScene, Re400On32CellsIsSteadyAndWithinGhiaDeviationMeasured) {
+  valveflow::driver::testing::TempDir dir;
+  ASSERT_EQ(
+      run_quiet(
+          valveflow_exe + " run " + scene("lid_cavity_2d") +
+              " --set cavity.reynolds=400 --set grid.n=32 --set time.cfl=0.5 --set time.end=100 --out " +
+              (dir.path() / "a").string(),
+          dir.path() / "log"),
+      0);
+  const std::string s = slurp(dir.path() / "a" / "summary.json");
+  EXPECT_EQ(json_number(s, "steady"), 1.0);
+  // Measured on 32² at CFL 0.5: max 0.0500 (u), 0.0482 (v); RMS 0.0279, 0.0337 (docs/verification.md).
+  EXPECT_LT(json_number(s, "ghia_max_dev_u"), 0.055);
+  EXPECT_LT(json_number(s, "ghia_max_dev_v"), 0.053);
+  EXPECT_LT(json_number(s, "ghia_rms_dev_u"), 0.031);
+  EXPECT_LT(json_number(s, "ghia_rms_dev_v"), 0.037);
+  EXPECT_GT(json_number(s, "ghia_rms_dev_v"), 0.01);  // 32² is far from Ghia's 129²: the deviation is real
+}
+
+TEST(CflViolation, StopEndsTheRunWithAnInputErrorNamingTimeDtBeforeAnyNan) {
+  valveflow::driver::testing::TempDir dir;
+  const auto log = dir.path() / "log";
+  // Δt = 0.05 on 32² cells: max|u|Δt/h ≈ 1.6 at the first step of the vortex.
+  EXPECT_EQ(run_quiet(valveflow_exe + " run " + scene("taylor_green_2d") +
+                          " --set grid.n=32 --set time.dt=0.05 --out " + (dir.path() / "a").string(),
+                      log),
+            2 << 8);  // exit status 2: an input error
+  const std::string text = slurp(log);
+  EXPECT_NE(text.find("time.dt"), std::string::npos) << text;
+  EXPECT_NE(text.find("time.cfl"), std::string::npos) << text;
+  EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+  EXPECT_EQ(slurp(dir.path() / "a" / "timeseries.csv").find("nan"), std::string::npos);
+}
+
+TEST(CflViolation, ReduceLowersDtToTimeCflOverMaxUAndCountsIt) {
+  valveflow::driver::testing::TempDir dir;
+  const auto out = dir.path() / "a";
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene("taylor_green_2d") +
+                          " --set grid.n=32 --set time.dt=0.05 --set time.cfl_violation=reduce --out " +
+                          out.string(),
+                      dir.path() / "log"),
+            0);
+  const std::string s = slurp(out / "summary.json");
+  EXPECT_EQ(json_number(s, "cfl_reductions"), 1.0);
+  EXPECT_NEAR(json_number(s, "t_end"), 0.25, 1e-12);  // still ends at time.end
+  // time.cfl = 0.5 of the scene: Δt ≤ 0.5 h / max|u⁰| with max|u⁰| < 1, and not much smaller.
+  const auto dt = read_timeseries(out / "timeseries.csv")["dt"];
+  ASSERT_FALSE(dt.empty());
+  EXPECT_GT(dt.back(), 0.45 / 32);
+  EXPECT_LE(dt.back() * 32 * 0.999, 0.5 / 0.99);
+  EXPECT_NE(slurp(out / "log.txt").find("dt reduced"), std::string::npos);
+  // The lid cavity checks every step: u = 0 passes the first, the flow it starts fails a later one.
+  const auto cav = dir.path() / "cav";
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene("lid_cavity_2d") +
+                          " --set grid.n=32 --set time.dt=0.05 --set time.max_steps=20"
+                          " --set time.cfl_violation=reduce --out " +
+                          cav.string(),
+                      dir.path() / "log"),
+            0);
+  EXPECT_GE(json_number(slurp(cav / "summary.json"), "cfl_reductions"), 1.0);
+  const auto cdt = read_timeseries(cav / "timeseries.csv")["dt"];
+  ASSERT_EQ(cdt.size(), 20u);
+  EXPECT_EQ(cdt.front(), 0.05);
+  EXPECT_LT(cdt.back(), 0.05);
+}
+
+TEST(LidCavityScene, ImplicitPredictorKeepsTheTimeStepAtViscousNumber25) {
+  // Re 1 on 32² at CFL 0.8: νΔt/h² = 25.6. The explicit predictor throws max|u| to ~160 in the first
+  // step, so that time.cfl_violation = "reduce" shrinks Δt 200-fold; the implicit one keeps max|u|
+  // near the lid speed (CN still overshoots it once: one reduction to about 0.014).
+  valveflow::driver::testing::TempDir dir;
+  auto final_dt = [&](const std::string& above, const std::string& name) {
+    EXPECT_EQ(run_quiet(valveflow_exe + " run " + scene("lid_cavity_2d") +
+                            " --set grid.n=32 --set cavity.reynolds=1 --set time.max_steps=50"
+                            " --set time.cfl_violation=reduce --set fluid.implicit_predictor_above=" +
+                            above + " --out " + (dir.path() / name).string(),
+                        dir.path() / "log"),
+              0);
+    const auto dt = read_timeseries(dir.path() / name / "timeseries.csv")["dt"];
+    return dt.empty() ? NAN : dt.back();
+  };
+  EXPECT_GT(final_dt("4", "implicit"), 0.01);
+  EXPECT_LT(final_dt("1e9", "explicit"), 0.001);
 }
