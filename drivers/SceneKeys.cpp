@@ -180,7 +180,7 @@ std::vector<KeyDecl> common_keys() {
                  "advection scheme: Godunov with xsPPM7 or PPM edge values, centred, or none (Stokes)")
           .one_of({"xsppm7", "ppm", "centered", "none"}),
       double_key(
-          "fluid.implicit_predictor_above", 4.0, "-",
+          "fluid.implicit_predictor_above", 1.0, "-",
           "viscous number nu dt/h^2 above which the one-level integrator takes the viscous term of its "
           "Godunov predictor implicitly (0: always; a large value: never)")
           .in(Range::at_least(0)),

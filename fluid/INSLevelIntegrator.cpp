@@ -302,7 +302,7 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
     Stopwatch w(stats_.advection_s);
     // Cell values pushed half a step by the non-advective terms, so the traced face states are at
     // t^{n+½} to second order: q = u + (Δt/2ρ)(−Gp + μLu + f), or with the viscous term implicit
-    // (INSOptions::implicit_predictor_above) (2ρ/Δt − μL) q = (2ρ/Δt) u − Gp + f.
+    // (INSOptions::implicit_predictor_above) (2ρ/Δt − μL) w = (2ρ/Δt) u and q = w + (Δt/2ρ)(−Gp + f).
     const bool implicit = implicit_predictor(dt);
     for (int li = 0; li < u_.num_local(); ++li) {
       const CellData<D>& u = u_.patch(li);
@@ -311,7 +311,7 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
       for (int c = 0; c < D; ++c)
         amr::for_each_cell(u.box(), [&](const IntVect<D>& i) {
           if (implicit) {
-            r(i, c) = 2.0 * rho / dt * u(i, c) - grad_.patch(li)(i, c) + force(li, i, c);
+            r(i, c) = 2.0 * rho / dt * u(i, c);
             q(i, c) = u(i, c);
           } else {
             const double s = -grad_.patch(li)(i, c) + mu * lap_.patch(li)(i, c) + force(li, i, c);
@@ -321,9 +321,18 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
     }
   }
   if (implicit_predictor(dt)) {
-    Stopwatch w(stats_.helmholtz_s);
-    for (int c = 0; c < D; ++c)
-      stats_.helmholtz_iterations += predictor_helmholtz(c, dt).solve(q_pred_, rhs_, th, c, c).iterations;
+    {
+      Stopwatch w(stats_.helmholtz_s);
+      for (int c = 0; c < D; ++c)
+        stats_.helmholtz_iterations += predictor_helmholtz(c, dt).solve(q_pred_, rhs_, th, c, c).iterations;
+    }
+    // The pressure gradient and force stay explicit: inside the solve, L would act on the O(h)
+    // boundary layer of the lagged pressure gradient (NUMERICS §2.2) and cost accuracy at the sides.
+    for (int li = 0; li < u_.num_local(); ++li)
+      for (int c = 0; c < D; ++c)
+        amr::for_each_cell(u_.patch(li).box(), [&](const IntVect<D>& i) {
+          q_pred_.patch(li)(i, c) += 0.5 * dt / rho * (-grad_.patch(li)(i, c) + force(li, i, c));
+        });
   }
   fill_velocity_ghosts(q_pred_, th);
   {

@@ -44,12 +44,13 @@ struct INSOptions {
   // Largest advective Courant number max|u|Δt/h a step accepts (the Godunov scheme is stable to 1).
   double max_cfl = 1.0;
   // Viscous number νΔt/h² above which the predictor's viscous term (the q of the face-state tracing)
-  // comes from a backward-Euler half step, (I − (Δt/2)νL) q = u + (Δt/2ρ)(−Gp + f), instead of the
-  // explicit u + (Δt/2ρ)(−Gp + μLu + f): the explicit one amplifies the grid-scale modes of q by
-  // |1 − 2Dν Δt/h²| and blows the lid cavity up in its first step from νΔt/h² ≈ 4 (docs/
-  // verification.md § Stability). Both are O(Δt²) at t^{n+½}, but near Dirichlet sides the implicit one
-  // converges more slowly (measured there), so it is used only past the explicit one's limit. 0: always.
-  double implicit_predictor_above = 4.0;
+  // comes from a backward-Euler half step, (I − (Δt/2)νL) w = u, q = w + (Δt/2ρ)(−Gp + f), instead of
+  // the explicit q = u + (Δt/2ρ)(−Gp + μLu + f), which multiplies the grid-scale modes of q by
+  // 1 − 2DνΔt/h²: in the lid cavity it leaves a non-decaying oscillation at νΔt/h² = 1.3 and blows the
+  // first step up from about 4 (docs/verification.md § Stability). Both are O(Δt²) at t^{n+½} and give
+  // the same convergence (measured there); the implicit one costs D Helmholtz solves per step, so the
+  // explicit one is kept where it was measured to be harmless. 0: always implicit.
+  double implicit_predictor_above = 1.0;
 };
 
 // Solver iterations and time of one step, by stage. The stages do not overlap: advection_s includes the

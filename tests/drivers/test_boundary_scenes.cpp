@@ -161,6 +161,6 @@ TEST(LidCavityScene, ImplicitPredictorKeepsTheTimeStepAtViscousNumber25) {
     const auto dt = read_timeseries(dir.path() / name / "timeseries.csv")["dt"];
     return dt.empty() ? NAN : dt.back();
   };
-  EXPECT_GT(final_dt("4", "implicit"), 0.01);
+  EXPECT_GT(final_dt("1", "implicit"), 0.01);
   EXPECT_LT(final_dt("1e9", "explicit"), 0.001);
 }
