@@ -227,7 +227,7 @@ CellPoisson<D>& INSLevelIntegrator<D>::helmholtz(int c, double dt) {
 
 template <int D>
 CellPoisson<D>& INSLevelIntegrator<D>::predictor_helmholtz(int c, double dt) {
-  // (2ρ/Δt − μL) q_c = rhs with the velocity conditions of component c (at t^{n+½}).
+  // (2ρ/Δt − μL) w_c = rhs with the velocity conditions of component c (at t^{n+½}), for the predictor.
   if (!predictor_[c] || dt != predictor_dt_) {
     for (int k = 0; k < D; ++k)
       predictor_[k] = std::make_unique<CellPoisson<D>>(level_, 2.0 * props_.rho / dt, props_.mu, vel_bc_[k],
