@@ -60,6 +60,7 @@ bool FluidRun<D, Ins>::restore() {
   step_ = in->meta().step;
   t_ = in->meta().time;
   const auto it = in->meta().scalars.find("dt");
+  if (it != in->meta().scalars.end()) checkpoint_dt_ = it->second;
   if (it == in->meta().scalars.end() || it->second != dt_) {
     // Another Δt than the run that wrote it: count time from the checkpoint on.
     step0_ = step_;

@@ -41,6 +41,10 @@ class FluidRun {
   std::int64_t step() const { return step_; }
   double t() const { return t_; }
   double dt() const { return dt_; }
+  // The Δt of the steps from now on (a Courant-limited run reduces it between steps, in hooks.before).
+  void set_dt(double dt) { dt_ = dt; }
+  // The Δt the restart checkpoint was written with (0 before a restart or when it has none).
+  double checkpoint_dt() const { return checkpoint_dt_; }
   bool restarted() const { return restarted_; }
   // The last checkpoint written by this run (empty before the first).
   const std::filesystem::path& last_checkpoint() const { return last_; }
@@ -54,7 +58,7 @@ class FluidRun {
   double dt_;
   bool time_from_step_;
   std::int64_t step_ = 0, step0_ = 0;
-  double t_ = 0, t0_ = 0;
+  double t_ = 0, t0_ = 0, checkpoint_dt_ = 0;
   bool restarted_ = false;
   std::filesystem::path last_;
 };

@@ -13,6 +13,7 @@
 #include "amr/Digest.h"
 #include "amr/Error.h"
 #include "amr/Loop.h"
+#include "drivers/CflPolicy.h"
 #include "drivers/FluidRun.h"
 #include "drivers/SceneHierarchy.h"
 
@@ -74,14 +75,16 @@ INSOptions fluid_options(const Scene& scene) {
   o.solver.max_iter = static_cast<int>(scene.get_int("solver.max_iterations"));
   o.fringe_width = static_cast<int>(scene.get_int("boundary.fringe_width"));
   o.max_cfl = scene.get_double("fluid.max_cfl");
+  o.implicit_predictor_above = scene.get_double("fluid.implicit_predictor_above");
   return o;
 }
 
 double fluid_time_step(const Scene& scene, double h, double U) {
   const double dt =
       scene.get_double("time.dt") > 0 ? scene.get_double("time.dt") : scene.get_double("time.cfl") * h / U;
+  // With time.cfl_violation = "reduce" the step loop lowers Δt against the actual max|u| instead.
   const double max_cfl = scene.get_double("fluid.max_cfl");
-  if (dt * U / h > max_cfl)
+  if (dt * U / h > max_cfl && scene.get_string("time.cfl_violation") != "reduce")
     throw InputError(fmt::format(
         "{}: dt = {} gives a Courant number U dt/h = {} above fluid.max_cfl = {}; lower time.dt or time.cfl",
         scene.where("time.dt"), dt, dt * U / h, max_cfl));
@@ -95,15 +98,19 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
   const double t_end = scene.get_double("time.end");
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
   FluidRun<D, INSLevelIntegrator<D>> run(scene, ctx, ins, dt, false);
-  run.restore();
-  TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, {"max_du_dt", "max_div_u", "step_wall_s"});
+  CflPolicy cfl(scene);
+  // A run whose Δt was reduced continues with the reduced Δt of its checkpoint.
+  if (run.restore() && cfl.reduces() && run.checkpoint_dt() > 0) run.set_dt(run.checkpoint_dt());
+  TimeSeries& ts =
+      ctx.open_timeseries({"step", "t", "dt"}, {"max_du_dt", "max_div_u", "kinetic_energy", "step_wall_s"});
   LevelData<D> prev(level.layout, level.owners, D, 0, level.comm);
   double change = INFINITY;
   auto w0 = std::chrono::steady_clock::now();
   typename FluidRun<D, INSLevelIntegrator<D>>::Hooks hooks;
-  hooks.more = [&] { return run.t() < t_end - 1e-12 * dt; };
+  hooks.more = [&] { return run.t() < t_end - 1e-12 * run.dt(); };
   hooks.before = [&] {
     prev.copy_from(ins.velocity(), 0, 0, D);
+    run.set_dt(cfl.step_dt(ctx, ins, run.t(), run.dt()));
     w0 = std::chrono::steady_clock::now();
   };
   hooks.after = [&] {
@@ -114,9 +121,10 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
         for (int k = 0; k < D; ++k)
           c = std::max(c, std::abs(ins.velocity().patch(li)(i, k) - prev.patch(li)(i, k)));
       });
-    change = ctx.comm().max(c) / dt;
+    change = ctx.comm().max(c) / run.dt();
     if (run.step() % ts_every == 0)
-      ts.row({static_cast<double>(run.step()), run.t(), dt, change, ins.max_divergence(), wall});
+      ts.row({static_cast<double>(run.step()), run.t(), run.dt(), change, ins.max_divergence(),
+              kinetic_energy(ins), wall});
     return !(steady_tol > 0 && change < steady_tol);
   };
   run.run(hooks);
@@ -131,6 +139,7 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
   s.set_max_div_u(ins.max_divergence());
   s.set_instrument("max_du_dt", change);
   s.set_state_digest(level_digest<D>(level, {&ins.velocity(), &ins.pressure()}));
+  cfl.record(s);
   return change;
 }
 
@@ -225,6 +234,21 @@ std::string level_digest(const Level<D>& level, const std::vector<const LevelDat
 }
 
 template <int D>
+double kinetic_energy(const INSLevelIntegrator<D>& ins) {
+  // Summed in box order (LevelData::sum): the same on any number of ranks.
+  const Level<D>& level = ins.level();
+  const double vol = level.geom.cell_volume();
+  LevelData<D> e(level.layout, level.owners, 1, 0, level.comm);
+  for (int li = 0; li < e.num_local(); ++li)
+    for_each_cell(e.patch(li).box(), [&](const IntVect<D>& i) {
+      double s = 0;
+      for (int c = 0; c < D; ++c) s += std::pow(ins.velocity().patch(li)(i, c), 2);
+      e.patch(li)(i) = 0.5 * ins.density() * s * vol;
+    });
+  return e.sum(0);
+}
+
+template <int D>
 std::vector<double> gather_cells(const LevelData<D>& q, int c, const Level<D>& level) {
   const Box<D>& dom = level.geom.domain;
   std::vector<double> v(static_cast<std::size_t>(dom.num_cells()), 0.0);
@@ -263,6 +287,7 @@ std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSLevelIntegrator<D>& i
   template double advance_fluid<D>(const Scene&, RunContext&, INSLevelIntegrator<D>&, double, double,       \
                                    std::int64_t&, double&);                                                 \
   template std::string level_digest<D>(const Level<D>&, const std::vector<const LevelData<D>*>&);           \
+  template double kinetic_energy<D>(const INSLevelIntegrator<D>&);                                          \
   template std::vector<double> gather_cells<D>(const LevelData<D>&, int, const Level<D>&);                  \
   template std::array<ErrorNorms, 2> exact_errors<D>(                                                       \
       RunContext&, INSLevelIntegrator<D>&, const std::function<double(const std::array<double, D>&, int)>&, \

@@ -46,11 +46,13 @@ std::unique_ptr<fluid::INSHierarchyIntegrator<D>> make_fluid_hierarchy(
 // Advection scheme, solver tolerance and boundary.fringe_width.
 fluid::INSOptions fluid_options(const Scene& scene);
 
-// Δt from time.dt, else time.cfl·h/U for the velocity scale U; InputError when U Δt/h > 1.
+// Δt from time.dt, else time.cfl·h/U for the velocity scale U; InputError when U Δt/h > 1 unless
+// time.cfl_violation = "reduce" (advance_fluid then lowers Δt against the actual max|u|).
 double fluid_time_step(const Scene& scene, double h, double U);
 
 // Advances to time.end (or time.max_steps), or until max|Δu|/Δt < steady_tol when that is positive,
-// writing timeseries.csv and the common summary entries, state_digest (u and p) included. Continues
+// writing timeseries.csv (with the kinetic energy on one level) and the common summary entries,
+// state_digest (u and p) included; Δt follows time.cfl_violation (CflPolicy.h) on one level. Continues
 // from --restart and writes checkpoints (FluidRun.h). Returns the last max|Δu|/Δt.
 template <int D>
 double advance_fluid(const Scene& scene, RunContext& ctx, fluid::INSLevelIntegrator<D>& ins, double dt,
@@ -63,6 +65,10 @@ double advance_fluid(const Scene& scene, RunContext& ctx, fluid::INSHierarchyInt
 // A digest of the valid cells of `fields` on `level`, box by box in box order (any rank count).
 template <int D>
 std::string level_digest(const amr::Level<D>& level, const std::vector<const amr::LevelData<D>*>& fields);
+
+// Σ ½ρ|u|² over the level's cells, times the cell volume (on every rank).
+template <int D>
+double kinetic_energy(const fluid::INSLevelIntegrator<D>& ins);
 
 // Values of component c on all cells of the level in domain order, x fastest (on every rank).
 template <int D>

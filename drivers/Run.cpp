@@ -110,8 +110,9 @@ bool execute_run(const Scene& scene, const RunOptions& options, Comm comm) {
   }
   Summary& s = ctx.summary();
   s.set_wall_s(comm.max(ctx.wall_s()));
-  if (!s.has_instruments())
-    for (const auto& [name, v] : ctx.timeseries().last_instruments()) s.set_instrument(name, v);
+  // The last time-series values of every instrument the runner did not set itself.
+  for (const auto& [name, v] : ctx.timeseries().last_instruments())
+    if (!s.has_instrument(name)) s.set_instrument(name, v);
   s.set_string("scene", scene.kind());
   s.set_string("status", ctx.interrupted() ? "interrupted" : "finished");
   const std::string json = s.json();  // on every rank, so a missing field fails them all alike

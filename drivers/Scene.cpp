@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "amr/Error.h"
-#include "drivers/Probes.h"
 #include "drivers/BoundaryKeys.h"
+#include "drivers/Probes.h"
 #include "drivers/Run.h"
 
 namespace valveflow::driver {

@@ -35,6 +35,11 @@ class Summary {
   void set_string(const std::string& key, std::string v);
 
   bool has_instruments() const { return !instruments_.empty(); }
+  bool has_instrument(const std::string& name) const {
+    for (const auto& [n, v] : instruments_)
+      if (n == name) return true;
+    return false;
+  }
   // The JSON text; throws valveflow::Error when a required field was never set.
   std::string json() const;
   // Writes json() to `file` through `file`.tmp and a rename.

@@ -11,7 +11,9 @@
 #include "amr/Cluster.h"
 #include "amr/Composite.h"
 #include "amr/Digest.h"
+#include "drivers/CflPolicy.h"
 #include "drivers/FluidRun.h"
+#include "drivers/FluidScene.h"
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
@@ -200,6 +202,7 @@ void run_tg(const Scene& scene, RunContext& ctx) {
   opts.solver.rel_tol = scene.get_double("solver.rel_tol");
   opts.solver.max_iter = static_cast<int>(scene.get_int("solver.max_iterations"));
   opts.max_cfl = scene.get_double("fluid.max_cfl");
+  opts.implicit_predictor_above = scene.get_double("fluid.implicit_predictor_above");
   INSLevelIntegrator<D> ins(level, props, opts);
   ins.initialize([&](const std::array<double, D>& x, int c) { return v.u(x, c, 0.0); });
 
@@ -207,10 +210,15 @@ void run_tg(const Scene& scene, RunContext& ctx) {
   const double h0 = geom.dx(0);
   const double dt0 =
       scene.get_double("time.dt") > 0 ? scene.get_double("time.dt") : scene.get_double("time.cfl") * h0 / v.U;
-  const std::int64_t steps_needed = static_cast<std::int64_t>(std::ceil(t_end / dt0 - 1e-9));
-  const double dt = t_end / static_cast<double>(steps_needed);  // ends exactly at time.end
+  std::int64_t steps_needed = static_cast<std::int64_t>(std::ceil(t_end / dt0 - 1e-9));
+  double dt = t_end / static_cast<double>(steps_needed);  // ends exactly at time.end
+  // time.cfl_violation = "reduce": checked once, since max|u| of the decaying vortex never grows.
+  CflPolicy cfl(scene);
+  if (const double dr = cfl.step_dt(ctx, ins, 0.0, dt); dr < dt) {
+    steps_needed = static_cast<std::int64_t>(std::ceil(t_end / dr - 1e-9));
+    dt = t_end / static_cast<double>(steps_needed);
+  }
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
-  const double vol = geom.cell_volume();
 
   FluidRun<D, INSLevelIntegrator<D>> run(scene, ctx, ins, dt, true);
   run.restore();
@@ -218,22 +226,9 @@ void run_tg(const Scene& scene, RunContext& ctx) {
       ctx.open_timeseries({"step", "t", "dt"}, {"kinetic_energy", "max_div_u", "iterations", "step_wall_s"});
   double t = run.t(), step_wall = 0;
   std::int64_t step = run.step();
-  auto energy = [&] {
-    double e = 0;
-    for (int c = 0; c < D; ++c) {
-      LevelData<D> sq(level.layout, level.owners, 1, 0, level.comm);
-      for (int li = 0; li < sq.num_local(); ++li)
-        for_each_cell(sq.patch(li).box(), [&](const IntVect<D>& i) {
-          const double w = ins.velocity().patch(li)(i, c);
-          sq.patch(li)(i) = 0.5 * v.rho * w * w * vol;
-        });
-      e += sq.sum(0);
-    }
-    return e;
-  };
   auto record = [&] {
     const auto& s = ins.stats();
-    ts.row({static_cast<double>(step), t, dt, energy(), ins.max_divergence(),
+    ts.row({static_cast<double>(step), t, dt, kinetic_energy<D>(ins), ins.max_divergence(),
             static_cast<double>(s.mac_iterations + s.helmholtz_iterations + s.projection_iterations +
                                 s.pressure_iterations),
             step_wall});
@@ -259,6 +254,7 @@ void run_tg(const Scene& scene, RunContext& ctx) {
   s.set_steps(step);
   s.set_t_end(t);
   s.set_max_div_u(ins.max_divergence());
+  cfl.record(s);
   if constexpr (D == 2) {
     // Volume-weighted norms; the pressure (at t − Δt/2) is compared with both means removed.
     const double tp = t - 0.5 * dt;

@@ -45,6 +45,14 @@ struct INSOptions {
   int fringe_width = 0;
   // Largest advective Courant number max|u|Δt/h a step accepts (the Godunov scheme is stable to 1).
   double max_cfl = 1.0;
+  // Viscous number νΔt/h² above which the predictor's viscous term (the q of the face-state tracing)
+  // comes from a backward-Euler half step, (I − (Δt/2)νL) w = u, q = w + (Δt/2ρ)(−Gp + f), instead of
+  // the explicit q = u + (Δt/2ρ)(−Gp + μLu + f), which multiplies the grid-scale modes of q by
+  // 1 − 2DνΔt/h²: in the lid cavity it leaves a non-decaying oscillation at νΔt/h² = 1.3 and blows the
+  // first step up from about 4 (docs/verification.md § Stability). Both are O(Δt²) at t^{n+½} and give
+  // the same convergence (measured there); the implicit one costs D Helmholtz solves per step, so the
+  // explicit one is kept where it was measured to be harmless. 0: always implicit.
+  double implicit_predictor_above = 1.0;
 };
 
 // Solver iterations and time of one step, by stage. The stages do not overlap: advection_s includes the
@@ -84,6 +92,13 @@ class INSLevelIntegrator {
   // max over cells of |D·u| for the current velocity (ghosts refreshed).
   double max_divergence();
   const amr::Level<D>& level() const { return level_; }
+  // max|u|Δt/h of the current velocity (smallest spacing); the step refuses Δt when it exceeds max_cfl().
+  double courant_number(double dt) const;
+  double max_cfl() const { return options_.max_cfl; }
+  double density() const { return props_.rho; }
+  // νΔt/h² (smallest spacing) and whether the predictor takes its viscous term implicitly for it.
+  double viscous_number(double dt) const;
+  bool implicit_predictor(double dt) const;
 
   // Checkpoint (docs/checkpoint-format.md, "Fluid state"): adds level 0 and everything the next step
   // reads — u, p^{n−½}, the lagged φ of both projections (the Brown–Cortez–Minion correction and the
@@ -99,6 +114,7 @@ class INSLevelIntegrator {
   void fill_scalar_ghosts(amr::LevelData<D>& q, const ScalarBc<D>& bc, double time);
   void build_tangential_correction(amr::LevelData<D>& phi_lag, double dt);
   CellPoisson<D>& helmholtz(int c, double dt);
+  CellPoisson<D>& predictor_helmholtz(int c, double dt);
 
   using PhiData = typename BoundaryState<D>::PhiData;
 
@@ -118,6 +134,8 @@ class INSLevelIntegrator {
   std::unique_ptr<CellPoisson<D>> poisson_;
   std::array<std::unique_ptr<CellPoisson<D>>, D> helmholtz_;
   double helmholtz_dt_ = -1;
+  std::array<std::unique_ptr<CellPoisson<D>>, D> predictor_;  // (2ρ/Δt − μL), implicit predictor
+  double predictor_dt_ = -1;
   // Boundary conditions (shared with INSHierarchyIntegrator).
   BoundaryState<D> bs_;
   double time_ = 0;

@@ -141,13 +141,15 @@ TEST(FluidRestart, CheckpointOfAnotherSceneKindDimensionOrGridIsAnInputErrorNami
 }
 
 TEST(FluidRestart, DivergedRunNamesTheStepAndKeepsItsLastFiniteCheckpoint) {
-  // Δt = 10 on a 16² cavity with the CFL check lifted: Courant number 160; the velocity overflows in
+  // Δt = 10 on a 16² cavity with the CFL check lifted and the explicit predictor (νΔt/h² ≈ 26, which
+  // the implicit predictor would survive): Courant number 160; the velocity overflows in
   // the third step (measured), after checkpoints at steps 1 and 2.
   TempDir dir;
   const auto a = dir / "a";
   std::string err;
   const int rc = run_err(cmd("lid_cavity_2d",
-                             "--set grid.n=16 --set time.dt=10 --set fluid.max_cfl=1e300 "
+                             "--set grid.n=16 --set time.dt=10 --set fluid.max_cfl=1e300 --set "
+                             "fluid.implicit_predictor_above=1e300 "
                              "--set output.checkpoint_interval=1 --set time.max_steps=50",
                              a),
                          dir / "err", err);
