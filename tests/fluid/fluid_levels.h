@@ -15,7 +15,8 @@ amr::Level<D> periodic_level(int n, int box) {
   hi.fill(1.0);
   std::array<bool, D> per;
   per.fill(true);
-  L.geom = amr::Geometry<D>(amr::Box<D>(amr::IntVect<D>::zero(), amr::IntVect<D>::constant(n - 1)), lo, hi, per);
+  L.geom =
+      amr::Geometry<D>(amr::Box<D>(amr::IntVect<D>::zero(), amr::IntVect<D>::constant(n - 1)), lo, hi, per);
   L.layout = amr::Layout<D>(amr::tile(L.geom.domain, box));
   L.owners.assign(L.layout.size(), 0);
   return L;

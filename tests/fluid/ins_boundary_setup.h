@@ -9,31 +9,9 @@
 #include "amr/Composite.h"
 #include "composite_setup.h"
 #include "fluid/INSHierarchyIntegrator.h"
+#include "taylor_green_walls.h"
 
 namespace valveflow::fluid::testing {
-
-constexpr double tgd_nu = 0.05;
-
-inline double tgd_F(double t) { return std::exp(-2 * M_PI * M_PI * tgd_nu * t); }
-inline double tgd_u(const std::array<double, 2>& x, int c, double t) {
-  return c == 0 ? -std::cos(M_PI * x[0]) * std::sin(M_PI * x[1]) * tgd_F(t)
-                : std::sin(M_PI * x[0]) * std::cos(M_PI * x[1]) * tgd_F(t);
-}
-inline double tgd_p(const std::array<double, 2>& x, double t) {
-  return -0.25 * (std::cos(2 * M_PI * x[0]) + std::cos(2 * M_PI * x[1])) * tgd_F(t) * tgd_F(t);
-}
-
-inline VelocityBoundary<2> tgd_boundary(const amr::Geometry<2>& g) {
-  VelocityBoundary<2> bc(g);
-  for (int a = 0; a < 2; ++a)
-    for (int s = 0; s < 2; ++s) {
-      BoundaryRegion<2> r;
-      r.velocity = tgd_u;
-      r.key = "taylor_green_dirichlet";
-      bc.add(a, s, r);
-    }
-  return bc;
-}
 
 // No-slip walls in y, a parabolic inflow over part of x = 0 (the rest a wall), a traction side at
 // x = 1 with a pressure that varies in time.
@@ -75,13 +53,14 @@ inline TGDErrors tgd_errors(INSHierarchyIntegrator<2>& ins, double t, double dt)
   TGDErrors e;
   e.u = amr::composite_vector_norms<2>(
       h, f, ins.velocity_field(), 0, 2,
-      [&](double v, const std::array<double, 2>& x, int c) { return v - tgd_u(x, c, t); });
+      [&](double v, const std::array<double, 2>& x, int c) { return v - tg_walls_u(x, c, t); });
   const double tp = t - 0.5 * dt;
   const double pm = amr::composite_integral<2>(h, f, ins.pressure_field(), 0);
-  const double pem = amr::composite_integral<2>(
-      h, f, ins.pressure_field(), 0, [&](double, const std::array<double, 2>& x) { return tgd_p(x, tp); });
+  const double pem =
+      amr::composite_integral<2>(h, f, ins.pressure_field(), 0,
+                                 [&](double, const std::array<double, 2>& x) { return tg_walls_p(x, tp); });
   e.p = amr::composite_norms<2>(h, f, ins.pressure_field(), 0, [&](double v, const std::array<double, 2>& x) {
-    return (v - pm) - (tgd_p(x, tp) - pem);
+    return (v - pm) - (tg_walls_p(x, tp) - pem);
   });
   e.div = ins.max_divergence();
   return e;
@@ -90,9 +69,9 @@ inline TGDErrors tgd_errors(INSHierarchyIntegrator<2>& ins, double t, double dt)
 // The vortex to t_end at Δt = h_finest/2 on configuration c (non-periodic) refined by `scale`.
 inline TGDErrors tgd_run(const Config<2>& c, int scale, double t_end, Comm comm = Comm()) {
   auto h = make_hierarchy(c, scale, comm);
-  INSHierarchyIntegrator<2> ins(*h, FluidProperties{1.0, tgd_nu}, tgd_options(),
-                                tgd_boundary(h->geometry(0)));
-  ins.initialize([](const auto& x, int comp) { return tgd_u(x, comp, 0.0); });
+  INSHierarchyIntegrator<2> ins(*h, FluidProperties{1.0, tg_walls_nu}, tgd_options(),
+                                tg_walls_boundary(h->geometry(0)));
+  ins.initialize([](const auto& x, int comp) { return tg_walls_u(x, comp, 0.0); });
   double hf = 1.0 / (c.n0 * scale);
   for (std::size_t l = 0; l < c.boxes.size(); ++l) hf /= c.ratios[l];
   const int steps = static_cast<int>(std::ceil(t_end / (0.5 * hf) - 1e-9));

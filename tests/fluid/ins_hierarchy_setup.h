@@ -85,4 +85,38 @@ inline TGErrors tg_run(const Config<2>& c, int scale, AdvectionScheme scheme, do
   return tg_errors(*r.ins, t_end, r.dt);
 }
 
+// The largest differences of u and p, and max|u|, between a run distributed over the ranks (`par`)
+// and the same run held whole on every rank (`one`, on MPI_COMM_SELF), over the valid cells of every
+// level: the measure of the 2-rank tests.
+struct RankDifferences {
+  double du = 0, dp = 0, umax = 0;
+};
+inline RankDifferences rank_differences(const INSHierarchyIntegrator<2>& par,
+                                        const INSHierarchyIntegrator<2>& one) {
+  RankDifferences r;
+  for (int l = 0; l < par.hierarchy().num_levels(); ++l) {
+    const amr::LevelData<2>& u = par.fields()(par.velocity_field(), l);
+    const amr::LevelData<2>& u1 = one.fields()(one.velocity_field(), l);
+    const amr::LevelData<2>& p = par.fields()(par.pressure_field(), l);
+    const amr::LevelData<2>& p1 = one.fields()(one.pressure_field(), l);
+    for (int li = 0; li < u.num_local(); ++li) {
+      const int lj = u1.local_index(u.box_index(li));
+      if (lj < 0) {  // `one` must hold every box
+        r.du = r.dp = INFINITY;
+        continue;
+      }
+      amr::for_each_cell(u.patch(li).box(), [&](const amr::IntVect<2>& i) {
+        for (int k = 0; k < 2; ++k) {
+          r.du = std::max(r.du, std::abs(u.patch(li)(i, k) - u1.patch(lj)(i, k)));
+          r.umax = std::max(r.umax, std::abs(u.patch(li)(i, k)));
+        }
+        r.dp = std::max(r.dp, std::abs(p.patch(li)(i) - p1.patch(lj)(i)));
+      });
+    }
+  }
+  const Comm comm = par.fields()(par.velocity_field(), 0).comm();
+  r.du = comm.max(r.du), r.dp = comm.max(r.dp), r.umax = comm.max(r.umax);
+  return r;
+}
+
 }  // namespace valveflow::fluid::testing

@@ -34,14 +34,14 @@ TGDErrors uniform_errors(int n, double t_end) {
   Config<2> c;
   c.n0 = n;
   auto h = make_hierarchy(c, 1);
-  INSLevelIntegrator<2> ins(h->level(0), FluidProperties{1.0, tgd_nu}, tgd_options(),
-                            tgd_boundary(h->geometry(0)));
-  ins.initialize([](const auto& x, int comp) { return tgd_u(x, comp, 0.0); });
+  INSLevelIntegrator<2> ins(h->level(0), FluidProperties{1.0, tg_walls_nu}, tgd_options(),
+                            tg_walls_boundary(h->geometry(0)));
+  ins.initialize([](const auto& x, int comp) { return tg_walls_u(x, comp, 0.0); });
   const int steps = static_cast<int>(std::ceil(t_end / (0.5 / n) - 1e-9));
   const double dt = t_end / steps;
   for (int s = 0; s < steps; ++s) ins.step(s * dt, dt);
-  INSHierarchyIntegrator<2> wrap(*h, FluidProperties{1.0, tgd_nu}, tgd_options(),
-                                 tgd_boundary(h->geometry(0)));
+  INSHierarchyIntegrator<2> wrap(*h, FluidProperties{1.0, tg_walls_nu}, tgd_options(),
+                                 tg_walls_boundary(h->geometry(0)));
   wrap.fields()(wrap.velocity_field(), 0).copy_from(ins.velocity(), 0, 0, 2);
   wrap.fields()(wrap.pressure_field(), 0).copy_from(ins.pressure(), 0, 0, 1);
   TGDErrors e = tgd_errors(wrap, t_end, dt);
