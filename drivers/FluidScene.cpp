@@ -1,6 +1,7 @@
 #include "drivers/FluidScene.h"
 
 #include "fluid/FlowErrors.h"
+#include "fluid/VorticityTags.h"
 
 #include <fmt/format.h>
 #include <mpi.h>
@@ -49,10 +50,11 @@ FluidSetup<D> make_fluid_level(const Scene& scene, RunContext& ctx, const std::s
   const Geometry<D>& gf = s.h->geometry(params.max_levels - 1);
   s.finest_dx = gf.dx(0);
   for (int d = 1; d < D; ++d) s.finest_dx = std::min(s.finest_dx, gf.dx(d));
+  s.tag_vorticity = scene.get_double("amr.tag_vorticity");
   if (params.max_levels > 1) {
-    if (params.fixed_boxes.empty())
+    if (params.fixed_boxes.empty() && !(s.tag_vorticity > 0))
       throw InputError(scene.where("amr.levels") + ": " + kind +
-                       " on more than one level needs amr.refine_boxes (the levels are fixed)");
+                       " on more than one level needs amr.refine_boxes or amr.tag_vorticity > 0");
     return s;
   }
   s.level = &s.h->set_level(0, chop(BoxList<D>{s.geom.domain}, params.max_box_size, params.blocking_factor));
@@ -64,7 +66,14 @@ std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy(
     FluidSetup<D>& s, const FluidProperties& props, const INSOptions& options, VelocityBoundary<D> bc,
     const std::function<double(const std::array<double, D>&, int)>& u0) {
   auto ins = std::make_unique<INSHierarchyIntegrator<D>>(*s.h, props, options, std::move(bc));
-  ins->initialize(u0);  // the levels are made by advance_fluid (from scratch, or from a checkpoint)
+  ins->initialize(u0);
+  if (s.tag_vorticity > 0) {
+    const double w = s.tag_vorticity;
+    INSHierarchyIntegrator<D>* p = ins.get();
+    ins->set_tagger([p, w](int l, const FieldSet<D>& f, std::vector<IntVect<D>>& tags) {
+      tag_vorticity(f(p->velocity_field(), l), p->hierarchy().level(l).geom, w, tags);
+    });
+  }  // the levels are made by advance_fluid (from scratch, or from a checkpoint)
   return ins;
 }
 
@@ -152,13 +161,18 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
   FluidRun<D, INSHierarchyIntegrator<D>> run(scene, ctx, ins, dt, false);
   if (!run.restore()) ins.init_from_scratch(0.0);
-  TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, {"max_du_dt", "max_div_u", "step_wall_s"});
+  const std::int64_t regrid_every = scene.get_int("amr.regrid_interval");
+  TimeSeries& ts =
+      ctx.open_timeseries({"step", "t", "dt"}, {"max_du_dt", "max_div_u", "levels", "cells", "step_wall_s"});
   std::vector<LevelData<D>> prev;
   double change = INFINITY;
   auto w0 = std::chrono::steady_clock::now();
   typename FluidRun<D, INSHierarchyIntegrator<D>>::Hooks hooks;
   hooks.more = [&] { return run.t() < t_end - 1e-12 * dt; };
   hooks.before = [&] {
+    // As taylor_green: before the step whose number is a multiple of the interval, so a restart
+    // regrids where the uninterrupted run did.
+    if (regrid_every > 0 && run.step() > 0 && run.step() % regrid_every == 0) ins.regrid(0, run.t());
     prev.clear();
     for (int l = 0; l < h.num_levels(); ++l) {
       const LevelData<D>& u = ins.fields()(uf, l);
@@ -180,7 +194,8 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
         });
     change = ctx.comm().max(c) / dt;
     if (run.step() % ts_every == 0)
-      ts.row({static_cast<double>(run.step()), run.t(), dt, change, ins.max_divergence(), wall});
+      ts.row({static_cast<double>(run.step()), run.t(), dt, change, ins.max_divergence(),
+              static_cast<double>(h.num_levels()), static_cast<double>(h.num_cells()), wall});
     return !(steady_tol > 0 && change < steady_tol);
   };
   run.run(hooks);

@@ -25,19 +25,20 @@ struct FluidSetup {
   std::unique_ptr<amr::Hierarchy<D>> h;
   const amr::Level<D>* level = nullptr;  // level 0 of a uniform grid; null for a hierarchy
   double finest_dx = 0;                  // smallest spacing of the finest level
+  double tag_vorticity = 0;              // amr.tag_vorticity: refine where |ω| exceeds it (0: no tags)
   bool amr() const { return level == nullptr; }
 };
 
 // The uniform level of a `kind` scene in D dimensions with every axis non-periodic, or (amr.levels > 1)
-// the empty hierarchy whose levels come from amr.refine_boxes through init_from_scratch (see
-// make_fluid_hierarchy) when allow_amr; InputError (naming dim, amr.levels, amr.refine_boxes or
-// domain.periodic) otherwise.
+// the empty hierarchy whose levels come from amr.refine_boxes, or from the cells where |ω| exceeds
+// amr.tag_vorticity, through init_from_scratch (see make_fluid_hierarchy) when allow_amr; InputError
+// (naming dim, amr.levels, amr.refine_boxes or domain.periodic) otherwise.
 template <int D>
 FluidSetup<D> make_fluid_level(const Scene& scene, RunContext& ctx, const std::string& kind,
                                bool allow_amr = false);
 
-// The hierarchy integrator of an amr() setup with the boundary bc, initialised with u0 and its levels
-// made (Hierarchy::init_from_scratch over the fixed refine boxes).
+// The hierarchy integrator of an amr() setup with the boundary bc, initialised with u0, tagging by
+// s.tag_vorticity when positive (fluid/VorticityTags.h); advance_fluid makes its levels.
 template <int D>
 std::unique_ptr<fluid::INSHierarchyIntegrator<D>> make_fluid_hierarchy(
     FluidSetup<D>& s, const fluid::FluidProperties& props, const fluid::INSOptions& options,
@@ -51,7 +52,8 @@ fluid::INSOptions fluid_options(const Scene& scene);
 double fluid_time_step(const Scene& scene, double h, double U);
 
 // Advances to time.end (or time.max_steps), or until max|Δu|/Δt < steady_tol when that is positive,
-// writing timeseries.csv (with the kinetic energy on one level) and the common summary entries,
+// writing timeseries.csv (with the kinetic energy on one level, the levels and cells on a hierarchy,
+// which regrids every amr.regrid_interval steps) and the common summary entries,
 // state_digest (u and p) included; Δt follows time.cfl_violation (CflPolicy.h) on one level. Continues
 // from --restart and writes checkpoints (FluidRun.h). Returns the last max|Δu|/Δt.
 template <int D>

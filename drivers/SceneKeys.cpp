@@ -159,6 +159,10 @@ std::vector<KeyDecl> common_keys() {
           .in(Range::at_least(0)),
       int_key("amr.regrid_interval", 0, "-", "steps between regrids (0: grids never change)")
           .in(Range::at_least(0)),
+      double_key("amr.tag_vorticity", 0.0, "1/s",
+                 "refine the cells where |vorticity| exceeds this (0: none), at the start and every "
+                 "amr.regrid_interval steps; the fluid scenes (taylor_green.tag_vorticity, when set, wins)")
+          .in(Range::at_least(0)),
       doubles_key("amr.refine_boxes", {}, "cm",
                   "fixed refined regions, flat: per region `level, lo..., hi...` (1 + 2*dim numbers)"),
 

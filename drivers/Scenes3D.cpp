@@ -1,4 +1,5 @@
-// The 3D scenes with physical boundaries on one level:
+// The 3D scenes with physical boundaries, on one level or (amr.levels > 1) on a hierarchy over
+// amr.refine_boxes or vorticity tags (amr.tag_vorticity) with INSHierarchyIntegrator:
 //   ethier_steinman   the exact unsteady 3D flow of Ethier & Steinman (1994) on [−1,1]³ (NUMERICS §2.1,
 //                     with the minus sign of the pressure) with its velocity prescribed on every face;
 //                     summary.json has the u and p errors;
@@ -12,6 +13,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "amr/Composite.h"
+#include "amr/PointSampler.h"
 #include "drivers/BoundaryKeys.h"
 #include "drivers/FluidScene.h"
 #include "drivers/Runners.h"
@@ -22,6 +25,20 @@ using namespace amr;
 using namespace fluid;
 
 namespace {
+
+// u on a hierarchy at physical points (PointSampler: the finest level containing each, multi-linear),
+// components [c0, c0+nc), values[p * nc + c].
+std::vector<double> sample_velocity(const INSHierarchyIntegrator<3>& ins,
+                                    const std::vector<PointSampler<3>::Point>& pts, int c0, int nc) {
+  const Hierarchy<3>& h = ins.hierarchy();
+  std::vector<const Level<3>*> levels;
+  std::vector<const LevelData<3>*> data;
+  for (int l = 0; l < h.num_levels(); ++l) {
+    levels.push_back(&h.level(l));
+    data.push_back(&ins.fields()(ins.velocity_field(), l));
+  }
+  return PointSampler<3>(levels, pts).sample(data, c0, nc);
+}
 
 // ------------------------------------------------------------------ ethier_steinman
 // NUMERICS §2.1 for ρ = 1 (p kinematic); the pressure with the minus sign.
@@ -46,7 +63,7 @@ struct EthierSteinman {
 class EthierSteinmanRunner : public SceneRunner {
  public:
   void run(const Scene& scene, RunContext& ctx) override {
-    FluidSetup<3> S = make_fluid_level<3>(scene, ctx, "ethier_steinman");
+    FluidSetup<3> S = make_fluid_level<3>(scene, ctx, "ethier_steinman", true);
     const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
     EthierSteinman es;
     es.a = scene.get_double("ethier.a");
@@ -60,23 +77,31 @@ class EthierSteinmanRunner : public SceneRunner {
         r.key = "ethier_steinman";
         bc.add(a, s, r);
       }
-    INSLevelIntegrator<3> ins(*S.level, FluidProperties{rho, mu}, fluid_options(scene), bc);
-    ins.initialize([&](const std::array<double, 3>& x, int c) { return es.u(x, c, 0.0); });
+    const auto u0 = [&](const std::array<double, 3>& x, int c) { return es.u(x, c, 0.0); };
     // Velocity scale: the bound 2|a| e^{|a| L} of each component on the domain at t = 0.
     double L = 0;
     for (int k = 0; k < 3; ++k) L = std::max({L, std::abs(S.geom.prob_lo[k]), std::abs(S.geom.prob_hi[k])});
     const double U = 2 * std::abs(es.a) * std::exp(std::abs(es.a) * L);
     const double t_end = scene.get_double("time.end");
-    const double dt0 = fluid_time_step(scene, S.geom.dx(0), U);
+    const double dt0 = fluid_time_step(scene, S.finest_dx, U);
     const double dt = t_end / std::ceil(t_end / dt0 - 1e-9);
     std::int64_t step = 0;
     double t = 0;
-    advance_fluid<3>(scene, ctx, ins, dt, 0.0, step, t);
-    // p^{n+½} compared at t − Δt/2; the exact p is kinematic, so times ρ.
-    const double tp = t - 0.5 * dt;
-    exact_errors<3>(
-        ctx, ins, [&](const std::array<double, 3>& x, int c) { return es.u(x, c, t); },
-        [&](const std::array<double, 3>& x) { return rho * es.p(x, tp); });
+    auto finish = [&](auto& ins) {
+      advance_fluid<3>(scene, ctx, ins, dt, 0.0, step, t);
+      // p^{n+½} compared at t − Δt/2; the exact p is kinematic, so times ρ.
+      const double tp = t - 0.5 * dt;
+      exact_errors<3>(
+          ctx, ins, [&](const std::array<double, 3>& x, int c) { return es.u(x, c, t); },
+          [&](const std::array<double, 3>& x) { return rho * es.p(x, tp); });
+    };
+    if (S.amr()) {
+      finish(*make_fluid_hierarchy<3>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, u0));
+    } else {
+      INSLevelIntegrator<3> ins(*S.level, FluidProperties{rho, mu}, fluid_options(scene), bc);
+      ins.initialize(u0);
+      finish(ins);
+    }
   }
 };
 
@@ -124,12 +149,11 @@ bool whole_pressure_duct(const Scene& scene) {
 class PoiseuillePipeRunner : public SceneRunner {
  public:
   void run(const Scene& scene, RunContext& ctx) override {
-    FluidSetup<3> S = make_fluid_level<3>(scene, ctx, "poiseuille_pipe");
+    FluidSetup<3> S = make_fluid_level<3>(scene, ctx, "poiseuille_pipe", true);
     const auto& g = S.geom;
     const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
     VelocityBoundary<3> bc = scene_boundary<3>(scene, g);
-    INSLevelIntegrator<3> ins(*S.level, FluidProperties{rho, mu}, fluid_options(scene), bc);
-    ins.initialize([](const std::array<double, 3>&, int) { return 0.0; });
+    const auto zero = [](const std::array<double, 3>&, int) { return 0.0; };
     const double Lx = g.prob_hi[0] - g.prob_lo[0];
     Duct duct;
     duct.G = (scene.get_double("boundary.x_lo.pressure") - scene.get_double("boundary.x_hi.pressure")) / Lx;
@@ -139,35 +163,67 @@ class PoiseuillePipeRunner : public SceneRunner {
     // Velocity scale for the time step: the duct's peak, 0.0737 G a²/μ for a square of side a, bounded
     // by the plane-channel peak G c²/8μ of the narrower side.
     const double U = std::max(1e-12, std::abs(duct.G) * std::pow(std::min(duct.b, duct.c), 2) / (8 * mu));
-    const double dt = fluid_time_step(scene, g.dx(0), U);
+    const double dt = fluid_time_step(scene, S.finest_dx, U);
     std::int64_t step = 0;
-    double t = 0;
+    double t = 0, change = 0, q_mid = 0, q_in = 0, q_out = 0;
     const double tol = scene.get_double("pipe.steady_tol");
-    const double change = advance_fluid<3>(scene, ctx, ins, dt, tol, step, t);
-    // Flux through the x = lo face and through the mid cross-section (cell averages of the two
-    // planes beside it, n even).
-    const int n0 = g.domain.size(0), n1 = g.domain.size(1), n2 = g.domain.size(2);
-    const std::vector<double> u = gather_cells<3>(ins.velocity(), 0, *S.level);
-    const double dA = g.dx(1) * g.dx(2);
-    double q_mid = 0;
-    for (int k = 0; k < n2; ++k)
-      for (int j = 0; j < n1; ++j) {
-        const std::size_t row = static_cast<std::size_t>((k * n1 + j) * n0);
-        q_mid += 0.5 * (u[row + n0 / 2 - 1] + u[row + n0 / 2]) * dA;
+    std::unique_ptr<INSHierarchyIntegrator<3>> hins;
+    std::unique_ptr<INSLevelIntegrator<3>> lins;
+    if (S.amr()) {
+      hins = make_fluid_hierarchy<3>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, zero);
+      change = advance_fluid<3>(scene, ctx, *hins, dt, tol, step, t);
+      // The flux averaged over x: the composite integral of u over the box over its length (the same
+      // as the mid cross-section's at steady state, to the divergence the projections leave); the
+      // face fluxes from samples at the finest level's first cell centres in x, over the finest
+      // (y, z) cell centres.
+      const Hierarchy<3>& h = hins->hierarchy();
+      q_mid = composite_integral<3>(h, hins->fields(), hins->velocity_field(), 0) / Lx;
+      const Geometry<3>& gf = h.geometry(h.max_levels() - 1);
+      for (int side = 0; side < 2; ++side) {
+        const double x = side == 0 ? gf.center(0, gf.domain.lo[0]) : gf.center(0, gf.domain.hi[0]);
+        std::vector<PointSampler<3>::Point> pts;
+        for (int k = gf.domain.lo[2]; k <= gf.domain.hi[2]; ++k)
+          for (int j = gf.domain.lo[1]; j <= gf.domain.hi[1]; ++j)
+            pts.push_back({x, gf.center(1, j), gf.center(2, k)});
+        double q = 0;
+        for (double v : sample_velocity(*hins, pts, 0, 1)) q += v * gf.dx(1) * gf.dx(2);
+        (side == 0 ? q_in : q_out) = q;
       }
+    } else {
+      lins = std::make_unique<INSLevelIntegrator<3>>(*S.level, FluidProperties{rho, mu}, fluid_options(scene),
+                                                     bc);
+      lins->initialize(zero);
+      change = advance_fluid<3>(scene, ctx, *lins, dt, tol, step, t);
+      // Flux through the x = lo face and through the mid cross-section (cell averages of the two
+      // planes beside it, n even).
+      const int n0 = g.domain.size(0), n1 = g.domain.size(1), n2 = g.domain.size(2);
+      const std::vector<double> u = gather_cells<3>(lins->velocity(), 0, *S.level);
+      const double dA = g.dx(1) * g.dx(2);
+      for (int k = 0; k < n2; ++k)
+        for (int j = 0; j < n1; ++j) {
+          const std::size_t row = static_cast<std::size_t>((k * n1 + j) * n0);
+          q_mid += 0.5 * (u[row + n0 / 2 - 1] + u[row + n0 / 2]) * dA;
+        }
+      q_in = flux_through_x(*lins, 0);
+      q_out = flux_through_x(*lins, 1);
+    }
     ctx.summary().set_instrument("flux_mid", q_mid);
-    ctx.summary().set_instrument("flux_in", flux_through_x(ins, 0));
-    ctx.summary().set_instrument("flux_out", flux_through_x(ins, 1));
+    ctx.summary().set_instrument("flux_in", q_in);
+    ctx.summary().set_instrument("flux_out", q_out);
     ctx.summary().set_instrument("steady", change < tol ? 1.0 : 0.0);
     if (whole_pressure_duct(scene)) {
       const double Q = duct.flux(), p_in = scene.get_double("boundary.x_lo.pressure");
       ctx.summary().set_instrument("flux_exact", Q);
       ctx.summary().set_instrument("flux_rel_error", std::abs(q_mid - Q) / std::abs(Q));
       const double y0 = g.prob_lo[1], z0 = g.prob_lo[2], x0 = g.prob_lo[0];
-      exact_errors<3>(
-          ctx, ins,
-          [&](const std::array<double, 3>& x, int c) { return c == 0 ? duct.u(x[1] - y0, x[2] - z0) : 0.0; },
-          [&](const std::array<double, 3>& x) { return p_in - duct.G * (x[0] - x0); });
+      const auto ue = [&](const std::array<double, 3>& x, int c) {
+        return c == 0 ? duct.u(x[1] - y0, x[2] - z0) : 0.0;
+      };
+      const auto pe = [&](const std::array<double, 3>& x) { return p_in - duct.G * (x[0] - x0); };
+      if (hins)
+        exact_errors<3>(ctx, *hins, ue, pe);
+      else
+        exact_errors<3>(ctx, *lins, ue, pe);
     }
   }
 
@@ -190,45 +246,81 @@ class PoiseuillePipeRunner : public SceneRunner {
 
 // ------------------------------------------------------------------ lid_cavity in 3D
 void run_lid_cavity_3d(const Scene& scene, RunContext& ctx) {
-  FluidSetup<3> S = make_fluid_level<3>(scene, ctx, "lid_cavity");
+  FluidSetup<3> S = make_fluid_level<3>(scene, ctx, "lid_cavity", true);
   const auto& g = S.geom;
   const double Re = scene.get_double("cavity.reynolds"), rho = scene.get_double("fluid.rho");
   const double side = g.prob_hi[0] - g.prob_lo[0];
   VelocityBoundary<3> bc = scene_boundary<3>(scene, g);
-  INSLevelIntegrator<3> ins(*S.level, FluidProperties{rho, rho * side / Re}, fluid_options(scene), bc);
-  ins.initialize([](const std::array<double, 3>&, int) { return 0.0; });
-  const double dt = fluid_time_step(scene, g.dx(0), 1.0);
+  const FluidProperties props{rho, rho * side / Re};
+  const auto zero = [](const std::array<double, 3>&, int) { return 0.0; };
+  const double dt = fluid_time_step(scene, S.finest_dx, 1.0);
   std::int64_t step = 0;
-  double t = 0;
+  double t = 0, change = 0;
   const double tol = scene.get_double("cavity.steady_tol");
-  const double change = advance_fluid<3>(scene, ctx, ins, dt, tol, step, t);
-  // Centre lines through the middle of the cube (n even: the mean of the four cell lines around it):
-  // u(y) on x = z = ½ and v(x) on y = z = ½, with the wall and lid values at the ends.
+  // Centre lines through the middle of the cube: u(y) on x = z = ½ and v(x) on y = z = ½, with the
+  // wall and lid values at the ends. The mirror test reads level 0 (on a hierarchy its covered cells
+  // hold the fine averages, so it sees the fine solution wherever the refine boxes are themselves
+  // mirror-symmetric about z = ½).
+  std::vector<double> ys, uc, xs, vc;
+  std::vector<double> u, v, w;
+  const Level<3>* level0 = S.level;
+  std::unique_ptr<INSHierarchyIntegrator<3>> hins;
+  std::unique_ptr<INSLevelIntegrator<3>> lins;
   const int n0 = g.domain.size(0), n1 = g.domain.size(1), n2 = g.domain.size(2);
   const auto idx = [&](int i, int j, int k) { return static_cast<std::size_t>((k * n1 + j) * n0 + i); };
-  const std::vector<double> u = gather_cells<3>(ins.velocity(), 0, *S.level),
-                            v = gather_cells<3>(ins.velocity(), 1, *S.level),
-                            w = gather_cells<3>(ins.velocity(), 2, *S.level);
-  const auto mid4 = [&](const std::vector<double>& q, int axis, int m) {
-    double s = 0;
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) {
-        const int p1 = (axis == 0 ? n1 : n0) / 2 - 1 + a, p2 = n2 / 2 - 1 + b;
-        s += axis == 1 ? q[idx(p1, m, p2)] : q[idx(m, p1, p2)];
-      }
-    return 0.25 * s;
-  };
+  if (S.amr()) {
+    hins = make_fluid_hierarchy<3>(S, props, fluid_options(scene), bc, zero);
+    change = advance_fluid<3>(scene, ctx, *hins, dt, tol, step, t);
+    // Sampled at the cell centres of the finest spacing (PointSampler: multi-linear, the finest level
+    // there; on the centre lines that is the mean of the four cell lines around them).
+    const Hierarchy<3>& h = hins->hierarchy();
+    const int nf = h.geometry(h.max_levels() - 1).domain.size(0);
+    std::vector<PointSampler<3>::Point> pts;
+    const double mid = 0.5 * side;
+    for (int k = 0; k < nf; ++k) {
+      const double s = (k + 0.5) / nf * side;
+      pts.push_back({g.prob_lo[0] + mid, g.prob_lo[1] + s, g.prob_lo[2] + mid});
+      pts.push_back({g.prob_lo[0] + s, g.prob_lo[1] + mid, g.prob_lo[2] + mid});
+    }
+    const std::vector<double> val = sample_velocity(*hins, pts, 0, 2);
+    for (int k = 0; k < nf; ++k) {
+      ys.push_back((k + 0.5) / nf), uc.push_back(val[(2 * k) * 2 + 0]);
+      xs.push_back((k + 0.5) / nf), vc.push_back(val[(2 * k + 1) * 2 + 1]);
+    }
+    level0 = &h.level(0);
+    const LevelData<3>& u0 = hins->fields()(hins->velocity_field(), 0);
+    u = gather_cells<3>(u0, 0, *level0), v = gather_cells<3>(u0, 1, *level0),
+    w = gather_cells<3>(u0, 2, *level0);
+  } else {
+    lins = std::make_unique<INSLevelIntegrator<3>>(*S.level, props, fluid_options(scene), bc);
+    lins->initialize(zero);
+    change = advance_fluid<3>(scene, ctx, *lins, dt, tol, step, t);
+    u = gather_cells<3>(lins->velocity(), 0, *S.level), v = gather_cells<3>(lins->velocity(), 1, *S.level),
+    w = gather_cells<3>(lins->velocity(), 2, *S.level);
+    // n even: the mean of the four cell lines around the centre line.
+    const auto mid4 = [&](const std::vector<double>& q, int axis, int m) {
+      double s = 0;
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) {
+          const int p1 = (axis == 0 ? n1 : n0) / 2 - 1 + a, p2 = n2 / 2 - 1 + b;
+          s += axis == 1 ? q[idx(p1, m, p2)] : q[idx(m, p1, p2)];
+        }
+      return 0.25 * s;
+    };
+    for (int j = 0; j < n1; ++j)
+      ys.push_back((g.center(1, j) - g.prob_lo[1]) / side), uc.push_back(mid4(u, 1, j));
+    for (int i = 0; i < n0; ++i)
+      xs.push_back((g.center(0, i) - g.prob_lo[0]) / side), vc.push_back(mid4(v, 0, i));
+  }
   const double lid = bc.velocity(
       1, 1, {0.5 * (g.prob_lo[0] + g.prob_hi[0]), g.prob_hi[1], 0.5 * (g.prob_lo[2] + g.prob_hi[2])}, 0, t);
   if (ctx.is_root()) {
     std::ofstream pu(ctx.out_dir() / "probe_u_vertical.csv"), pv(ctx.out_dir() / "probe_v_horizontal.csv");
     pu << "y,u\n" << fmt::format("{:.6f},{:.8e}\n", 0.0, 0.0);
-    for (int j = 0; j < n1; ++j)
-      pu << fmt::format("{:.6f},{:.8e}\n", (g.center(1, j) - g.prob_lo[1]) / side, mid4(u, 1, j));
+    for (std::size_t k = 0; k < ys.size(); ++k) pu << fmt::format("{:.6f},{:.8e}\n", ys[k], uc[k]);
     pu << fmt::format("{:.6f},{:.8e}\n", 1.0, lid);
     pv << "x,v\n" << fmt::format("{:.6f},{:.8e}\n", 0.0, 0.0);
-    for (int i = 0; i < n0; ++i)
-      pv << fmt::format("{:.6f},{:.8e}\n", (g.center(0, i) - g.prob_lo[0]) / side, mid4(v, 0, i));
+    for (std::size_t k = 0; k < xs.size(); ++k) pv << fmt::format("{:.6f},{:.8e}\n", xs[k], vc[k]);
     pv << fmt::format("{:.6f},{:.8e}\n", 1.0, 0.0);
   }
   // The lid moves in x, so the flow is mirror-symmetric about z = ½: u, v even and w odd in z.
@@ -240,7 +332,7 @@ void run_lid_cavity_3d(const Scene& scene, RunContext& ctx) {
         asym = std::max({asym, std::abs(u[a] - u[b]), std::abs(v[a] - v[b]), std::abs(w[a] + w[b])});
         umax = std::max(umax, std::abs(u[a]));
       }
-  for (int j = 0; j < n1; ++j) umin = std::min(umin, mid4(u, 1, j));
+  for (double x : uc) umin = std::min(umin, x);
   ctx.summary().set_instrument("z_mirror_asymmetry", asym / std::max(umax, 1e-300));
   ctx.summary().set_instrument("centerline_u_min", umin);
   ctx.summary().set_instrument("steady", change < tol ? 1.0 : 0.0);

@@ -21,6 +21,7 @@
 #include "fluid/INSHierarchyIntegrator.h"
 #include "fluid/INSLevelIntegrator.h"
 #include "fluid/Operators.h"
+#include "fluid/VorticityTags.h"
 
 namespace valveflow::driver {
 
@@ -61,38 +62,15 @@ struct Vortex {
   }
 };
 
-// |ω| from centred differences inside each patch (edge cells of a patch use one-sided ones): cells
-// of level l above `threshold` are tagged.
-template <int D>
-void tag_vorticity(const LevelData<D>& u, const Geometry<D>& g, double threshold,
-                   std::vector<IntVect<D>>& tags) {
-  for (int li = 0; li < u.num_local(); ++li) {
-    const CellData<D>& p = u.patch(li);
-    const Box<D>& B = p.box();
-    auto diff = [&](const IntVect<D>& i, int c, int d) {
-      const IntVect<D> e = IntVect<D>::unit(d);
-      const IntVect<D> lo = i[d] > B.lo[d] ? i - e : i, hi = i[d] < B.hi[d] ? i + e : i;
-      return (p(hi, c) - p(lo, c)) / (g.dx(d) * (hi[d] - lo[d]));
-    };
-    for_each_cell(B, [&](const IntVect<D>& i) {
-      double w2 = 0;
-      for (int a = 0; a < D; ++a)
-        for (int b = a + 1; b < D; ++b) {
-          const double w = diff(i, b, a) - diff(i, a, b);
-          w2 += w * w;
-        }
-      if (std::sqrt(w2) > threshold) tags.push_back(i);
-    });
-  }
-}
-
 // amr.levels > 1: INSHierarchyIntegrator on fixed refine boxes (amr.refine_boxes) or on cells of
 // vorticity magnitude above taylor_green.tag_vorticity, regridded every amr.regrid_interval steps.
 template <int D>
 void run_tg_amr(const Scene& scene, RunContext& ctx) {
   const Geometry<D> geom = scene_geometry<D>(scene);
   const auto params = scene_hierarchy_params<D>(scene);
-  const double tag_w = scene.get_double("taylor_green.tag_vorticity");
+  const double tag_w = scene.get_double("taylor_green.tag_vorticity") > 0
+                           ? scene.get_double("taylor_green.tag_vorticity")
+                           : scene.get_double("amr.tag_vorticity");
   if (params.fixed_boxes.empty() && !(tag_w > 0))
     throw InputError(
         scene.where("amr.levels") +
@@ -114,7 +92,7 @@ void run_tg_amr(const Scene& scene, RunContext& ctx) {
   ins.initialize([&](const std::array<double, D>& x, int c) { return v.u(x, c, 0.0); });
   if (tag_w > 0)
     ins.set_tagger([&](int l, const FieldSet<D>& f, std::vector<IntVect<D>>& tags) {
-      tag_vorticity(f(ins.velocity_field(), l), h.level(l).geom, tag_w, tags);
+      fluid::tag_vorticity(f(ins.velocity_field(), l), h.level(l).geom, tag_w, tags);
     });
 
   const double t_end = scene.get_double("time.end");

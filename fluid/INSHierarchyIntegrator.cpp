@@ -69,9 +69,8 @@ INSHierarchyIntegrator<D>::INSHierarchyIntegrator(amr::Hierarchy<D>& h, const Fl
     throw InputError(
         "INSHierarchyIntegrator: the boundary conditions were made for another geometry than level 0's");
   bs_->boundary().validate(0.0);
-  if (options.fringe_width != 0)
-    throw InputError("fluid fringe width must be 0 on a hierarchy (amr.levels > 1) so far, got " +
-                     std::to_string(options.fringe_width));
+  if (options.fringe_width < 0)
+    throw InputError("fluid fringe width must be >= 0 cells, got " + std::to_string(options.fringe_width));
   if (!(props.rho > 0)) throw InputError("fluid density must be positive, got " + std::to_string(props.rho));
   if (!(props.mu > 0)) throw InputError("fluid viscosity must be positive, got " + std::to_string(props.mu));
   solver_.rel_tol = options.solver.rel_tol;
@@ -105,6 +104,7 @@ INSHierarchyIntegrator<D>::INSHierarchyIntegrator(amr::Hierarchy<D>& h, const Fl
   u0_ = add("u0", D, 0);
   phi_inc_ = add("phi_inc", 1, 1);
   phi_full_ = add("phi_full", 1, 1);
+  if (options.fringe_width > 0) fringe_ = add("fringe", D, 0);
   for (int l = 0; l < h.num_levels(); ++l) fields_.make_level(l, h.level(l));
 }
 
@@ -238,13 +238,22 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
   for (int c = 0; c < D; ++c)
     composite_laplacian<D>(h_, F(u_), c, F(lap_), c, bs.velocity_bc(c), t);  // L u^n
   fill_velocity(u_, t);
+  // Fringe force (2.58)–(2.61) on every level, within options_.fringe_width cells of that level of a
+  // prescribed-velocity side: a fine level at a side forces its own cells, a coarse one its cells
+  // (covered ones too, which the average down replaces).
+  const bool fringe = options_.fringe_width > 0;
+  if (fringe)
+    for (int l = 0; l < nl; ++l)
+      bs.fringe_force(fields_(fringe_, l), fields_(u_, l), h_.level(l).geom, t, dt, rho,
+                      options_.fringe_width);
   {
     Stopwatch w(stats_.advection_s);
-    // q = u + (Δt/2ρ)(−Gp + μLu): cell values half a step on, so traced face states sit at t^{n+½}.
+    // q = u + (Δt/2ρ)(−Gp + μLu + f): cell values half a step on, so traced face states sit at t^{n+½}.
     for (int l = 0; l < nl; ++l) {
       const double k = 0.5 * dt / rho;
       axpby(1.0, fields_(u_, l), 0, -k, fields_(grad_, l), 0, fields_(q_pred_, l), 0, D);
       axpby(1.0, fields_(q_pred_, l), 0, k * mu, fields_(lap_, l), 0, fields_(q_pred_, l), 0, D);
+      if (fringe) axpby(1.0, fields_(q_pred_, l), 0, k, fields_(fringe_, l), 0, fields_(q_pred_, l), 0, D);
     }
   }
   fill_velocity(q_pred_, th);
@@ -253,12 +262,13 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
     mac_project(th);
   }
   advection_step(dt);
-  // (2.52): (ρ/Δt − (μ/2)L) u* = (ρ/Δt) u^n + (μ/2) L u^n − ρ N − G p^{n−½}.
+  // (2.52): (ρ/Δt − (μ/2)L) u* = (ρ/Δt) u^n + (μ/2) L u^n − ρ N − G p^{n−½} + f.
   for (int l = 0; l < nl; ++l) {
     LevelData<D>& r = fields_(rhs_, l);
     axpby(rho / dt, fields_(u_, l), 0, 0.5 * mu, fields_(lap_, l), 0, r, 0, D);
     axpby(1.0, r, 0, -rho, fields_(N_, l), 0, r, 0, D);
     axpby(1.0, r, 0, -1.0, fields_(grad_, l), 0, r, 0, D);
+    if (fringe) axpby(1.0, r, 0, 1.0, fields_(fringe_, l), 0, r, 0, D);
   }
   {
     Stopwatch w(stats_.helmholtz_s);

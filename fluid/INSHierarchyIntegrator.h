@@ -22,7 +22,9 @@
 // side or not): velocity ghosts beyond the sides (wide, for the Godunov stencils), the scalar
 // conditions in every composite solve (Helmholtz per component, φ and p Dirichlet on traction faces),
 // the Brown–Cortez–Minion correction on each level's boundary faces, and boundary face values of the
-// advective velocity and the advected states. Fringe forcing is one-level only so far.
+// advective velocity and the advected states; with options.fringe_width > 0 the fringe force
+// (2.58)–(2.61) in the cells of every level within that many of its own cells of a prescribed-velocity
+// side, in the predictor and in the momentum solves as in INSLevelIntegrator.
 #pragma once
 
 #include <array>
@@ -60,7 +62,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   // Walls on every non-periodic side.
   INSHierarchyIntegrator(amr::Hierarchy<D>& h, const FluidProperties& props, const INSOptions& options);
   // The boundary's geometry must be level 0's; InputError when its validation fails or for
-  // options.fringe_width > 0 (not on hierarchies yet).
+  // options.fringe_width < 0.
   INSHierarchyIntegrator(amr::Hierarchy<D>& h, const FluidProperties& props, const INSOptions& options,
                          VelocityBoundary<D> boundary);
   ~INSHierarchyIntegrator() override;
@@ -139,6 +141,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   // tangential correction.
   std::unique_ptr<BoundaryState<D>> bs_;
   int phi_inc_ = -1, phi_full_ = -1;
+  int fringe_ = -1;  // the fringe force of this step (fringe_width > 0 only)
   double time_ = 0, step_time_ = 0;
   double helmholtz_dt_ = -1;
   double div_tol_ = 0;  // absolute tolerance of the MAC projection this step (see advance)

@@ -4,15 +4,20 @@
 // refused with its key or reduced (time.cfl_violation), and the implicit predictor at a large νΔt/h².
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <regex>
 #include <sstream>
 
 #include "RunOutputs.h"
 #include "StabilityRuns.h"
 #include "TempDir.h"
+#include "amr/Checkpoint.h"
+#include "amr/Comm.h"
 
 namespace {
 using namespace valveflow::driver::testing;
@@ -181,4 +186,56 @@ TEST(LidCavityScene, ImplicitPredictorKeepsTheTimeStepAtViscousNumber25) {
   };
   EXPECT_GT(final_dt("1", "implicit"), 0.01);
   EXPECT_LT(final_dt("1e9", "explicit"), 0.001);
+}
+
+TEST(LidCavityScene, VorticityTagsAtTheLidCornersOn16CellsStayWithinTheUniform32GhiaDeviation) {
+  // Re 100, base 16² with a second level (ratio 2) where |ω| > 7 (amr.tag_vorticity), regridded every
+  // 10 steps, against the uniform grid of the fine spacing, both to t = 30 (CFL 0.8 on the finest
+  // spacing; neither falls below cavity.steady_tol there: the bounded xsPPM7 oscillation).
+  valveflow::driver::testing::TempDir dir;
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene("lid_cavity_2d") +
+                          " --set grid.n=16 --set amr.levels=2 --set amr.tag_vorticity=7 --set "
+                          "amr.regrid_interval=10 --out " +
+                          (dir.path() / "amr").string(),
+                      dir.path() / "log"),
+            0)
+      << slurp(dir.path() / "log");
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene("lid_cavity_2d") + " --set grid.n=32 --out " +
+                          (dir.path() / "u32").string(),
+                      dir.path() / "log"),
+            0);
+  const std::string a = slurp(dir.path() / "amr" / "summary.json"),
+                    u = slurp(dir.path() / "u32" / "summary.json");
+  std::printf("tagged 16 + 32: Ghia u %.4f v %.4f, %g cells | uniform 32²: u %.4f v %.4f\n",
+              json_number(a, "ghia_max_dev_u"), json_number(a, "ghia_max_dev_v"), json_number(a, "cells"),
+              json_number(u, "ghia_max_dev_u"), json_number(u, "ghia_max_dev_v"));
+  // From rest nothing is tagged; the first regrids make the fine level; it covers a small part.
+  const auto cells = read_timeseries(dir.path() / "amr" / "timeseries.csv")["cells"];
+  ASSERT_FALSE(cells.empty());
+  EXPECT_EQ(cells.front(), 256.0);
+  EXPECT_GT(cells.back(), 256.0);
+  EXPECT_LE(cells.back(), 256.0 + 0.25 * 1024);
+  // The fine boxes of the last checkpoint sit in the upper half, each on a side wall: the corners
+  // where the moving lid meets the walls.
+  std::vector<std::filesystem::path> chk;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path() / "amr" / "checkpoints"))
+    chk.push_back(e.path());
+  ASSERT_FALSE(chk.empty());
+  std::sort(chk.begin(), chk.end());
+  const valveflow::amr::CheckpointReader<2> in(chk.back().string(), valveflow::Comm::self());
+  ASSERT_EQ(in.num_levels(), 2);
+  const auto boxes = in.level_boxes(1);
+  ASSERT_FALSE(boxes.empty());
+  for (const auto& b : boxes) {
+    std::cout << "level 1 box " << b << "\n";
+    EXPECT_GE(b.lo[1], 16) << b;
+    EXPECT_TRUE(b.lo[0] == 0 || b.hi[0] == 31) << b;
+  }
+  // Measured 0.0057 / 0.0052 against 0.0053 / 0.0060 (docs/verification.md): the largest deviation
+  // below the uniform one, u within 10 % of it, v below it.
+  const double au = json_number(a, "ghia_max_dev_u"), av = json_number(a, "ghia_max_dev_v");
+  const double uu = json_number(u, "ghia_max_dev_u"), uv = json_number(u, "ghia_max_dev_v");
+  EXPECT_LT(std::max(au, av), std::max(uu, uv));
+  EXPECT_LT(au, 1.1 * uu);
+  EXPECT_LT(av, uv);
 }

@@ -81,3 +81,72 @@ TEST(LidCavityScene, CubeFlowIsMirrorSymmetricAboutMidZAndReturnsUnderTheLid) {
   EXPECT_NE(u.find("1.000000,1.00000000e+00"), std::string::npos);  // the lid value at y = 1
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "a" / "probe_v_horizontal.csv"));
 }
+
+TEST(EthierSteinmanScene, OnTwoLevelsAtThreeFacesVelocityFallsAtSecondOrder) {
+  // amr.levels = 2 over the octant [−1,0]³ (touching the faces x, y, z = −1), base 8 and 16: the
+  // hierarchy integrator, composite errors over uncovered cells, against the uniform grids of the
+  // coarse and the fine spacing of the finer hierarchy.
+  valveflow::driver::testing::TempDir dir;
+  const std::string amr = "--set amr.levels=2 --set \"amr.refine_boxes=[1, -1, -1, -1, 0, 0, 0]\" ";
+  const std::string a = run_scene(dir, "ethier_steinman_3d", amr + "--set grid.n=8", "a8");
+  const std::string b = run_scene(dir, "ethier_steinman_3d", amr + "--set grid.n=16", "a16");
+  const std::string uc = run_scene(dir, "ethier_steinman_3d", "--set grid.n=16", "u16");
+  const std::string uf = run_scene(dir, "ethier_steinman_3d", "--set grid.n=32", "u32");
+  for (const char* norm : {"L1", "L2", "max"})
+    std::printf("u %-3s AMR %.3e %.3e order %.2f | uniform 16 %.3e 32 %.3e | p AMR %.3e %.3e order %.2f\n",
+                norm, json_error(a, "u", norm), json_error(b, "u", norm),
+                std::log2(json_error(a, "u", norm) / json_error(b, "u", norm)), json_error(uc, "u", norm),
+                json_error(uf, "u", norm), json_error(a, "p", norm), json_error(b, "p", norm),
+                std::log2(json_error(a, "p", norm) / json_error(b, "p", norm)));
+  EXPECT_EQ(json_number(b, "levels"), 2.0);
+  EXPECT_GE(std::log2(json_error(a, "u", "L1") / json_error(b, "u", "L1")), 1.9);
+  EXPECT_GE(std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), 1.9);
+  // Refining an eighth of the box lowers the error of the coarse grid, not to the fine grid's.
+  EXPECT_LT(json_error(b, "u", "L1"), json_error(uc, "u", "L1"));
+  EXPECT_GT(json_error(b, "u", "L1"), json_error(uf, "u", "L1"));
+}
+
+TEST(PoiseuillePipeScene, SquareDuctOnTwoLevelsFluxFallsAtSecondOrder) {
+  // Level 1 over the lower half z ≤ ½ (on the walls y = 0, 1 and z = 0 and both traction faces).
+  valveflow::driver::testing::TempDir dir;
+  // Blocks of 4 cells, so that the half box is one on the coarsest grid (8 × 4 × 4 cells).
+  const std::string amr =
+      "--set amr.levels=2 --set amr.blocking_factor=4 --set \"amr.refine_boxes=[1, 0, 0, 0, 2, 1, 0.5]\" ";
+  const std::string a = run_scene(dir, "poiseuille_pipe_3d", amr + "--set grid.n=8", "8");
+  const std::string b = run_scene(dir, "poiseuille_pipe_3d", amr + "--set grid.n=16", "16");
+  std::printf(
+      "2 levels: duct flux rel error %.3e %.3e order %.2f  u L2 %.3e %.3e order %.2f  in/out %.6e %.6e\n",
+      json_number(a, "flux_rel_error"), json_number(b, "flux_rel_error"),
+      std::log2(json_number(a, "flux_rel_error") / json_number(b, "flux_rel_error")),
+      json_error(a, "u", "L2"), json_error(b, "u", "L2"),
+      std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), json_number(b, "flux_in"),
+      json_number(b, "flux_out"));
+  EXPECT_EQ(json_number(b, "levels"), 2.0);
+  EXPECT_GE(std::log2(json_number(a, "flux_rel_error") / json_number(b, "flux_rel_error")), 1.8);
+  EXPECT_GE(std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), 1.8);
+}
+
+TEST(LidCavityScene, CubeOnTwoAndThreeLevelsUnderTheLidStaysMirrorSymmetric) {
+  // Levels over the slab under the lid, across the whole z range (so mirror-symmetric about z = ½).
+  valveflow::driver::testing::TempDir dir;
+  const std::string two = run_scene(dir, "lid_cavity_3d",
+                                    "--set grid.n=8 --set time.end=0.25 --set amr.levels=2 "
+                                    "--set \"amr.refine_boxes=[1, 0, 0.5, 0, 1, 1, 1]\"",
+                                    "two");
+  const std::string three =
+      run_scene(dir, "lid_cavity_3d",
+                "--set grid.n=8 --set time.end=0.125 --set amr.levels=3 "
+                "--set \"amr.refine_boxes=[1, 0, 0.5, 0, 1, 1, 1, 2, 0, 0.75, 0, 1, 1, 1]\"",
+                "three");
+  for (const std::string* s : {&two, &three})
+    std::printf("levels %.0f cells %.0f  z asymmetry %.3e  centre-line u min %.4f\n",
+                json_number(*s, "levels"), json_number(*s, "cells"), json_number(*s, "z_mirror_asymmetry"),
+                json_number(*s, "centerline_u_min"));
+  EXPECT_EQ(json_number(two, "levels"), 2.0);
+  EXPECT_EQ(json_number(three, "levels"), 3.0);
+  EXPECT_LT(json_number(two, "z_mirror_asymmetry"), 1e-8);
+  EXPECT_LT(json_number(three, "z_mirror_asymmetry"), 1e-8);
+  EXPECT_LT(json_number(two, "centerline_u_min"), -0.01);
+  const std::string u = slurp(dir.path() / "three" / "probe_u_vertical.csv");
+  EXPECT_NE(u.find("1.000000,1.00000000e+00"), std::string::npos);
+}
