@@ -5,6 +5,7 @@
 #include <mpi.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <regex>
 #include <string>
@@ -109,6 +110,9 @@ void expect_one_rank_checkpoint_continues(const std::string& scene, const std::v
   run(scene, full, b, a / "checkpoints" / "chk_00000004.h5", Comm());
   const double ref = json_number(summary(a), key), two = json_number(summary(b), key);
   ASSERT_TRUE(std::isfinite(ref) && ref != 0) << key;
+  if (Comm().rank() == 0)
+    std::printf("%s: %s 1 rank %.17g, 2 ranks %.17g, relative difference %.2e\n", scene.c_str(), key.c_str(),
+                ref, two, std::abs(two - ref) / std::abs(ref));
   EXPECT_LT(std::abs(two - ref) / std::abs(ref), rel_tol) << key << ": 1 rank " << ref << ", 2 ranks " << two;
   EXPECT_EQ(json_number(summary(b), "steps"), 8);
 }
@@ -139,4 +143,22 @@ TEST(FluidRestart, OneRankCheckpointContinuesOnTwoRanksWithinSolverTolerance) {
   expect_one_rank_checkpoint_continues("taylor_green_2d", tg, "kinetic_energy", 1e-12);
   expect_one_rank_checkpoint_continues("poiseuille_channel_2d", channel, "flux", 1e-12);
   expect_one_rank_checkpoint_continues("lid_cavity_2d", cavity, "max_du_dt", 1e-12);
+}
+
+TEST(FluidRestart, OneRankHierarchyCheckpointContinuesOnTwoRanksWithinSolverTolerance) {
+  // Fixed boxes at two walls (2D), a level regridded from vorticity tags after the checkpoint (the
+  // cavity makes its fine level at the regrid of step 6), and the 3D hierarchy on three faces.
+  expect_one_rank_checkpoint_continues(
+      "taylor_green_dirichlet_2d",
+      {"grid.n=16", "amr.max_box_size=8", "amr.levels=2", "amr.refine_boxes=[1, 0, 0, 0.5, 0.5]"},
+      "max_du_dt", 1e-8);
+  expect_one_rank_checkpoint_continues(
+      "lid_cavity_2d",
+      {"grid.n=16", "amr.max_box_size=8", "amr.levels=2", "amr.tag_vorticity=5", "amr.regrid_interval=3"},
+      "max_du_dt", 1e-8);
+  expect_one_rank_checkpoint_continues(
+      "ethier_steinman_3d",
+      {"grid.n=8", "time.end=0.2", "amr.blocking_factor=4", "amr.max_box_size=4", "amr.levels=2",
+       "amr.refine_boxes=[1, -1, -1, -1, 0, 0, 0]"},
+      "max_du_dt", 1e-8);
 }
