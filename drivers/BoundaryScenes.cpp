@@ -1,5 +1,6 @@
 // Scenes with physical boundaries (fluid/VelocityBoundary.h), on one level or (amr.levels > 1) on a
-// hierarchy over amr.refine_boxes with INSHierarchyIntegrator:
+// hierarchy over amr.refine_boxes or where |ω| > amr.tag_vorticity (regridded every
+// amr.regrid_interval steps) with INSHierarchyIntegrator:
 //   taylor_green_dirichlet  the exact 2D vortex of NUMERICS §2.2 on [0,1]² with its time-dependent
 //                           velocity on every side; summary.json has the u and p errors;
 //   lid_cavity              the lid-driven unit square (lid speed 1, ν = 1/Re) run to steady state;

@@ -351,7 +351,8 @@ RunnerInfo ethier_steinman_runner() {
   r.doc =
       "The exact unsteady 3D flow of Ethier & Steinman (1994) (NUMERICS §2.1, pressure with the minus sign), "
       "ν = fluid.mu/fluid.rho, on the domain (normally [−1,1]³) with its time-dependent velocity prescribed "
-      "on every face; summary.json has the u and p errors at time.end (p at t − Δt/2).";
+      "on every face; summary.json has the u and p errors at time.end (p at t − Δt/2), composite norms "
+      "over uncovered cells on a hierarchy (amr.levels > 1 over amr.refine_boxes or amr.tag_vorticity).";
   r.keys = {
       double_key("ethier.a", M_PI / 4, "1/cm", "the parameter a of the exact solution"),
       double_key("ethier.d", M_PI / 2, "1/cm", "the parameter d of the exact solution"),
@@ -369,7 +370,9 @@ RunnerInfo poiseuille_pipe_runner() {
       "constant pressures on both x faces and walls on the other four it is the rectangular duct: the "
       "u and p errors and `flux_rel_error` compare with the exact double sine series (G = Δp/L). With disc "
       "regions the flow enters and leaves through the discs of a closed box, which is not a pipe (the "
-      "pipe wall must come from an immersed structure): the instruments then report the fluxes only.";
+      "pipe wall must come from an immersed structure): the instruments then report the fluxes only. On a "
+      "hierarchy (amr.levels > 1) `flux_mid` is the flux averaged over x (the composite integral of u over "
+      "the length) and `flux_in`/`flux_out` are sampled at the finest first and last cell centres in x.";
   r.keys = {
       double_key("pipe.steady_tol", 1e-6, "cm/s^2", "steady when max|Δu|/Δt falls below this")
           .in(Range::above(0)),

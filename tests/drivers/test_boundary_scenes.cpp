@@ -188,7 +188,7 @@ TEST(LidCavityScene, ImplicitPredictorKeepsTheTimeStepAtViscousNumber25) {
   EXPECT_LT(final_dt("1e9", "explicit"), 0.001);
 }
 
-TEST(LidCavityScene, VorticityTagsAtTheLidCornersOn16CellsStayWithinTheUniform32GhiaDeviation) {
+TEST(LidCavityScene, VorticityTagsUnderTheLidOn16CellsStayWithinTheUniform32GhiaDeviation) {
   // Re 100, base 16² with a second level (ratio 2) where |ω| > 7 (amr.tag_vorticity), regridded every
   // 10 steps, against the uniform grid of the fine spacing, both to t = 30 (CFL 0.8 on the finest
   // spacing; neither falls below cavity.steady_tol there: the bounded xsPPM7 oscillation).
@@ -215,8 +215,8 @@ TEST(LidCavityScene, VorticityTagsAtTheLidCornersOn16CellsStayWithinTheUniform32
   EXPECT_EQ(cells.front(), 256.0);
   EXPECT_GT(cells.back(), 256.0);
   EXPECT_LE(cells.back(), 256.0 + 0.25 * 1024);
-  // The fine boxes of the last checkpoint sit in the upper half, each on a side wall: the corners
-  // where the moving lid meets the walls.
+  // The fine boxes of the last checkpoint sit in the upper half and cover both lid corners, where the
+  // moving lid meets the walls (measured: the one box [(0,24)..(31,31)], the lid's shear layer).
   std::vector<std::filesystem::path> chk;
   for (const auto& e : std::filesystem::directory_iterator(dir.path() / "amr" / "checkpoints"))
     chk.push_back(e.path());
@@ -226,11 +226,14 @@ TEST(LidCavityScene, VorticityTagsAtTheLidCornersOn16CellsStayWithinTheUniform32
   ASSERT_EQ(in.num_levels(), 2);
   const auto boxes = in.level_boxes(1);
   ASSERT_FALSE(boxes.empty());
+  bool left = false, right = false;
   for (const auto& b : boxes) {
     std::cout << "level 1 box " << b << "\n";
     EXPECT_GE(b.lo[1], 16) << b;
-    EXPECT_TRUE(b.lo[0] == 0 || b.hi[0] == 31) << b;
+    left = left || b.contains(valveflow::amr::IntVect<2>(0, 31));
+    right = right || b.contains(valveflow::amr::IntVect<2>(31, 31));
   }
+  EXPECT_TRUE(left && right);
   // Measured 0.0057 / 0.0052 against 0.0053 / 0.0060 (docs/verification.md): the largest deviation
   // below the uniform one, u within 10 % of it, v below it.
   const double au = json_number(a, "ghia_max_dev_u"), av = json_number(a, "ghia_max_dev_v");
