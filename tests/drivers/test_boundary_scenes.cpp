@@ -1,7 +1,8 @@
 // The scenes with physical boundaries through the executable: the lid-driven cavity at Re 100 on 64²
 // and Re 400 on 32² against Ghia, Ghia & Shin (1982), the traction-driven channel against exact
 // Poiseuille flow, the Dirichlet Taylor–Green vortex at second order, a time step past the CFL limit
-// refused with its key or reduced (time.cfl_violation), and the implicit predictor at a large νΔt/h².
+// refused with its key or reduced (time.cfl_violation), the implicit predictor at a large νΔt/h², and
+// the cavity refined where |ω| > amr.tag_vorticity against the uniform fine grid.
 #include <gtest/gtest.h>
 
 #include <algorithm>

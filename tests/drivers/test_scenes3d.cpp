@@ -1,6 +1,7 @@
 // The 3D scenes through the executable: Ethier–Steinman at second order in u and p over 8³/16³/32³,
 // the pressure-driven square duct against its exact series, and the lid-driven cube's mirror symmetry
-// and centre-line profiles.
+// and centre-line profiles; the same scenes on hierarchies over amr.refine_boxes (Ethier–Steinman and
+// the duct at second order on 2 levels, the cube on 2 and 3 levels).
 #include <gtest/gtest.h>
 
 #include <cmath>
