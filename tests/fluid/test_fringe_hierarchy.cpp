@@ -81,8 +81,8 @@ std::array<double, 2> taylor_green_errors(int n, int fringe) {
   auto h = make_hierarchy(c, n / 16);
   INSOptions opts = tgd_options();
   opts.fringe_width = fringe;
-  INSHierarchyIntegrator<2> ins(*h, FluidProperties{1.0, tgd_nu}, opts, tgd_boundary(h->geometry(0)));
-  ins.initialize([](const auto& x, int comp) { return tgd_u(x, comp, 0.0); });
+  INSHierarchyIntegrator<2> ins(*h, FluidProperties{1.0, tg_walls_nu}, opts, tg_walls_boundary(h->geometry(0)));
+  ins.initialize([](const auto& x, int comp) { return tg_walls_u(x, comp, 0.0); });
   const double t_end = 0.125, hf = 0.5 / n;
   const int steps = static_cast<int>(std::ceil(t_end / (0.5 * hf) - 1e-9));
   const double dt = t_end / steps;
