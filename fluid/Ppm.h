@@ -79,14 +79,30 @@ inline double weno5_edge(const double* a, std::ptrdiff_t s) {
   return (a0 * f0 + a1 * f1 + a2 * f2) / sum;
 }
 
+// How far the hybrid of xsPPM7 may move an edge value from the seventh-order one, in units of the
+// largest change monotonization makes to the seventh-order pair (see xsppm7_edges).
+inline constexpr double xsppm7_departure_bound = 4.0;
+
 // xsPPM7 edge values (§7.2 steps 1–6). Where the seventh-order values pass the PPM monotonicity test
 // they are used unchanged; elsewhere the result is a median-based hybrid of the seventh-order, WENO5 and
 // limited PPM values that keeps PPM's monotonicity at discontinuities without clipping smooth extrema as
-// hard. Stencil i−3 … i+3 (4 ghost cells with the tracing and transverse steps).
+// hard, kept within xsppm7_departure_bound × δ of the seventh-order values, δ the largest change the
+// monotonization of step 2 makes to them. Stencil i−3 … i+3 (4 ghost cells with the tracing and
+// transverse steps).
+//
+// The bound makes the edge values continuous across the switch of step 2, which §7.2 (and IBAMR) do
+// not: where a⁽⁷⁾ only just fails the test (δ → 0) the hybrid of steps 4–6 can still differ from it by
+// O(Δa) (step 5 starts from the fourth-order PPM values), so an edge value jumped by that much for an
+// arbitrarily small change of the data. A steady state is a fixed point of the limited scheme; with
+// the jump the lid cavity instead settled into a limit cycle, one cell's edge flipping between the two
+// branches every other step (docs/verification.md § Lid-driven cavity). At discontinuities δ is a
+// sizeable part of the jump and the bound leaves the hybrid as it is.
 inline EdgeValues xsppm7_edges(const double* a, std::ptrdiff_t s) {
   const EdgeValues e7 = ppm7_unlimited_edges(a, s);
   EdgeValues m = monotonize(a, s, e7);
   if (m.left == e7.left && m.right == e7.right) return e7;
+  const double bound =
+      xsppm7_departure_bound * std::max(std::abs(m.left - e7.left), std::abs(m.right - e7.right));
   const double c = a[0];
   EdgeValues w{weno5_edge(a, -s), weno5_edge(a, s)};
   if (m.left == c || m.right == c) {
@@ -98,8 +114,9 @@ inline EdgeValues xsppm7_edges(const double* a, std::ptrdiff_t s) {
     const EdgeValues e4 = ppm4_edges(a, s);
     m = monotonize(a, s, {median(e4.left, w.left, e7.left), median(e4.right, w.right, e7.right)});
   }
-  // Step 6.
-  return {median(w.left, m.left, e7.left), median(w.right, m.right, e7.right)};
+  // Step 6, then the bound.
+  const double left = median(w.left, m.left, e7.left), right = median(w.right, m.right, e7.right);
+  return {median(e7.left - bound, left, e7.left + bound), median(e7.right - bound, right, e7.right + bound)};
 }
 
 // Face states traced from cell i at t^{n+½} (§7.1 steps 4–5): `lo` at face i−½, `hi` at face i+½.

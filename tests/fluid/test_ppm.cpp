@@ -140,3 +140,26 @@ TEST(Ppm, UpwindPicksTheStateFromUpstream) {
   EXPECT_EQ(upwind(1.0, 2.0, -0.5), 2.0);
   EXPECT_EQ(upwind(1.0, 2.0, 0.0), 1.5);
 }
+
+// The stencil of the lid cavity cell whose edge flipped between branches (Re 400, 32², CFL 0.8: u along
+// x three cells below the lid and three from the downstream wall, the last value the wall's ghost). As
+// a_{i−1} sweeps through the value where a_L⁽⁷⁾ starts to overshoot it, the edge values must change by
+// O(the step of the sweep): the hybrid of §7.2 alone jumped by 0.02 there.
+TEST(Ppm, XsPpm7EdgesAreContinuousWhereTheSeventhOrderValuesStartToBeLimited) {
+  std::vector<double> a{0.348241, 0.313447, 0.0, 0.185605, -0.002065, 0.007619, -0.007619};
+  const double step = 1e-7;
+  int accepted = 0, limited = 0;
+  double largest = 0;
+  EdgeValues prev{};
+  for (int k = 0; k <= 20000; ++k) {
+    a[2] = 0.2375 + k * step;
+    const EdgeValues e = xsppm7_edges(&a[3], 1);
+    const EdgeValues e7 = ppm7_unlimited_edges(&a[3], 1);
+    (e.left == e7.left && e.right == e7.right ? accepted : limited)++;
+    if (k > 0) largest = std::max({largest, std::abs(e.left - prev.left), std::abs(e.right - prev.right)});
+    prev = e;
+  }
+  EXPECT_GT(accepted, 100);
+  EXPECT_GT(limited, 100);
+  EXPECT_LT(largest, 20 * step);
+}
