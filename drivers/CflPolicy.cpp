@@ -7,8 +7,8 @@ namespace valveflow::driver {
 CflPolicy::CflPolicy(const Scene& scene)
     : reduce_(scene.get_string("time.cfl_violation") == "reduce"), cfl_(scene.get_double("time.cfl")) {}
 
-template <int D>
-double CflPolicy::step_dt(RunContext& ctx, const fluid::INSLevelIntegrator<D>& ins, double t, double dt) {
+template <class Ins>
+double CflPolicy::step_dt(RunContext& ctx, const Ins& ins, double t, double dt) {
   if (!reduce_) return dt;
   const double c = ins.courant_number(dt);
   if (!(c > ins.max_cfl())) return dt;
@@ -24,7 +24,9 @@ void CflPolicy::record(Summary& s) const {
   s.set_instrument("cfl_reductions", static_cast<double>(reductions_));
 }
 
-template double CflPolicy::step_dt<2>(RunContext&, const fluid::INSLevelIntegrator<2>&, double, double);
-template double CflPolicy::step_dt<3>(RunContext&, const fluid::INSLevelIntegrator<3>&, double, double);
+template double CflPolicy::step_dt(RunContext&, const fluid::INSLevelIntegrator<2>&, double, double);
+template double CflPolicy::step_dt(RunContext&, const fluid::INSLevelIntegrator<3>&, double, double);
+template double CflPolicy::step_dt(RunContext&, const fluid::INSHierarchyIntegrator<2>&, double, double);
+template double CflPolicy::step_dt(RunContext&, const fluid::INSHierarchyIntegrator<3>&, double, double);
 
 }  // namespace valveflow::driver

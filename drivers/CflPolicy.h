@@ -1,5 +1,5 @@
-// What a one-level fluid run does when a step would exceed the integrator's advective Courant limit
-// (INSOptions::max_cfl), the scene key time.cfl_violation:
+// What a fluid run, on one level or on a hierarchy, does when a step would exceed the integrator's
+// advective Courant limit (INSOptions::max_cfl), the scene key time.cfl_violation:
 //   "stop"    the run ends with the integrator's InputError, which names time.dt and time.cfl, before
 //             the state is touched (the default);
 //   "reduce"  Δt becomes time.cfl·h/max|u| for that step and the ones after it, logged, and counted in
@@ -10,6 +10,7 @@
 
 #include "drivers/Run.h"
 #include "drivers/Scene.h"
+#include "fluid/INSHierarchyIntegrator.h"
 #include "fluid/INSLevelIntegrator.h"
 
 namespace valveflow::driver {
@@ -19,8 +20,9 @@ class CflPolicy {
   explicit CflPolicy(const Scene& scene);
   bool reduces() const { return reduce_; }
   // The Δt for the step from t: dt, unless "reduce" and max|u|dt/h exceeds the integrator's limit.
-  template <int D>
-  double step_dt(RunContext& ctx, const fluid::INSLevelIntegrator<D>& ins, double t, double dt);
+  // Ins: fluid::INSLevelIntegrator<D> or fluid::INSHierarchyIntegrator<D> (courant_number, max_cfl).
+  template <class Ins>
+  double step_dt(RunContext& ctx, const Ins& ins, double t, double dt);
   std::int64_t reductions() const { return reductions_; }
   // Sets the instrument cfl_reductions.
   void record(Summary& s) const;

@@ -3,13 +3,10 @@
 namespace valveflow::driver {
 
 const std::vector<RunnerInfo>& runners() {
-  static const std::vector<RunnerInfo> table = {demo_blob_runner(),
-                                                taylor_green_runner(),
-                                                taylor_green_dirichlet_runner(),
-                                                lid_cavity_runner(),
-                                                poiseuille_channel_runner(),
-                                                ethier_steinman_runner(),
-                                                poiseuille_pipe_runner(),
+  static const std::vector<RunnerInfo> table = {demo_blob_runner(),       taylor_green_runner(),
+                                                advected_vortex_runner(), taylor_green_dirichlet_runner(),
+                                                lid_cavity_runner(),      poiseuille_channel_runner(),
+                                                ethier_steinman_runner(), poiseuille_pipe_runner(),
                                                 selftest_runner()};
   return table;
 }

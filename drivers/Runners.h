@@ -9,6 +9,7 @@ namespace valveflow::driver {
 
 RunnerInfo demo_blob_runner();
 RunnerInfo taylor_green_runner();
+RunnerInfo advected_vortex_runner();
 RunnerInfo taylor_green_dirichlet_runner();
 RunnerInfo lid_cavity_runner();
 RunnerInfo poiseuille_channel_runner();

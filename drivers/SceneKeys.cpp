@@ -138,7 +138,9 @@ std::vector<KeyDecl> common_keys() {
       double_key("time.dt", 0.0, "s", "fixed time step; 0 chooses it from time.cfl").in(Range::at_least(0)),
       int_key("time.max_steps", 0, "-", "stop after this many steps (0: no limit)").in(Range::at_least(0)),
       string_key("time.cfl_violation", "stop",
-                 "when a step's max|u| dt/h would exceed the limit 1 (fluid scenes on one level): stop with "
+                 "when a step's max|u| dt/h would exceed the limit 1 (fluid scenes; on a hierarchy h is each "
+                 "level's "
+                 "spacing): stop with "
                  "an error naming time.dt, or reduce dt to time.cfl h/max|u| from then on (logged; counted "
                  "as the instrument cfl_reductions)")
           .one_of({"stop", "reduce"}),
@@ -186,8 +188,9 @@ std::vector<KeyDecl> common_keys() {
           .in(Range::above(0)),
       double_key(
           "fluid.implicit_predictor_above", 1.0, "-",
-          "viscous number nu dt/h^2 above which the one-level integrator takes the viscous term of its "
-          "Godunov predictor implicitly (0: always; a large value: never)")
+          "viscous number nu dt/h^2 (finest spacing) above which the integrator, on one level or on a "
+          "hierarchy, takes the viscous term of its Godunov predictor implicitly (0: always; a large value: "
+          "never)")
           .in(Range::at_least(0)),
       double_key("solver.rel_tol", 1e-10, "-", "relative residual tolerance of every Poisson/Helmholtz solve")
           .in(Range::open_closed(0, 1)),

@@ -134,6 +134,7 @@ template <int D>
 void INSHierarchyIntegrator<D>::grids_changed() {
   poisson_.reset();
   for (auto& H : helmholtz_) H.reset();
+  for (auto& H : predictor_) H.reset();
   u_adv_.clear();
 }
 
@@ -178,6 +179,50 @@ CompositePoisson<D>& INSHierarchyIntegrator<D>::helmholtz(int c, double dt) {
 }
 
 template <int D>
+CompositePoisson<D>& INSHierarchyIntegrator<D>::predictor_helmholtz(int c, double dt) {
+  // (2ρ/Δt − μL) w_c = rhs with the velocity conditions of component c, for the implicit predictor;
+  // one solver for every component when all axes are periodic.
+  const int k = bs_->any_physical() ? c : 0;
+  if (!predictor_[k] || dt != predictor_dt_) {
+    Stopwatch w(stats_.setup_s);
+    if (dt != predictor_dt_)
+      for (auto& H : predictor_) H.reset();
+    CompositePoissonOptions o = solver_;
+    o.aggressive_levels = 1;  // diagonally dominant like the Crank–Nicolson operator (see helmholtz)
+    predictor_[k] =
+        std::make_unique<CompositePoisson<D>>(h_, 2.0 * props_.rho / dt, props_.mu, bs_->velocity_bc(k), o);
+    predictor_dt_ = dt;
+  }
+  return *predictor_[k];
+}
+
+template <int D>
+double INSHierarchyIntegrator<D>::courant_number(double dt) const {
+  double cfl = 0;
+  for (int l = 0; l < h_.num_levels(); ++l) {
+    const amr::Geometry<D>& g = h_.geometry(l);
+    double umax = 0, hmin = g.dx(0);
+    for (int c = 0; c < D; ++c) umax = std::max(umax, fields_(u_, l).max_abs(c));
+    for (int d = 1; d < D; ++d) hmin = std::min(hmin, g.dx(d));
+    cfl = std::max(cfl, umax * dt / hmin);
+  }
+  return cfl;
+}
+
+template <int D>
+double INSHierarchyIntegrator<D>::viscous_number(double dt) const {
+  const amr::Geometry<D>& g = h_.geometry(h_.finest_level());
+  double hmin = g.dx(0);
+  for (int d = 1; d < D; ++d) hmin = std::min(hmin, g.dx(d));
+  return props_.mu / props_.rho * dt / (hmin * hmin);
+}
+
+template <int D>
+bool INSHierarchyIntegrator<D>::implicit_predictor(double dt) const {
+  return options_.scheme != AdvectionScheme::none && viscous_number(dt) > options_.implicit_predictor_above;
+}
+
+template <int D>
 void INSHierarchyIntegrator<D>::fill_velocity(int f, double time) {
   Stopwatch w(stats_.ghost_s);
   fill_composite_ghosts<D>(h_, F(f), 0, D, bs_->velocity_fill(), time);
@@ -199,6 +244,20 @@ void INSHierarchyIntegrator<D>::build_tangential_correction(int phi, double dt) 
 template <int D>
 void INSHierarchyIntegrator<D>::step(double t, double dt) {
   stats_ = HierarchyStepStats{};
+  {
+    // The advective Courant limit of INSLevelIntegrator::step on every level, before the state is
+    // touched: one Δt serves all levels, so the finest spacing carrying a fast flow decides.
+    const double cfl = courant_number(dt);
+    if (!std::isfinite(cfl))
+      throw Error("INSHierarchyIntegrator: the velocity is not finite at t = " + std::to_string(t));
+    const double dt_max = options_.max_cfl * dt / std::max(cfl, 1e-300);
+    if (!(dt > 0) || cfl > options_.max_cfl)
+      throw InputError("time.dt = " + std::to_string(dt) + " at t = " + std::to_string(t) +
+                       " gives an advective Courant number max|u| dt/h = " + std::to_string(cfl) +
+                       " (over the levels of the hierarchy) above " + std::to_string(options_.max_cfl) +
+                       "; lower time.dt or time.cfl below " + std::to_string(dt_max) +
+                       " s (time.dt), or set time.cfl_violation = \"reduce\"");
+  }
   if (!have_pressure_) {
     // The initial pressure (§2.5): the first step with the latest p^{1/2} as p^{-1/2}, a few times.
     for (int l = 0; l < h_.num_levels(); ++l) fields_(u0_, l).copy_from(fields_(u_, l), 0, 0, D);
@@ -211,6 +270,10 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
   advance(t, dt);
   have_previous_N_ = true;
   time_ = t + dt;
+  if (!std::isfinite(courant_number(dt)))
+    throw Error("INSHierarchyIntegrator: the velocity became non-finite in the step to t = " +
+                std::to_string(t + dt) + " (dt = " + std::to_string(dt) +
+                "); lower time.dt/time.cfl or check the boundary data");
 }
 
 template <int D>
@@ -238,14 +301,32 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
   for (int c = 0; c < D; ++c)
     composite_laplacian<D>(h_, F(u_), c, F(lap_), c, bs.velocity_bc(c), t);  // L u^n
   fill_velocity(u_, t);
+  const bool implicit = implicit_predictor(dt);
   {
     Stopwatch w(stats_.advection_s);
-    // q = u + (Δt/2ρ)(−Gp + μLu): cell values half a step on, so traced face states sit at t^{n+½}.
+    // q = u + (Δt/2ρ)(−Gp + μLu): cell values half a step on, so traced face states sit at t^{n+½};
+    // above implicit_predictor_above the viscous part is (2ρ/Δt − μL) w = (2ρ/Δt) u, solved below.
     for (int l = 0; l < nl; ++l) {
       const double k = 0.5 * dt / rho;
-      axpby(1.0, fields_(u_, l), 0, -k, fields_(grad_, l), 0, fields_(q_pred_, l), 0, D);
-      axpby(1.0, fields_(q_pred_, l), 0, k * mu, fields_(lap_, l), 0, fields_(q_pred_, l), 0, D);
+      if (implicit) {
+        axpby(2.0 * rho / dt, fields_(u_, l), 0, 0.0, fields_(u_, l), 0, fields_(rhs_, l), 0, D);
+        fields_(q_pred_, l).copy_from(fields_(u_, l), 0, 0, D);
+      } else {
+        axpby(1.0, fields_(u_, l), 0, -k, fields_(grad_, l), 0, fields_(q_pred_, l), 0, D);
+        axpby(1.0, fields_(q_pred_, l), 0, k * mu, fields_(lap_, l), 0, fields_(q_pred_, l), 0, D);
+      }
     }
+  }
+  if (implicit) {
+    {
+      Stopwatch w(stats_.helmholtz_s);
+      for (int c = 0; c < D; ++c)
+        stats_.helmholtz_iterations +=
+            predictor_helmholtz(c, dt).solve(F(q_pred_), F(rhs_), th, c, c).iterations;
+    }
+    // The pressure gradient stays explicit, as in INSLevelIntegrator.
+    for (int l = 0; l < nl; ++l)
+      axpby(1.0, fields_(q_pred_, l), 0, -0.5 * dt / rho, fields_(grad_, l), 0, fields_(q_pred_, l), 0, D);
   }
   fill_velocity(q_pred_, th);
   if (options_.scheme != AdvectionScheme::none) {

@@ -23,6 +23,12 @@
 // conditions in every composite solve (Helmholtz per component, φ and p Dirichlet on traction faces),
 // the Brown–Cortez–Minion correction on each level's boundary faces, and boundary face values of the
 // advective velocity and the advected states. Fringe forcing is one-level only so far.
+//
+// Time-step checks as in INSLevelIntegrator: the advective Courant number of every level on its own
+// finest spacing is checked before the step (InputError naming time.dt/time.cfl, state untouched), and
+// above INSOptions::implicit_predictor_above (νΔt/h² on the finest level) the predictor's viscous
+// term is a backward-Euler half step, one composite Helmholtz solve (2ρ/Δt − μL^comp) w = (2ρ/Δt) u
+// per component.
 #pragma once
 
 #include <array>
@@ -70,7 +76,18 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   void initialize(const VectorFunction& u0, const ScalarFunction& p0 = {});
   void set_tagger(Tagger t) { tagger_ = std::move(t); }
 
+  // Throws InputError (time.dt/time.cfl) before touching the state when courant_number(dt) exceeds
+  // max_cfl(), and Error when the velocity is not finite.
   void step(double t, double dt);
+  // max over levels of max|u|Δt/h_l, h_l the smallest spacing of level l (covered cells included:
+  // they hold the fine average, so they never raise it).
+  double courant_number(double dt) const;
+  double max_cfl() const { return options_.max_cfl; }
+  double density() const { return props_.rho; }
+  // νΔt/h² on the finest level's smallest spacing, and whether the predictor's viscous term is
+  // implicit for it (INSOptions::implicit_predictor_above).
+  double viscous_number(double dt) const;
+  bool implicit_predictor(double dt) const;
   // Rebuilds levels lbase+1.. (Hierarchy::regrid with these hooks), then projects the velocity
   // again on the new composite grid and makes new solvers. Returns true when any level changed.
   bool regrid(int lbase, double time);
@@ -114,6 +131,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   void advection_step(double dt);
   CompositePoisson<D>& poisson();
   CompositePoisson<D>& helmholtz(int c, double dt);
+  CompositePoisson<D>& predictor_helmholtz(int c, double dt);
   void fill_velocity(int f, double time);
   void build_tangential_correction(int phi, double dt);
   void grids_changed();
@@ -141,6 +159,8 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   int phi_inc_ = -1, phi_full_ = -1;
   double time_ = 0, step_time_ = 0;
   double helmholtz_dt_ = -1;
+  std::array<std::unique_ptr<CompositePoisson<D>>, D> predictor_;  // (2ρ/Δt − μL), implicit predictor
+  double predictor_dt_ = -1;
   double div_tol_ = 0;  // absolute tolerance of the MAC projection this step (see advance)
 };
 

@@ -1,0 +1,281 @@
+// The run of a flow with a known solution on a periodic box, on one level (INSLevelIntegrator) or on
+// a hierarchy (amr.levels > 1: INSHierarchyIntegrator on amr.refine_boxes or on vorticity tags,
+// regridded every amr.regrid_interval steps), shared by the taylor_green and advected_vortex scenes.
+// A Flow gives the initial velocity u(x, c, 0), the velocity scale speed() that sets Δt from time.cfl,
+// and, when exact(), the solution u(x, c, t), p(x, t) against which summary.json reports the errors.
+#pragma once
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "amr/Cluster.h"
+#include "amr/Composite.h"
+#include "amr/Digest.h"
+#include "drivers/CflPolicy.h"
+#include "drivers/FluidRun.h"
+#include "drivers/FluidScene.h"
+#include "drivers/Scene.h"
+#include "drivers/SceneHierarchy.h"
+#include "fluid/FlowErrors.h"
+#include "fluid/INSHierarchyIntegrator.h"
+#include "fluid/INSLevelIntegrator.h"
+
+namespace valveflow::driver::periodic_flow {
+
+inline fluid::AdvectionScheme scheme_of(const std::string& s) {
+  if (s == "xsppm7") return fluid::AdvectionScheme::godunov_xsppm7;
+  if (s == "ppm") return fluid::AdvectionScheme::godunov_ppm;
+  if (s == "centered") return fluid::AdvectionScheme::centered;
+  return fluid::AdvectionScheme::none;
+}
+
+inline fluid::INSOptions ins_options(const Scene& scene) {
+  fluid::INSOptions opts;
+  opts.scheme = scheme_of(scene.get_string("fluid.advection"));
+  opts.solver.rel_tol = scene.get_double("solver.rel_tol");
+  opts.solver.max_iter = static_cast<int>(scene.get_int("solver.max_iterations"));
+  opts.max_cfl = scene.get_double("fluid.max_cfl");
+  opts.implicit_predictor_above = scene.get_double("fluid.implicit_predictor_above");
+  return opts;
+}
+
+// |ω| from centred differences inside each patch (edge cells of a patch use one-sided ones): cells
+// of level l above `threshold` are tagged.
+template <int D>
+void tag_vorticity(const amr::LevelData<D>& u, const amr::Geometry<D>& g, double threshold,
+                   std::vector<amr::IntVect<D>>& tags) {
+  using amr::IntVect;
+  for (int li = 0; li < u.num_local(); ++li) {
+    const amr::CellData<D>& p = u.patch(li);
+    const amr::Box<D>& B = p.box();
+    auto diff = [&](const IntVect<D>& i, int c, int d) {
+      const IntVect<D> e = IntVect<D>::unit(d);
+      const IntVect<D> lo = i[d] > B.lo[d] ? i - e : i, hi = i[d] < B.hi[d] ? i + e : i;
+      return (p(hi, c) - p(lo, c)) / (g.dx(d) * (hi[d] - lo[d]));
+    };
+    amr::for_each_cell(B, [&](const IntVect<D>& i) {
+      double w2 = 0;
+      for (int a = 0; a < D; ++a)
+        for (int b = a + 1; b < D; ++b) {
+          const double w = diff(i, b, a) - diff(i, a, b);
+          w2 += w * w;
+        }
+      if (std::sqrt(w2) > threshold) tags.push_back(i);
+    });
+  }
+}
+
+// The number of steps to t_end and their Δt (ending exactly at t_end) for a step of at most dt0.
+inline std::int64_t steps_to(double t_end, double dt0) {
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(t_end / dt0 - 1e-9)));
+}
+
+// amr.levels > 1. tag_key: the scene's vorticity threshold key (0: amr.refine_boxes only).
+template <int D, class Flow>
+void run_amr(const Scene& scene, RunContext& ctx, const Flow& flow, const std::string& tag_key) {
+  using namespace amr;
+  using namespace fluid;
+  const Geometry<D> geom = scene_geometry<D>(scene);
+  const auto params = scene_hierarchy_params<D>(scene);
+  const double tag_w = scene.get_double(tag_key);
+  if (params.fixed_boxes.empty() && !(tag_w > 0))
+    throw InputError(scene.where("amr.levels") + ": " + scene.kind() +
+                     " on more than one level needs amr.refine_boxes or " + tag_key + " > 0");
+  Hierarchy<D> h(geom, params, ctx.comm());
+  FluidProperties props{scene.get_double("fluid.rho"), scene.get_double("fluid.mu")};
+  INSHierarchyIntegrator<D> ins(h, props, ins_options(scene));
+  ins.initialize([&](const std::array<double, D>& x, int c) { return flow.u(x, c, 0.0); });
+  if (tag_w > 0)
+    ins.set_tagger([&](int l, const FieldSet<D>& f, std::vector<IntVect<D>>& tags) {
+      tag_vorticity(f(ins.velocity_field(), l), h.level(l).geom, tag_w, tags);
+    });
+
+  const double t_end = scene.get_double("time.end");
+  const double hf = h.geometry(h.max_levels() - 1).dx(0);  // the time step follows the finest spacing
+  const double dt0 = scene.get_double("time.dt") > 0 ? scene.get_double("time.dt")
+                                                     : scene.get_double("time.cfl") * hf / flow.speed();
+  std::int64_t steps_needed = steps_to(t_end, dt0);
+  double dt = t_end / static_cast<double>(steps_needed);
+  const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
+  const std::int64_t regrid_every = scene.get_int("amr.regrid_interval");
+  FluidRun<D, INSHierarchyIntegrator<D>> run(scene, ctx, ins, dt, true);
+  if (!run.restore()) h.init_from_scratch(ins, 0.0);
+  // time.cfl_violation = "reduce": checked once on the grids of the start, as on one level (the
+  // velocity scale of these flows never grows), refitting Δt so that the run ends at time.end.
+  CflPolicy cfl(scene);
+  if (const double dr = cfl.step_dt(ctx, ins, run.t(), dt); dr < dt) {
+    steps_needed = run.step() + steps_to(t_end - run.t(), dr);
+    dt = (t_end - run.t()) / static_cast<double>(steps_needed - run.step());
+    run.set_dt(dt);
+  }
+  TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, {"max_div_u", "levels", "cells", "step_wall_s"});
+  double t = run.t(), step_wall = 0, cell_steps = 0;
+  std::int64_t step = run.step();
+  auto record = [&] {
+    ts.row({static_cast<double>(step), t, dt, ins.max_divergence(), static_cast<double>(h.num_levels()),
+            static_cast<double>(h.num_cells()), step_wall});
+  };
+  if (!run.restarted()) record();
+  auto w0 = std::chrono::steady_clock::now();
+  typename FluidRun<D, INSHierarchyIntegrator<D>>::Hooks hooks;
+  hooks.more = [&] { return run.step() < steps_needed; };
+  hooks.before = [&] {
+    w0 = std::chrono::steady_clock::now();
+    if (regrid_every > 0 && step > 0 && step % regrid_every == 0) ins.regrid(0, t);
+    cell_steps += static_cast<double>(h.num_cells());
+  };
+  hooks.after = [&] {
+    step_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    step = run.step();
+    t = run.t();
+    if (step % ts_every == 0) record();
+    return true;
+  };
+  run.run(hooks);
+
+  Summary& s = ctx.summary();
+  s.set_dim(D);
+  s.set_levels(h.num_levels());
+  s.set_cells(h.num_cells());
+  s.set_steps(step);
+  s.set_t_end(t);
+  s.set_max_div_u(ins.max_divergence());
+  cfl.record(s);
+  // The work of the run: cells (all levels) summed over its steps.
+  s.set_instrument("cell_steps", cell_steps);
+  const FieldSet<D>& f = ins.fields();
+  if (flow.exact()) {
+    // Composite norms over uncovered cells; the pressure (at t − Δt/2) with both means removed.
+    const double tp = t - 0.5 * dt;
+    const FlowErrors e = flow_errors<D>(
+        h, f, ins.velocity_field(), ins.pressure_field(),
+        [&](const std::array<double, D>& x, int c) { return flow.u(x, c, t); },
+        [&](const std::array<double, D>& x) { return flow.p(x, tp); });
+    s.set_error("u", {e.u.L1, e.u.L2, e.u.max});
+    s.set_error("p", {e.p.L1, e.p.L2, e.p.max});
+  }
+  s.set_state_digest(fmt::format("{:016x}", digest(h, f, {ins.velocity_field(), ins.pressure_field()})));
+  const auto& st = ins.stats();
+  ctx.log()("{}: {} levels, {} steps, last step iterations mac {} helmholtz {} projection {} pressure {}",
+            scene.kind(), h.num_levels(), step, st.mac_iterations, st.helmholtz_iterations,
+            st.projection_iterations, st.pressure_iterations);
+}
+
+// One level (amr.levels = 1).
+template <int D, class Flow>
+void run_uniform(const Scene& scene, RunContext& ctx, const Flow& flow) {
+  using namespace amr;
+  using namespace fluid;
+  const Geometry<D> geom = scene_geometry<D>(scene);
+  const auto params = scene_hierarchy_params<D>(scene);
+  Hierarchy<D> h(geom, params, ctx.comm());
+  const BoxList<D> boxes = chop(BoxList<D>{geom.domain}, params.max_box_size, params.blocking_factor);
+  const Level<D>& level = h.set_level(0, boxes);
+  FluidProperties props{scene.get_double("fluid.rho"), scene.get_double("fluid.mu")};
+  INSLevelIntegrator<D> ins(level, props, ins_options(scene));
+  ins.initialize([&](const std::array<double, D>& x, int c) { return flow.u(x, c, 0.0); });
+
+  const double t_end = scene.get_double("time.end");
+  const double h0 = geom.dx(0);
+  const double dt0 = scene.get_double("time.dt") > 0 ? scene.get_double("time.dt")
+                                                     : scene.get_double("time.cfl") * h0 / flow.speed();
+  std::int64_t steps_needed = steps_to(t_end, dt0);
+  double dt = t_end / static_cast<double>(steps_needed);  // ends exactly at time.end
+  // time.cfl_violation = "reduce": checked once, since the velocity scale of these flows never grows.
+  CflPolicy cfl(scene);
+  if (const double dr = cfl.step_dt(ctx, ins, 0.0, dt); dr < dt) {
+    steps_needed = steps_to(t_end, dr);
+    dt = t_end / static_cast<double>(steps_needed);
+  }
+  const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
+
+  FluidRun<D, INSLevelIntegrator<D>> run(scene, ctx, ins, dt, true);
+  run.restore();
+  TimeSeries& ts =
+      ctx.open_timeseries({"step", "t", "dt"}, {"kinetic_energy", "max_div_u", "iterations", "step_wall_s"});
+  double t = run.t(), step_wall = 0;
+  std::int64_t step = run.step();
+  auto record = [&] {
+    const auto& s = ins.stats();
+    ts.row({static_cast<double>(step), t, dt, kinetic_energy<D>(ins), ins.max_divergence(),
+            static_cast<double>(s.mac_iterations + s.helmholtz_iterations + s.projection_iterations +
+                                s.pressure_iterations),
+            step_wall});
+  };
+  if (!run.restarted()) record();
+  auto w0 = std::chrono::steady_clock::now();
+  typename FluidRun<D, INSLevelIntegrator<D>>::Hooks hooks;
+  hooks.more = [&] { return run.step() < steps_needed; };
+  hooks.before = [&] { w0 = std::chrono::steady_clock::now(); };
+  hooks.after = [&] {
+    step_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    step = run.step();
+    t = run.t();
+    if (step % ts_every == 0) record();
+    return true;
+  };
+  run.run(hooks);
+
+  Summary& s = ctx.summary();
+  s.set_dim(D);
+  s.set_levels(1);
+  s.set_cells(level.num_cells());
+  s.set_steps(step);
+  s.set_t_end(t);
+  s.set_max_div_u(ins.max_divergence());
+  cfl.record(s);
+  s.set_instrument("cell_steps", static_cast<double>(level.num_cells()) * static_cast<double>(step));
+  if (flow.exact()) {
+    // Volume-weighted norms; the pressure (at t − Δt/2) is compared with both means removed.
+    const double tp = t - 0.5 * dt;
+    const FlowErrors e = flow_errors<D>(
+        ins.velocity(), ins.pressure(), geom,
+        [&](const std::array<double, D>& x, int c) { return flow.u(x, c, t); },
+        [&](const std::array<double, D>& x) { return flow.p(x, tp); });
+    s.set_error("u", {e.u.L1, e.u.L2, e.u.max});
+    s.set_error("p", {e.p.L1, e.p.L2, e.p.max});
+  }
+  // Digest over u and p in box order.
+  Digest dg;
+  for (int b = 0; b < level.size(); ++b) {
+    std::vector<double> vals;
+    if (level.owns(b)) {
+      const int li = ins.velocity().local_index(b);
+      for (int c = 0; c < D; ++c)
+        for_each_cell(level.layout[b],
+                      [&](const IntVect<D>& i) { vals.push_back(ins.velocity().patch(li)(i, c)); });
+      for_each_cell(level.layout[b],
+                    [&](const IntVect<D>& i) { vals.push_back(ins.pressure().patch(li)(i)); });
+    }
+    int n = static_cast<int>(vals.size());
+    MPI_Bcast(&n, 1, MPI_INT, level.owners[b], level.comm.get());
+    vals.resize(n);
+    MPI_Bcast(vals.data(), n, MPI_DOUBLE, level.owners[b], level.comm.get());
+    dg.add(std::span<const double>(vals));
+  }
+  s.set_state_digest(dg.hex());
+  const auto& st = ins.stats();
+  ctx.log()("{}: {} steps, last step iterations mac {} helmholtz {} projection {} pressure {}", scene.kind(),
+            step, st.mac_iterations, st.helmholtz_iterations, st.projection_iterations,
+            st.pressure_iterations);
+}
+
+// Either, by amr.levels, after checking that every axis is periodic.
+template <int D, class Flow>
+void run(const Scene& scene, RunContext& ctx, const Flow& flow, const std::string& tag_key) {
+  const amr::Geometry<D> geom = scene_geometry<D>(scene);
+  for (int d = 0; d < D; ++d)
+    if (!geom.periodic[d])
+      throw InputError(scene.where("domain.periodic") + ": " + scene.kind() + " needs every axis periodic");
+  if (scene.get_int("amr.levels") > 1)
+    run_amr<D>(scene, ctx, flow, tag_key);
+  else
+    run_uniform<D>(scene, ctx, flow);
+}
+
+}  // namespace valveflow::driver::periodic_flow
