@@ -48,7 +48,7 @@ TEST(AdvectedVortexScene, UniformVelocityErrorFallsAtSecondOrder) {
   const double o1 = std::log2(a.L1 / b.L1), o2 = std::log2(a.L2 / b.L2);
   std::printf("uniform: u L1 %.3e %.3e (order %.2f), L2 %.3e %.3e (order %.2f)\n", a.L1, b.L1, o1, a.L2, b.L2,
               o2);
-  // Measured 2.16 and 2.09 (L1, L2) at t = 0.5.
+  // Measured 2.13 and 2.09 (L1, L2) at t = 0.25 (2.16 and 2.09 at t = 0.5).
   EXPECT_GT(o1, 1.9);
   EXPECT_GT(o2, 1.9);
   EXPECT_LT(o1, 2.4);
@@ -61,7 +61,7 @@ TEST(AdvectedVortexScene, TwoLevelsFollowingTheVortexMatchTheUniformFineGridWith
   const Result uni = run_scene(dir.path() / "u", " --set grid.n=64");
   std::printf("2 levels (n = 32): u L1 %.3e, %g cells; uniform 64: %.3e, %g cells; ratio %.4f\n", amr.L1,
               amr.cells, uni.L1, uni.cells, amr.L1 / uni.L1);
-  // Measured 1.002 (L1) and 1.000 (L2) with 2048 cells against 4096: the interface lies where the
+  // Measured 1.000 (L1 and L2) with 2048 cells against 4096: the interface lies where the
   // velocity is the uniform background to 1e-3, so it adds nothing measurable.
   EXPECT_LT(amr.L1 / uni.L1, 1.05);
   EXPECT_LT(amr.L2 / uni.L2, 1.05);

@@ -99,8 +99,9 @@ TEST(Scene, OutOfRangeAndChoicesAreErrors) {
   EXPECT_EQ(parse_error("scene = \"selftest\"\ndim = 4\n"),
             "scene.toml:2: key 'dim' must be one of 2, 3, got 4");
   EXPECT_EQ(parse_error("scene = \"nosuch\"\n"),
-            "scene.toml:1: key 'scene' must be one of demo_blob, taylor_green, taylor_green_dirichlet, "
-            "lid_cavity, poiseuille_channel, ethier_steinman, poiseuille_pipe, selftest, got \"nosuch\"");
+            "scene.toml:1: key 'scene' must be one of demo_blob, taylor_green, advected_vortex, "
+            "taylor_green_dirichlet, lid_cavity, poiseuille_channel, ethier_steinman, poiseuille_pipe, "
+            "selftest, got \"nosuch\"");
 }
 
 TEST(Scene, MissingFileAndMissingKindAreInputErrors) {
