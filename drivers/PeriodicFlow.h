@@ -106,11 +106,18 @@ void run_amr(const Scene& scene, RunContext& ctx, const Flow& flow, const std::s
   FluidRun<D, INSHierarchyIntegrator<D>> run(scene, ctx, ins, dt, true);
   if (!run.restore()) h.init_from_scratch(ins, 0.0);
   // time.cfl_violation = "reduce": checked once on the grids of the start, as on one level (the
-  // velocity scale of these flows never grows), refitting Δt so that the run ends at time.end.
+  // velocity scale of these flows never grows), refitting Δt so that the run ends at time.end. A
+  // restart continues with its checkpoint's Δt (FluidRun counts time from the checkpoint when it
+  // differs from this run's), which the reduction of the first run has already set.
   CflPolicy cfl(scene);
-  if (const double dr = cfl.step_dt(ctx, ins, run.t(), dt); dr < dt) {
+  double dr = dt;
+  if (run.restarted() && cfl.reduces() && run.checkpoint_dt() > 0)
+    dr = run.checkpoint_dt();
+  else if (!run.restarted())
+    dr = cfl.step_dt(ctx, ins, 0.0, dt);
+  if (dr != dt) {
     steps_needed = run.step() + steps_to(t_end - run.t(), dr);
-    dt = (t_end - run.t()) / static_cast<double>(steps_needed - run.step());
+    dt = run.restarted() ? dr : t_end / static_cast<double>(steps_needed);
     run.set_dt(dt);
   }
   TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, {"max_div_u", "levels", "cells", "step_wall_s"});
