@@ -140,14 +140,8 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>&
   step = run.step();
   t = run.t();
   Summary& s = ctx.summary();
-  s.set_dim(D);
-  s.set_levels(1);
-  s.set_cells(level.num_cells());
-  s.set_steps(step);
-  s.set_t_end(t);
-  s.set_max_div_u(ins.max_divergence());
+  set_run_summary<D>(s, ins, step, t);
   s.set_instrument("max_du_dt", change);
-  s.set_state_digest(level_digest<D>(level, {&ins.velocity(), &ins.pressure()}));
   cfl.record(s);
   return change;
 }
@@ -202,15 +196,8 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   step = run.step();
   t = run.t();
   Summary& s = ctx.summary();
-  s.set_dim(D);
-  s.set_levels(h.num_levels());
-  s.set_cells(h.num_cells());
-  s.set_steps(step);
-  s.set_t_end(t);
-  s.set_max_div_u(ins.max_divergence());
+  set_run_summary<D>(s, ins, step, t);
   s.set_instrument("max_du_dt", change);
-  s.set_state_digest(
-      fmt::format("{:016x}", amr::digest(h, ins.fields(), {ins.velocity_field(), ins.pressure_field()})));
   return change;
 }
 
@@ -288,6 +275,30 @@ std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSLevelIntegrator<D>& i
   return {eu, ep};
 }
 
+template <int D>
+void set_run_summary(Summary& s, INSLevelIntegrator<D>& ins, std::int64_t step, double t) {
+  s.set_dim(D);
+  s.set_levels(1);
+  s.set_cells(ins.level().num_cells());
+  s.set_steps(step);
+  s.set_t_end(t);
+  s.set_max_div_u(ins.max_divergence());
+  s.set_state_digest(level_digest<D>(ins.level(), {&ins.velocity(), &ins.pressure()}));
+}
+
+template <int D>
+void set_run_summary(Summary& s, INSHierarchyIntegrator<D>& ins, std::int64_t step, double t) {
+  const Hierarchy<D>& h = ins.hierarchy();
+  s.set_dim(D);
+  s.set_levels(h.num_levels());
+  s.set_cells(h.num_cells());
+  s.set_steps(step);
+  s.set_t_end(t);
+  s.set_max_div_u(ins.max_divergence());
+  s.set_state_digest(
+      fmt::format("{:016x}", amr::digest(h, ins.fields(), {ins.velocity_field(), ins.pressure_field()})));
+}
+
 #define VALVEFLOW_FLUID_SCENE(D)                                                                            \
   template std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy<D>(                              \
       FluidSetup<D>&, const FluidProperties&, const INSOptions&, VelocityBoundary<D>,                       \
@@ -302,6 +313,8 @@ std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSLevelIntegrator<D>& i
   template double advance_fluid<D>(const Scene&, RunContext&, INSLevelIntegrator<D>&, double, double,       \
                                    std::int64_t&, double&);                                                 \
   template std::string level_digest<D>(const Level<D>&, const std::vector<const LevelData<D>*>&);           \
+  template void set_run_summary<D>(Summary&, INSLevelIntegrator<D>&, std::int64_t, double);                 \
+  template void set_run_summary<D>(Summary&, INSHierarchyIntegrator<D>&, std::int64_t, double);             \
   template double kinetic_energy<D>(const INSLevelIntegrator<D>&);                                          \
   template std::vector<double> gather_cells<D>(const LevelData<D>&, int, const Level<D>&);                  \
   template std::array<ErrorNorms, 2> exact_errors<D>(                                                       \

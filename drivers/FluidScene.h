@@ -72,6 +72,13 @@ std::string level_digest(const amr::Level<D>& level, const std::vector<const amr
 template <int D>
 double kinetic_energy(const fluid::INSLevelIntegrator<D>& ins);
 
+// The common summary entries of a fluid run after `step` steps, at t: dim, levels, cells, steps,
+// t_end, max|D·u| and state_digest (of u and p, the same on any number of ranks).
+template <int D>
+void set_run_summary(Summary& s, fluid::INSLevelIntegrator<D>& ins, std::int64_t step, double t);
+template <int D>
+void set_run_summary(Summary& s, fluid::INSHierarchyIntegrator<D>& ins, std::int64_t step, double t);
+
 // Values of component c on all cells of the level in domain order, x fastest (on every rank).
 template <int D>
 std::vector<double> gather_cells(const amr::LevelData<D>& q, int c, const amr::Level<D>& level);

@@ -107,12 +107,7 @@ void run_amr(const Scene& scene, RunContext& ctx, const Flow& flow, const std::s
   run.run(hooks);
 
   Summary& s = ctx.summary();
-  s.set_dim(D);
-  s.set_levels(h.num_levels());
-  s.set_cells(h.num_cells());
-  s.set_steps(step);
-  s.set_t_end(t);
-  s.set_max_div_u(ins.max_divergence());
+  set_run_summary<D>(s, ins, step, t);
   cfl.record(s);
   // The work of the run: cells (all levels) summed over its steps.
   s.set_instrument("cell_steps", cell_steps);
@@ -127,7 +122,6 @@ void run_amr(const Scene& scene, RunContext& ctx, const Flow& flow, const std::s
     s.set_error("u", {e.u.L1, e.u.L2, e.u.max});
     s.set_error("p", {e.p.L1, e.p.L2, e.p.max});
   }
-  s.set_state_digest(fmt::format("{:016x}", digest(h, f, {ins.velocity_field(), ins.pressure_field()})));
   const auto& st = ins.stats();
   ctx.log()("{}: {} levels, {} steps, last step iterations mac {} helmholtz {} projection {} pressure {}",
             scene.kind(), h.num_levels(), step, st.mac_iterations, st.helmholtz_iterations,
@@ -190,12 +184,7 @@ void run_uniform(const Scene& scene, RunContext& ctx, const Flow& flow) {
   run.run(hooks);
 
   Summary& s = ctx.summary();
-  s.set_dim(D);
-  s.set_levels(1);
-  s.set_cells(level.num_cells());
-  s.set_steps(step);
-  s.set_t_end(t);
-  s.set_max_div_u(ins.max_divergence());
+  set_run_summary<D>(s, ins, step, t);
   cfl.record(s);
   s.set_instrument("cell_steps", static_cast<double>(level.num_cells()) * static_cast<double>(step));
   if (flow.exact()) {
@@ -208,25 +197,6 @@ void run_uniform(const Scene& scene, RunContext& ctx, const Flow& flow) {
     s.set_error("u", {e.u.L1, e.u.L2, e.u.max});
     s.set_error("p", {e.p.L1, e.p.L2, e.p.max});
   }
-  // Digest over u and p in box order.
-  Digest dg;
-  for (int b = 0; b < level.size(); ++b) {
-    std::vector<double> vals;
-    if (level.owns(b)) {
-      const int li = ins.velocity().local_index(b);
-      for (int c = 0; c < D; ++c)
-        for_each_cell(level.layout[b],
-                      [&](const IntVect<D>& i) { vals.push_back(ins.velocity().patch(li)(i, c)); });
-      for_each_cell(level.layout[b],
-                    [&](const IntVect<D>& i) { vals.push_back(ins.pressure().patch(li)(i)); });
-    }
-    int n = static_cast<int>(vals.size());
-    MPI_Bcast(&n, 1, MPI_INT, level.owners[b], level.comm.get());
-    vals.resize(n);
-    MPI_Bcast(vals.data(), n, MPI_DOUBLE, level.owners[b], level.comm.get());
-    dg.add(std::span<const double>(vals));
-  }
-  s.set_state_digest(dg.hex());
   const auto& st = ins.stats();
   ctx.log()("{}: {} steps, last step iterations mac {} helmholtz {} projection {} pressure {}", scene.kind(),
             step, st.mac_iterations, st.helmholtz_iterations, st.projection_iterations,

@@ -32,20 +32,7 @@ Level<2> box_level(int nx, int ny, double Lx, double Ly) {
 // parabolic inflow of peak 1 on x = 0 and zero pressure on x = 2.
 double inflow_deviation(int fringe, int w, int steps) {
   const Level<2> L = box_level(32, 16, 2.0, 1.0);
-  VelocityBoundary<2> bc(L.geom);
-  BoundaryRegion<2> in;
-  in.kind = BoundaryKind::velocity;
-  in.shape.kind = RegionShape<2>::Kind::rectangle;
-  in.shape.lo = {0.0, 0.0};
-  in.shape.hi = {2.0, 1.0};
-  in.speed = 1.0;
-  in.parabolic = true;
-  in.key = "inflow";
-  bc.add(0, 0, in);
-  BoundaryRegion<2> out;
-  out.kind = BoundaryKind::traction;
-  out.key = "outflow";
-  bc.add(0, 1, out);
+  const VelocityBoundary<2> bc = fringe_channel_boundary(L.geom);
   INSOptions opts;
   opts.fringe_width = fringe;
   INSLevelIntegrator<2> ins(L, FluidProperties{1.0, 0.01}, opts, bc);

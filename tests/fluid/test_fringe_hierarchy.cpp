@@ -32,31 +32,14 @@ std::unique_ptr<Hierarchy<2>> channel() {
   return h;
 }
 
-VelocityBoundary<2> inflow_outflow(const Geometry<2>& g) {
-  VelocityBoundary<2> bc(g);
-  BoundaryRegion<2> in;
-  in.kind = BoundaryKind::velocity;
-  in.shape.kind = RegionShape<2>::Kind::rectangle;
-  in.shape.lo = {0.0, 0.0};
-  in.shape.hi = {2.0, 1.0};
-  in.speed = 1.0;
-  in.parabolic = true;
-  in.key = "inflow";
-  bc.add(0, 0, in);
-  BoundaryRegion<2> out;
-  out.kind = BoundaryKind::traction;
-  out.key = "outflow";
-  bc.add(0, 1, out);
-  return bc;
-}
-
 // max over the first `w` fine cell columns of |u − u_b(y)| and of |v| after `steps` steps from rest.
 double inflow_deviation(int fringe, int w, int steps) {
   auto h = channel();
   INSOptions opts;
   opts.fringe_width = fringe;
   opts.solver.rel_tol = 1e-10;
-  INSHierarchyIntegrator<2> ins(*h, FluidProperties{1.0, 0.01}, opts, inflow_outflow(h->geometry(0)));
+  INSHierarchyIntegrator<2> ins(*h, FluidProperties{1.0, 0.01}, opts,
+                                fringe_channel_boundary(h->geometry(0)));
   ins.initialize([](const std::array<double, 2>&, int) { return 0.0; });
   const double dt = 0.25 / 16;  // the one-level test's Courant number on the fine spacing
   for (int s = 0; s < steps; ++s) ins.step(s * dt, dt);
@@ -81,7 +64,8 @@ std::array<double, 2> taylor_green_errors(int n, int fringe) {
   auto h = make_hierarchy(c, n / 16);
   INSOptions opts = tgd_options();
   opts.fringe_width = fringe;
-  INSHierarchyIntegrator<2> ins(*h, FluidProperties{1.0, tg_walls_nu}, opts, tg_walls_boundary(h->geometry(0)));
+  INSHierarchyIntegrator<2> ins(*h, FluidProperties{1.0, tg_walls_nu}, opts,
+                                tg_walls_boundary(h->geometry(0)));
   ins.initialize([](const auto& x, int comp) { return tg_walls_u(x, comp, 0.0); });
   const double t_end = 0.125, hf = 0.5 / n;
   const int steps = static_cast<int>(std::ceil(t_end / (0.5 * hf) - 1e-9));
@@ -97,9 +81,9 @@ TEST(FringeHierarchy, NegativeWidthIsAnInputError) {
   auto h = channel();
   INSOptions opts;
   opts.fringe_width = -1;
-  EXPECT_THROW(
-      INSHierarchyIntegrator<2>(*h, FluidProperties{1.0, 0.01}, opts, inflow_outflow(h->geometry(0))),
-      InputError);
+  EXPECT_THROW(INSHierarchyIntegrator<2>(*h, FluidProperties{1.0, 0.01}, opts,
+                                         fringe_channel_boundary(h->geometry(0))),
+               InputError);
 }
 
 TEST(FringeHierarchy, PullsTheFineFringeCellsTowardsThePrescribedInflow) {
