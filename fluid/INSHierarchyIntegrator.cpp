@@ -470,6 +470,20 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
     for (int l = 0; l < nl; ++l) fields_(N_, l).fill(0.0);
     return;
   }
+  // The centred N^n is advected by the face average of u^n (refluxed like u_adv), not by the t^{n+½}
+  // velocity: the Adams–Bashforth extrapolation below would otherwise carry the advecting velocity to
+  // t^{n+1}, an O(Δt) error in N (for a vortex whose N is a gradient, all of it in the pressure).
+  std::vector<FaceField<D>> u_now;
+  if (centered) {
+    u_now.resize(nl);
+    for (int l = 0; l < nl; ++l) {
+      u_now[l].define(h_.level(l), 1, 1);
+      face_average_with_ghosts(fields_(u_, l), u_now[l]);
+    }
+    reflux_faces(h_, u_now);
+    for (int l = 0; l < nl; ++l) bs_->set_face_velocities(u_now[l], h_.level(l), step_time_);
+  }
+  const std::vector<FaceField<D>>& adv = centered ? u_now : u_adv_;
   // Face states per level, one FaceField per component so that they reflux like u_adv: a coarse
   // cell next to a finer level then forms (u_adv·∇) q from the fine side's face data.
   std::vector<std::vector<FaceField<D>>> qf(nl);
@@ -483,7 +497,7 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
     const auto dx = level.geom.spacing();
     for (int li = 0; li < q.num_local(); ++li) {
       FaceData<D> faces(q.patch(li).box(), D, 0);
-      predict_face_states<D>(options_.scheme, q.patch(li), u.patch(li), u_adv_[l].patch(li), dt, dx, faces);
+      predict_face_states<D>(options_.scheme, q.patch(li), u.patch(li), adv[l].patch(li), dt, dx, faces);
       // At a side where a component is Dirichlet its face state is the boundary value.
       bs_->set_face_states(faces, q.patch(li).box(), level.geom,
                            centered ? step_time_ : step_time_ + 0.5 * dt);
@@ -511,7 +525,7 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
           const CellData<D>& src = qf[l][c][d].patch(li);
           faces[d].copy_from(src, src.box(), 0, c, 1);
         }
-      fluid::advection_term<D>(AdvectionForm::advective, u_adv_[l].patch(li), faces, dx, N.patch(li));
+      fluid::advection_term<D>(AdvectionForm::advective, adv[l].patch(li), faces, dx, N.patch(li));
     }
   }
   if (centered) {

@@ -271,7 +271,10 @@ void INSLevelIntegrator<D>::advance(double t, double dt) {
       const auto& geom = level_.geom;
       const double tq = centered ? t : th;
       for (int li = 0; li < u_.num_local(); ++li) {
-        const amr::FaceData<D> adv = u_adv_.patch(li);
+        // The centred N^n is advected by the face average of u^n, not by the t^{n+½} velocity: the
+        // Adams–Bashforth extrapolation below would otherwise carry the advecting velocity to t^{n+1},
+        // an O(Δt) error in N (for a vortex whose N is a gradient, all of it in the pressure).
+        const amr::FaceData<D> adv = centered ? u_guess_.patch(li) : u_adv_.patch(li);
         const CellData<D>& q = centered ? u_.patch(li) : q_pred_.patch(li);
         amr::FaceData<D> q_face(q.box(), D, 0);
         if (godunov)  // the normal states of q_pred traced above, upwinded with the projected u_adv

@@ -89,8 +89,11 @@ void expect_second_order(AdvectionScheme scheme, double p_order) {
 }
 
 TEST(TaylorGreen2D, SecondOrderVelocityWithTheCentredScheme) {
-  // Centred N with Adams–Bashforth in time: velocity second order; the pressure measured 1.6–1.7.
-  expect_second_order(AdvectionScheme::centered, 1.5);
+  // Centred N with Adams–Bashforth in time: velocity and pressure second order (p measured 1.98 L1,
+  // 1.99 L2). When N^n was advected by the t^{n+½} velocity, the extrapolation carried that velocity to
+  // t^{n+1}: an O(Δt) error in N, all of it a gradient here, so the velocity kept its order while the
+  // pressure fell to 1.73, 1.61, 1.45 on 32→64→128→256. This band fails on that code.
+  expect_second_order(AdvectionScheme::centered, 1.9);
 }
 
 TEST(TaylorGreen2D, StokesWithoutAdvectionIsSecondOrder) {
