@@ -92,17 +92,9 @@ void VelocityBoundary<D>::validate(double time) const {
     // A closed box: the prescribed velocity must carry no net flux, or no divergence-free u exists.
     // Tolerance relative to the total |flux| through the boundary (round-off of the face sum).
     double gross = 0;
-    for (int a = 0; a < D; ++a) {
-      if (geom_.periodic[a]) continue;
-      const double dA = geom_.cell_volume() / geom_.dx(a);
-      for (int s = 0; s < 2; ++s) {
-        amr::Box<D> layer = geom_.domain;
-        layer.lo[a] = layer.hi[a] = s == 0 ? geom_.domain.lo[a] : geom_.domain.hi[a];
-        amr::for_each_cell(layer, [&](const amr::IntVect<D>& i) {
-          gross += std::abs(velocity(a, s, face_center(geom_, i, a, s), a, time)) * dA;
-        });
-      }
-    }
+    for_each_side_face([&](int a, int s, const std::array<double, D>& x, double dA) {
+      gross += std::abs(velocity(a, s, x, a, time)) * dA;
+    });
     const double q = net_outflow(time);
     if (std::abs(q) > 1e-10 * gross + 1e-300) {
       std::string keys;
@@ -163,20 +155,25 @@ double VelocityBoundary<D>::pressure(int axis, int side, const std::array<double
 }
 
 template <int D>
-double VelocityBoundary<D>::net_outflow(double t) const {
-  double q = 0;
+template <class F>
+void VelocityBoundary<D>::for_each_side_face(F&& f) const {
   for (int a = 0; a < D; ++a) {
     if (geom_.periodic[a]) continue;
     const double dA = geom_.cell_volume() / geom_.dx(a);
     for (int s = 0; s < 2; ++s) {
       amr::Box<D> layer = geom_.domain;
       layer.lo[a] = layer.hi[a] = s == 0 ? geom_.domain.lo[a] : geom_.domain.hi[a];
-      amr::for_each_cell(layer, [&](const amr::IntVect<D>& i) {
-        const auto x = face_center(geom_, i, a, s);
-        q += (s == 0 ? -1.0 : 1.0) * velocity(a, s, x, a, t) * dA;
-      });
+      amr::for_each_cell(layer, [&](const amr::IntVect<D>& i) { f(a, s, face_center(geom_, i, a, s), dA); });
     }
   }
+}
+
+template <int D>
+double VelocityBoundary<D>::net_outflow(double t) const {
+  double q = 0;
+  for_each_side_face([&](int a, int s, const std::array<double, D>& x, double dA) {
+    q += (s == 0 ? -1.0 : 1.0) * velocity(a, s, x, a, t) * dA;
+  });
   return q;
 }
 

@@ -84,6 +84,9 @@ class VelocityBoundary {
       std::function<double(int, int, const std::array<double, D>&, double)> value) const;
 
  private:
+  // f(axis, side, x_face, area) for every cell face on the non-periodic sides of the domain.
+  template <class F>
+  void for_each_side_face(F&& f) const;
   const BoundaryRegion<D>* region(int axis, int side, const std::array<double, D>& x) const;
   amr::Geometry<D> geom_;
   std::array<std::array<std::vector<BoundaryRegion<D>>, 2>, D> regions_;
