@@ -295,8 +295,7 @@ void set_run_summary(Summary& s, INSHierarchyIntegrator<D>& ins, std::int64_t st
   s.set_steps(step);
   s.set_t_end(t);
   s.set_max_div_u(ins.max_divergence());
-  s.set_state_digest(
-      fmt::format("{:016x}", amr::digest(h, ins.fields(), {ins.velocity_field(), ins.pressure_field()})));
+  s.set_state_digest(fmt::format("{:016x}", ins.state_digest()));
 }
 
 #define VALVEFLOW_FLUID_SCENE(D)                                                                            \

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
+
+#include <fmt/format.h>
 
 #include "amr/Composite.h"
 #include "fluid/Advection.h"
@@ -106,6 +109,79 @@ INSHierarchyIntegrator<D>::INSHierarchyIntegrator(amr::Hierarchy<D>& h, const Fl
   phi_full_ = add("phi_full", 1, 1);
   if (options.fringe_width > 0) fringe_ = add("fringe", D, 0);
   for (int l = 0; l < h.num_levels(); ++l) fields_.make_level(l, h.level(l));
+  // The regions driven by boundary models; their keys name their state in checkpoints.
+  std::set<std::string> keys;
+  bs_->boundary().for_each_region([&](int axis, int side, const BoundaryRegion<D>& r) {
+    if (!r.model) return;
+    if (r.key.empty() || !keys.insert(r.key).second)
+      throw InputError("boundary regions with a model need distinct keys (got '" + r.key +
+                       "' twice or empty): the key names the model's state in checkpoints");
+    models_.push_back({axis, side, &r});
+  });
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::add_force_source(std::shared_ptr<ForceSource<D>> s) {
+  if (force_ < 0) {
+    force_ = fields_.add({"force", D, 0, amr::RefineLimiter::none, {}});
+    for (int l = 0; l < h_.num_levels(); ++l) fields_(force_, l).fill(0.0);
+  }
+  forces_.push_back(std::move(s));
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::add_step_observer(std::shared_ptr<StepObserver<D>> o) {
+  observers_.push_back(std::move(o));
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::add_regrid_participant(std::shared_ptr<RegridParticipant<D>> p) {
+  regrid_participants_.push_back(std::move(p));
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::add_checkpoint_participant(std::shared_ptr<CheckpointParticipant<D>> p) {
+  for (const auto& q : checkpoint_participants_)
+    if (q->name() == p->name())
+      throw InputError("two checkpoint participants are named '" + p->name() + "'; names must differ");
+  checkpoint_participants_.push_back(std::move(p));
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::compute_force(double t, double dt) {
+  if (forces_.empty()) return;
+  Stopwatch w(stats_.force_s);
+  for (int l = 0; l < h_.num_levels(); ++l) fields_(force_, l).fill(0.0);
+  const LevelFields<D> f = F(force_);
+  for (const auto& s : forces_) s->add_force(h_, f, t, dt);
+  fields_.average_down(force_);
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::advance_boundary_models(double t, double dt) {
+  if (models_.empty()) return;
+  fill_composite_ghosts<D>(h_, F(u_), 0, D, bs_->velocity_fill(), t);
+  for (const ModelRegion& m : models_) {
+    const BoundaryRegion<D>* r = m.region;
+    const VelocityBoundary<D>& b = bs_->boundary();
+    // The faces this region decides (a later region may cover part of its shape).
+    const FaceRegion<D> faces = [&](const std::array<double, D>& x) {
+      return b.region(m.axis, m.side, x) == r;
+    };
+    const double q = composite_boundary_flux<D>(h_, fields_, u_, m.axis, m.side, faces);
+    r->model->advance(t, dt, m.side == 1 ? q : -q);  // out of the domain
+  }
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::levels_changed(double time) {
+  for (const auto& p : regrid_participants_) p->levels_changed(h_, time);
+}
+
+template <int D>
+void INSHierarchyIntegrator<D>::init_from_scratch(double time) {
+  h_.init_from_scratch(*this, time);
+  levels_changed(time);
 }
 
 template <int D>
@@ -263,6 +339,16 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
                        "; lower time.dt or time.cfl below " + std::to_string(dt_max) +
                        " s (time.dt), or set time.cfl_violation = \"reduce\"");
   }
+  auto check = [&](const StepVerdict& v, const char* when) {
+    if (v.stop)
+      throw StepHalted(
+          fmt::format("the run was stopped {} the step from t = {} (dt = {}): {}", when, t, dt, v.why));
+  };
+  {
+    Stopwatch w(stats_.observer_s);
+    for (const auto& o : observers_) check(o->before_step(*this, t, dt), "before");
+  }
+  compute_force(t, dt);
   if (!have_pressure_) {
     // The initial pressure (§2.5): the first step with the latest p^{1/2} as p^{-1/2}, a few times.
     for (int l = 0; l < h_.num_levels(); ++l) fields_(u0_, l).copy_from(fields_(u_, l), 0, 0, D);
@@ -279,6 +365,9 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
     throw Error("INSHierarchyIntegrator: the velocity became non-finite in the step to t = " +
                 std::to_string(t + dt) + " (dt = " + std::to_string(dt) +
                 "); lower time.dt/time.cfl or check the boundary data");
+  Stopwatch w(stats_.observer_s);
+  advance_boundary_models(t + dt, dt);
+  for (const auto& o : observers_) check(o->after_step(*this, t, dt), "after");
 }
 
 template <int D>
@@ -314,6 +403,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
     for (int l = 0; l < nl; ++l)
       bs.fringe_force(fields_(fringe_, l), fields_(u_, l), h_.level(l).geom, t, dt, rho,
                       options_.fringe_width);
+  const bool forced = force_ >= 0;  // f^{n+½} of compute_force
   const bool implicit = implicit_predictor(dt);
   {
     Stopwatch w(stats_.advection_s);
@@ -328,6 +418,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
         axpby(1.0, fields_(u_, l), 0, -k, fields_(grad_, l), 0, fields_(q_pred_, l), 0, D);
         axpby(1.0, fields_(q_pred_, l), 0, k * mu, fields_(lap_, l), 0, fields_(q_pred_, l), 0, D);
         if (fringe) axpby(1.0, fields_(q_pred_, l), 0, k, fields_(fringe_, l), 0, fields_(q_pred_, l), 0, D);
+        if (forced) axpby(1.0, fields_(q_pred_, l), 0, k, fields_(force_, l), 0, fields_(q_pred_, l), 0, D);
       }
     }
   }
@@ -343,6 +434,8 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
       axpby(1.0, fields_(q_pred_, l), 0, -0.5 * dt / rho, fields_(grad_, l), 0, fields_(q_pred_, l), 0, D);
       if (fringe)
         axpby(1.0, fields_(q_pred_, l), 0, 0.5 * dt / rho, fields_(fringe_, l), 0, fields_(q_pred_, l), 0, D);
+      if (forced)
+        axpby(1.0, fields_(q_pred_, l), 0, 0.5 * dt / rho, fields_(force_, l), 0, fields_(q_pred_, l), 0, D);
     }
   }
   fill_velocity(q_pred_, th);
@@ -358,6 +451,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
     axpby(1.0, r, 0, -rho, fields_(N_, l), 0, r, 0, D);
     axpby(1.0, r, 0, -1.0, fields_(grad_, l), 0, r, 0, D);
     if (fringe) axpby(1.0, r, 0, 1.0, fields_(fringe_, l), 0, r, 0, D);
+    if (forced) axpby(1.0, r, 0, 1.0, fields_(force_, l), 0, r, 0, D);
   }
   {
     Stopwatch w(stats_.helmholtz_s);
@@ -582,6 +676,7 @@ bool INSHierarchyIntegrator<D>::regrid(int lbase, double time) {
     grids_changed();
     project_velocity(time);
     fields_.average_down(p_);
+    levels_changed(time);
   }
   return changed;
 }
@@ -599,8 +694,16 @@ double INSHierarchyIntegrator<D>::max_divergence() {
 }
 
 template <int D>
-void INSHierarchyIntegrator<D>::tag_cells(int l, std::vector<IntVect<D>>& tags, double /*time*/) {
+void INSHierarchyIntegrator<D>::tag_cells(int l, std::vector<IntVect<D>>& tags, double time) {
   if (tagger_) tagger_(l, fields_, tags);
+  for (const auto& p : regrid_participants_) p->tag_cells(h_, l, tags, time);
+}
+
+template <int D>
+double INSHierarchyIntegrator<D>::extra_work(int l, const Box<D>& b) const {
+  double w = 0;
+  for (const auto& p : regrid_participants_) w += p->extra_work(l, b);
+  return w;
 }
 
 template <int D>
@@ -654,6 +757,23 @@ void INSHierarchyIntegrator<D>::save(amr::CheckpointWriter<D>& out, amr::Checkpo
   meta.scalars["ins.have_pressure"] = have_pressure_ ? 1.0 : 0.0;
   meta.scalars["ins.have_previous_N"] = centered && have_previous_N_ ? 1.0 : 0.0;
   meta.scalars["ins.time"] = time_;  // the time of u (boundary ghosts of max_divergence)
+  for (const ModelRegion& m : models_)
+    meta.arrays["boundary_model." + m.region->key] = m.region->model->state();
+  for (const auto& p : checkpoint_participants_) {
+    meta.scalars["participant." + p->name() + ".version"] = p->version();
+    p->save(out, meta);
+  }
+}
+
+template <int D>
+std::uint64_t INSHierarchyIntegrator<D>::state_digest() const {
+  const std::uint64_t fluid = amr::digest(h_, fields_, {u_, p_});
+  if (models_.empty() && checkpoint_participants_.empty()) return fluid;
+  amr::Digest d;
+  d.add(fluid);
+  for (const ModelRegion& m : models_) d.add(m.region->model->state());
+  for (const auto& p : checkpoint_participants_) p->digest(d);
+  return d.value();
 }
 
 template <int D>
@@ -685,6 +805,25 @@ void INSHierarchyIntegrator<D>::restore(const amr::CheckpointReader<D>& in) {
   have_pressure_ = meta_scalar(in, "ins.have_pressure") != 0;
   have_previous_N_ = with_N && meta_scalar(in, "ins.have_previous_N") != 0;
   time_ = meta_scalar(in, "ins.time");
+  for (const ModelRegion& m : models_) {
+    const auto it = in.meta().arrays.find("boundary_model." + m.region->key);
+    if (it == in.meta().arrays.end())
+      throw InputError("checkpoint '" + in.path() + "' has no state of the boundary model of " +
+                       m.region->key + ": it was written by a run without that model");
+    m.region->model->set_state(it->second);
+  }
+  for (const auto& p : checkpoint_participants_) {
+    const auto it = in.meta().scalars.find("participant." + p->name() + ".version");
+    if (it == in.meta().scalars.end())
+      throw InputError("checkpoint '" + in.path() + "' has no state of '" + p->name() +
+                       "': it was written by a run without it");
+    const int version = static_cast<int>(it->second);
+    if (version > p->version())
+      throw InputError("checkpoint '" + in.path() + "' holds version " + std::to_string(version) + " of '" +
+                       p->name() + "', this build reads up to version " + std::to_string(p->version()));
+    p->restore(in, version);
+  }
+  levels_changed(time_);
 }
 
 template class INSHierarchyIntegrator<2>;

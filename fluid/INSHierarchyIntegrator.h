@@ -31,11 +31,17 @@
 // above INSOptions::implicit_predictor_above (νΔt/h² on the finest level) the predictor's viscous
 // term is a backward-Euler half step, one composite Helmholtz solve (2ρ/Δt − μL^comp) w = (2ρ/Δt) u
 // per component.
+//
+// Other layers join the step through the extension points of StepExtensions.h (force sources, step
+// observers, regrid and checkpoint participants) and boundary models on regions
+// (BoundaryRegion::model, BoundaryModel.h); the order of their calls in a step is documented there.
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "amr/Checkpoint.h"
@@ -45,6 +51,7 @@
 #include "fluid/CompositePoisson.h"
 #include "fluid/FaceField.h"
 #include "fluid/INSLevelIntegrator.h"
+#include "fluid/StepExtensions.h"
 
 namespace valveflow::fluid {
 
@@ -52,7 +59,8 @@ namespace valveflow::fluid {
 struct HierarchyStepStats {
   int mac_iterations = 0, helmholtz_iterations = 0, projection_iterations = 0, pressure_iterations = 0;
   double advection_s = 0, mac_s = 0, helmholtz_s = 0, projection_s = 0, pressure_s = 0, ghost_s = 0;
-  double setup_s = 0;  // solver set-ups (after a regrid or a change of Δt)
+  double force_s = 0, observer_s = 0;  // force sources; step observers and boundary models
+  double setup_s = 0;                  // solver set-ups (after a regrid or a change of Δt)
 };
 
 template <int D>
@@ -78,9 +86,19 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   void initialize(const VectorFunction& u0, const ScalarFunction& p0 = {});
   void set_tagger(Tagger t) { tagger_ = std::move(t); }
 
+  // Extension points (StepExtensions.h): each called in the order added. A force source adds a
+  // "force" field (D components) to fields(), which then holds f^{n+½} of the last step.
+  void add_force_source(std::shared_ptr<ForceSource<D>> s);
+  void add_step_observer(std::shared_ptr<StepObserver<D>> o);
+  void add_regrid_participant(std::shared_ptr<RegridParticipant<D>> p);
+  // InputError when a participant of the same name is registered already.
+  void add_checkpoint_participant(std::shared_ptr<CheckpointParticipant<D>> p);
+  int force_field() const { return force_; }  // -1 without force sources
+
   // Throws InputError (time.dt/time.cfl) before touching the state when courant_number(dt) exceeds
-  // max_cfl(), and Error when the velocity is not finite.
+  // max_cfl(), Error when the velocity is not finite, and StepHalted when an observer halts.
   void step(double t, double dt);
+  double time() const { return time_; }  // of u: the end of the last step
   // max over levels of max|u|Δt/h_l, h_l the smallest spacing of level l (covered cells included:
   // they hold the fine average, so they never raise it).
   double courant_number(double dt) const;
@@ -95,7 +113,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   bool regrid(int lbase, double time);
   // Makes the levels from scratch (Hierarchy::init_from_scratch with these hooks): the start of a run
   // that is not a restart.
-  void init_from_scratch(double time) { h_.init_from_scratch(*this, time); }
+  void init_from_scratch(double time);
   // Projects u on the composite grid by the approximate projection (2.48) of the step, twice (used
   // after a regrid; see the .cpp).
   void project_velocity(double time);
@@ -119,8 +137,13 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   // flags in meta. restore() replaces the hierarchy's levels with the checkpoint's (owners balanced
   // for this communicator) and reads the fields; InputError naming the file when the checkpoint holds
   // no hierarchy fluid state or its levels do not fit the hierarchy's parameters.
+  // The boundary models' states and every checkpoint participant's state are saved and restored too
+  // (InputError when the checkpoint lacks a participant's state or has a newer version of it).
   void save(amr::CheckpointWriter<D>& out, amr::CheckpointMeta& meta) const;
   void restore(const amr::CheckpointReader<D>& in);
+  // A digest of the boxes, u and p on every level, the boundary models' states and the checkpoint
+  // participants' digests: the same on any number of ranks (summary.json's state_digest).
+  std::uint64_t state_digest() const;
 
   // HierarchyHooks.
   void tag_cells(int l, std::vector<amr::IntVect<D>>& tags, double time) override;
@@ -128,9 +151,13 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   void make_level_from_coarse(int l, const amr::Level<D>& level, double time) override;
   void remake_level(int l, const amr::Level<D>& level, double time) override;
   void clear_level(int l) override;
+  double extra_work(int l, const amr::Box<D>& b) const override;
 
  private:
   void advance(double t, double dt);
+  void compute_force(double t, double dt);
+  void advance_boundary_models(double t, double dt);
+  void levels_changed(double time);
   double divergence_scale() const;  // max |u| / h_min over the hierarchy
   void predict_advective_velocity(double t, double dt);
   void mac_project(double t);
@@ -169,6 +196,16 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   std::array<std::unique_ptr<CompositePoisson<D>>, D> predictor_;  // (2ρ/Δt − μL), implicit predictor
   double predictor_dt_ = -1;
   double div_tol_ = 0;  // absolute tolerance of the MAC projection this step (see advance)
+  std::vector<std::shared_ptr<ForceSource<D>>> forces_;
+  std::vector<std::shared_ptr<StepObserver<D>>> observers_;
+  std::vector<std::shared_ptr<RegridParticipant<D>>> regrid_participants_;
+  std::vector<std::shared_ptr<CheckpointParticipant<D>>> checkpoint_participants_;
+  int force_ = -1;  // f^{n+½} (force sources only)
+  struct ModelRegion {
+    int axis, side;
+    const BoundaryRegion<D>* region;  // in bs_'s boundary
+  };
+  std::vector<ModelRegion> models_;  // the regions with a BoundaryModel
 };
 
 }  // namespace valveflow::fluid

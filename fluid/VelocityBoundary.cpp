@@ -142,7 +142,7 @@ double VelocityBoundary<D>::velocity(int axis, int side, const std::array<double
   if (r->velocity) return r->velocity(x, c, t);
   if (c != axis) return 0.0;
   // Inflow speed along the inward normal: +e_axis on the low side, −e_axis on the high side.
-  const double w = r->waveform ? r->waveform(t) : 1.0;
+  const double w = r->model ? r->model->value(t) : r->waveform ? r->waveform(t) : 1.0;
   const double prof = r->parabolic ? r->shape.parabola(x, axis) : 1.0;
   return (side == 0 ? 1.0 : -1.0) * r->speed * prof * w;
 }
@@ -151,6 +151,7 @@ template <int D>
 double VelocityBoundary<D>::pressure(int axis, int side, const std::array<double, D>& x, double t) const {
   const BoundaryRegion<D>* r = region(axis, side, x);
   if (!r || r->kind != BoundaryKind::traction) return 0.0;
+  if (r->model) return r->model->value(t);
   return r->pressure_fn ? r->pressure_fn(x, t) : r->pressure;
 }
 

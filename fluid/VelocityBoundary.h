@@ -14,11 +14,13 @@
 
 #include <array>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "amr/Geometry.h"
 #include "fluid/BoundaryConditions.h"
+#include "fluid/BoundaryModel.h"
 
 namespace valveflow::fluid {
 
@@ -49,9 +51,12 @@ struct BoundaryRegion {
   bool parabolic = false;
   std::function<double(double)> waveform;  // empty: 1
   std::function<double(const std::array<double, D>& x, int comp, double t)> velocity;
-  // Prescribed pressure: `pressure` or, when set, the callback (a reduced model later).
+  // Prescribed pressure: `pressure` or, when set, the callback.
   double pressure = 0;
   std::function<double(const std::array<double, D>& x, double t)> pressure_fn;
+  // A stateful model fed by the flux through the region (BoundaryModel.h): when set, the pressure of
+  // a traction region is model->value(t), and on a velocity region it replaces the waveform.
+  std::shared_ptr<BoundaryModel> model;
   std::string key;  // the input key that made the region, for messages
 };
 
@@ -76,6 +81,16 @@ class VelocityBoundary {
   double pressure(int axis, int side, const std::array<double, D>& x, double t) const;
   // ∫ u_b·n_out dA over all non-periodic sides at time t (midpoint rule on the cell faces).
   double net_outflow(double t) const;
+  // The region that decides the face at x of side (axis, side): the last added that contains x, or
+  // none (a wall).
+  const BoundaryRegion<D>* region(int axis, int side, const std::array<double, D>& x) const;
+  // f(axis, side, region) for every region, in the order they were added per side.
+  template <class F>
+  void for_each_region(F&& f) const {
+    for (int a = 0; a < D; ++a)
+      for (int s = 0; s < 2; ++s)
+        for (const auto& r : regions_[a][s]) f(a, s, r);
+  }
 
   // The scalar conditions derived from it.
   ScalarBc<D> velocity_bc(int c) const;
@@ -87,7 +102,6 @@ class VelocityBoundary {
   // f(axis, side, x_face, area) for every cell face on the non-periodic sides of the domain.
   template <class F>
   void for_each_side_face(F&& f) const;
-  const BoundaryRegion<D>* region(int axis, int side, const std::array<double, D>& x) const;
   amr::Geometry<D> geom_;
   std::array<std::array<std::vector<BoundaryRegion<D>>, 2>, D> regions_;
 };

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Sets up a Debian 12 machine for valveflow and builds it.
-#   scripts/setup.sh            install missing packages, configure and build into ./build
+#   scripts/setup.sh            install missing packages, configure and build the valveflow executable
+#                               into ./build (what the README's first command runs)
+#   scripts/setup.sh --tests    the same, then build everything: tests and benchmarks too (the README's
+#                               test command)
 #   scripts/setup.sh --no-build install missing packages only
 # Idempotent: when every package is present it only runs the (incremental) build.
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default Release), CMAKE_ARGS (extra configure flags).
@@ -29,7 +32,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-[ "${1:-}" = "--no-build" ] && exit 0
+case "${1:-}" in
+  ""|--tests) ;;
+  --no-build) exit 0 ;;
+  *) echo "setup: unknown option '$1' (use --tests or --no-build)" >&2; exit 2 ;;
+esac
 
 BUILD_DIR=${BUILD_DIR:-build}
 BUILD_TYPE=${BUILD_TYPE:-Release}
@@ -38,4 +45,8 @@ extra=()
 if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" "${extra[@]}" ${CMAKE_ARGS:-}
 fi
-cmake --build "$BUILD_DIR" -j2
+if [ "${1:-}" = "--tests" ]; then
+  cmake --build "$BUILD_DIR" -j2
+else
+  cmake --build "$BUILD_DIR" -j2 --target valveflow
+fi

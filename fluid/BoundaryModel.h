@@ -1,0 +1,51 @@
+// BoundaryModel: a stateful model that gives a boundary region its datum — the pressure of a traction
+// region, or the factor of the profile (in place of the waveform) of a prescribed-velocity region — and
+// is fed the flow rate through that region after every step: a Windkessel at an outlet, a resistance,
+// a pressure source with a valve model. A region gets one through BoundaryRegion::model; the
+// integrator (INSHierarchyIntegrator) measures the flux and advances it, and checkpoints its state.
+//
+// Coupling (NUMERICS §5.1): explicit and lagged by one step. During the step from t^n to t^{n+1} the
+// model answers value(t) for the times the step asks (t^{n−½}, t^{n+½}, t^{n+1}) from its state after
+// the previous step; then advance(t^{n+1}, Δt, Q^{n+1}) with the flux just computed. A model may keep
+// the values it gave and interpolate in them for times before its last advance.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace valveflow::fluid {
+
+class BoundaryModel {
+ public:
+  virtual ~BoundaryModel() = default;
+  // The region's datum at time t.
+  virtual double value(double t) const = 0;
+  // After the step of length dt that ended at t; Q is the volume flux out of the domain through the
+  // region at t (positive for outflow).
+  virtual void advance(double t, double dt, double Q) = 0;
+  // Everything that advance() depends on, for checkpoints and state_digest; set_state takes what
+  // state() gave (InputError when its size is not the model's).
+  virtual std::vector<double> state() const = 0;
+  virtual void set_state(const std::vector<double>& s) = 0;
+};
+
+// p = R·Q (the toy model of the tests, and a resistance outlet): the pressure of a traction region
+// proportional to the outflow through it, lagged by one step.
+class ResistanceModel : public BoundaryModel {
+ public:
+  explicit ResistanceModel(double R, double p0 = 0.0) : R_(R), p_(p0) {}
+  double value(double /*t*/) const override { return p_; }
+  void advance(double /*t*/, double /*dt*/, double Q) override {
+    Q_ = Q;
+    p_ = R_ * Q;
+  }
+  std::vector<double> state() const override { return {p_, Q_}; }
+  void set_state(const std::vector<double>& s) override;
+  double resistance() const { return R_; }
+  double flux() const { return Q_; }
+
+ private:
+  double R_, p_, Q_ = 0.0;
+};
+
+}  // namespace valveflow::fluid
