@@ -1,4 +1,5 @@
-// The composite Poisson solve of fluid::CompositePoisson (hypre ParCSR Krylov + BoomerAMG) on fixed
+// The composite Poisson solve of fluid::CompositePoisson (hypre ParCSR Krylov preconditioned by
+// BoomerAMG or by the geometric composite multigrid CompositeFAC) on fixed
 // 2- and 3-level hierarchies of the unit square/cube, ratio 2, each level over the middle half (per
 // axis) of the one below, boxes of 32 cells per side; −L φ = f with homogeneous Dirichlet sides and
 // f = Π sin(π x_d), relative residual 1e-10, zero initial guess. GMRES and BiCGSTAB. Prints a Markdown
@@ -6,12 +7,13 @@
 // the median of 3), iterations, and µs per unknown per iteration.
 //
 //   bench_composite_poisson            2D base 128², 3D base 32³
-//   bench_composite_poisson n2 n3      other base grids
+//   bench_composite_poisson n2 n3 [boomeramg|fac]   other base grids (one preconditioner)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "bench/nested_hierarchy.h"
@@ -25,7 +27,8 @@ using namespace valveflow::fluid;
 namespace {
 
 template <int D>
-void run(int n, int levels, CompositePoissonOptions::Krylov krylov, const Comm& comm) {
+void run(int n, int levels, CompositePoissonOptions::Krylov krylov,
+         CompositePoissonOptions::Preconditioner pre, const Comm& comm) {
   const auto h = bench::nested<D>(n, levels, comm);
   std::vector<LevelData<D>> phi, f;
   for (int l = 0; l < h->num_levels(); ++l) {
@@ -42,6 +45,7 @@ void run(int n, int levels, CompositePoissonOptions::Krylov krylov, const Comm& 
   for (auto& q : f) fp.push_back(&q);
   CompositePoissonOptions o;
   o.krylov = krylov;
+  o.preconditioner = pre;
   const ScalarBc<D> bc = [](int, int, const std::array<double, D>&, double) {
     return FaceBc{BcType::dirichlet, 0.0};
   };
@@ -62,9 +66,10 @@ void run(int n, int levels, CompositePoissonOptions::Krylov krylov, const Comm& 
   const double solve = times[1];
   const double cells = static_cast<double>(solver.num_unknowns());
   if (comm.rank() == 0)
-    std::printf("| %dD | %d^%d | %d | %.0f | %s | %.3f | %.3f | %d | %.3f |\n", D, n, D, levels, cells,
-                krylov == CompositePoissonOptions::Krylov::gmres ? "GMRES" : "BiCGSTAB", setup, solve,
-                info.iterations, 1e6 * solve / (cells * std::max(info.iterations, 1)));
+    std::printf("| %dD | %d^%d | %d | %.0f | %s | %s | %.3f | %.3f | %d | %.3f | %.3f |\n", D, n, D, levels,
+                cells, krylov == CompositePoissonOptions::Krylov::gmres ? "GMRES" : "BiCGSTAB",
+                pre == CompositePoissonOptions::Preconditioner::fac ? "FAC" : "BoomerAMG", setup, solve,
+                info.iterations, 1e6 * solve / (cells * std::max(info.iterations, 1)), 1e6 * solve / cells);
   std::fflush(stdout);
 }
 
@@ -78,13 +83,16 @@ int main(int argc, char** argv) {
   if (comm.rank() == 0) {
     std::printf("%d rank(s)\n\n", comm.size());
     std::printf(
-        "| dim | base | levels | unknowns | Krylov | set-up s | solve s | iterations | µs/unknown/iteration "
-        "|\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+        "| dim | base | levels | unknowns | Krylov | preconditioner | set-up s | solve s | iterations | "
+        "µs/unknown/iteration | µs/unknown |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   }
-  for (auto k : {CompositePoissonOptions::Krylov::gmres, CompositePoissonOptions::Krylov::bicgstab}) {
-    for (int levels : {2, 3}) run<2>(n2, levels, k, comm);
-    for (int levels : {2, 3}) run<3>(n3, levels, k, comm);
-  }
+  using P = CompositePoissonOptions::Preconditioner;
+  for (auto k : {CompositePoissonOptions::Krylov::gmres, CompositePoissonOptions::Krylov::bicgstab})
+    for (P pre : {P::boomeramg, P::fac}) {
+      if (argc >= 4 && std::string(argv[3]) != (pre == P::fac ? "fac" : "boomeramg")) continue;
+      for (int levels : {2, 3}) run<2>(n2, levels, k, pre, comm);
+      for (int levels : {2, 3}) run<3>(n3, levels, k, pre, comm);
+    }
   return 0;
 }

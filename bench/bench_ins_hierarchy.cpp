@@ -4,8 +4,9 @@
 // not timed; the table has the mean over the next 10 steps, times of the slowest rank.
 //
 //   bench_ins_hierarchy                     2D n = 64, 128 and 3D n = 16, 32, centred advection
-//   bench_ins_hierarchy DIM N [SCHEME [MU]] one case; SCHEME centered | ppm | xsppm7, viscosity MU
-//                                           (default 0.01)
+//   bench_ins_hierarchy DIM N [SCHEME [MU [amg]]]  one case; SCHEME centered | ppm | xsppm7, viscosity
+//                                           MU (default 0.01); `amg`: BoomerAMG instead of the composite
+//                                           multigrid
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,7 +24,8 @@ using namespace valveflow::fluid;
 namespace {
 
 template <int D>
-void run(int n, AdvectionScheme scheme, const char* scheme_name, const Comm& comm, double mu = 0.01) {
+void run(int n, AdvectionScheme scheme, const char* scheme_name, const Comm& comm, double mu = 0.01,
+         bool multigrid = true) {
   HierarchyParams<D> p;
   p.max_levels = 2;
   p.ratios = {2};
@@ -37,6 +39,7 @@ void run(int n, AdvectionScheme scheme, const char* scheme_name, const Comm& com
   h.set_level(1, tile(Box<D>(IntVect<D>::constant(n / 2), IntVect<D>::constant(3 * n / 2 - 1)), 32));
   INSOptions o;
   o.scheme = scheme;
+  o.composite_multigrid = multigrid;
   INSHierarchyIntegrator<D> ins(h, FluidProperties{1.0, mu}, o);
   // Taylor–Green: 2D (−cos x sin y, sin x cos y); 3D (sin x cos y cos z, −cos x sin y cos z, 0), 2π x.
   ins.initialize([](const std::array<double, D>& x, int c) {
@@ -74,12 +77,14 @@ void run(int n, AdvectionScheme scheme, const char* scheme_name, const Comm& com
                proj = us(sum.projection_s), pres = us(sum.pressure_s), ghost = us(sum.ghost_s);
   if (comm.rank() == 0)
     std::printf(
-        "| %dD %d^%d + %d^%d, μ %g | %.0f | %s | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f "
+        "| %dD %d^%d + %d^%d, μ %g%s | %.0f | %s | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | "
+        "%.1f "
         "/ "
         "%.1f / %.1f / %.1f |\n",
-        D, n, D, n, D, mu, cells, scheme_name, comm.size(), total, adv, mac, helm, proj, pres, ghost,
-        double(sum.mac_iterations) / steps, double(sum.helmholtz_iterations) / (2.0 * D * steps),
-        double(sum.projection_iterations) / steps, double(sum.pressure_iterations) / steps);
+        D, n, D, n, D, mu, multigrid ? "" : ", BoomerAMG", cells, scheme_name, comm.size(), total, adv, mac,
+        helm, proj, pres, ghost, double(sum.mac_iterations) / steps,
+        double(sum.helmholtz_iterations) / (2.0 * D * steps), double(sum.projection_iterations) / steps,
+        double(sum.pressure_iterations) / steps);
   std::fflush(stdout);
 }
 
@@ -106,10 +111,11 @@ int main(int argc, char** argv) {
     const int dim = std::atoi(argv[1]), n = std::atoi(argv[2]);
     const std::string s = argc >= 4 ? argv[3] : "centered";
     const double mu = argc >= 5 ? std::atof(argv[4]) : 0.01;
+    const bool multigrid = !(argc >= 6 && std::string(argv[5]) == "amg");
     if (dim == 2)
-      run<2>(n, scheme_of(s), s.c_str(), comm, mu);
+      run<2>(n, scheme_of(s), s.c_str(), comm, mu, multigrid);
     else
-      run<3>(n, scheme_of(s), s.c_str(), comm, mu);
+      run<3>(n, scheme_of(s), s.c_str(), comm, mu, multigrid);
     return 0;
   }
   for (int n : {64, 128}) run<2>(n, AdvectionScheme::centered, "centered", comm);

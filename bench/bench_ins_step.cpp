@@ -1,9 +1,11 @@
-// Time per cell per step of INSLevelIntegrator on the periodic Taylor–Green vortex of the
-// taylor_green scenes (side 2π, unit amplitude, ν = 0.01, Δt = 0.5 h): the whole step and its stages,
-// and the solver iterations of each solve. Prints Markdown tables.
+// Time per cell per step of the Navier–Stokes step on one level, through INSLevelIntegrator and
+// through INSHierarchyIntegrator on a hierarchy of one level, on the periodic Taylor–Green vortex of
+// the taylor_green scenes (side 2π, unit amplitude, ν = 0.01, Δt = 0.5 h): the whole step and its
+// stages, and the solver iterations of each solve. Prints Markdown tables.
 //
 //   bench_ins_step                  every case: 2D 128², 256²; 3D 32³, 64³; xsPPM7, PPM, centred
-//   bench_ins_step D n [scheme] [steps]   one size (scheme: xsppm7, ppm, centered; default all)
+//   bench_ins_step D n [scheme] [steps] [integrator]   one size (scheme: xsppm7, ppm, centered; default
+//                                   all; integrator: level, hierarchy or both, the default)
 //
 // The first step finds the initial pressure and sets up the solvers; it is not timed. Each of the
 // following `steps` steps (default 5) is timed alone and the table shows the median step (by wall
@@ -23,6 +25,7 @@
 #include "amr/BoxList.h"
 #include "amr/Comm.h"
 #include "fluid/Hypre.h"
+#include "fluid/INSHierarchyIntegrator.h"
 #include "fluid/INSLevelIntegrator.h"
 
 using namespace valveflow;
@@ -78,14 +81,24 @@ double tg_velocity(const std::array<double, D>& x, int c) {
   }
 }
 
-template <int D>
-Row run(int n, AdvectionScheme scheme, int steps, const Comm& comm) {
-  const Level<D> level = tg_level<D>(n, comm);
-  INSOptions o;
-  o.scheme = scheme;
-  INSLevelIntegrator<D> ins(level, FluidProperties{1.0, 0.01}, o);
-  ins.initialize(tg_velocity<D>);
-  const double dt = 0.5 * level.geom.dx(0);
+StepStats level_stats(const StepStats& s) { return s; }
+StepStats level_stats(const HierarchyStepStats& s) {
+  StepStats r;
+  r.mac_iterations = s.mac_iterations;
+  r.helmholtz_iterations = s.helmholtz_iterations;
+  r.projection_iterations = s.projection_iterations;
+  r.pressure_iterations = s.pressure_iterations;
+  r.advection_s = s.advection_s;
+  r.mac_s = s.mac_s;
+  r.helmholtz_s = s.helmholtz_s;
+  r.projection_s = s.projection_s;
+  r.pressure_s = s.pressure_s;
+  r.ghost_s = s.ghost_s;
+  return r;
+}
+
+template <class Ins>
+Row time_steps(Ins& ins, double dt, int steps, const Comm& comm) {
   ins.step(0, dt);  // initial pressure and solver set-up
   std::vector<Row> rows;
   for (int s = 1; s <= steps; ++s) {
@@ -95,41 +108,63 @@ Row run(int n, AdvectionScheme scheme, int steps, const Comm& comm) {
     ins.step(s * dt, dt);
     const double c = cpu_seconds() - c0;
     const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rows.push_back({comm.max(w), comm.max(c), ins.stats()});
+    rows.push_back({comm.max(w), comm.max(c), level_stats(ins.stats())});
   }
   std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.wall < b.wall; });
   return rows[rows.size() / 2];
 }
 
+template <int D>
+Row run(int n, AdvectionScheme scheme, int steps, const Comm& comm, bool hierarchy) {
+  const Level<D> level = tg_level<D>(n, comm);
+  INSOptions o;
+  o.scheme = scheme;
+  const double dt = 0.5 * level.geom.dx(0);
+  if (!hierarchy) {
+    INSLevelIntegrator<D> ins(level, FluidProperties{1.0, 0.01}, o);
+    ins.initialize(tg_velocity<D>);
+    return time_steps(ins, dt, steps, comm);
+  }
+  HierarchyParams<D> p;
+  Hierarchy<D> h(level.geom, p, comm);
+  h.set_level(0, level.layout.boxes());
+  INSHierarchyIntegrator<D> ins(h, FluidProperties{1.0, 0.01}, o);
+  ins.initialize(tg_velocity<D>);
+  return time_steps(ins, dt, steps, comm);
+}
+
 void header() {
   std::printf(
-      "| case | cells | scheme | total µs/cell | CPU µs/cell | advection | MAC proj. | Helmholtz | "
+      "| case | integrator | cells | scheme | total µs/cell | CPU µs/cell | advection | MAC proj. | "
+      "Helmholtz | "
       "projection | pressure | "
       "other | ghost fill (in stages) | its MAC / Helmholtz / proj. / pres. |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 }
 
 template <int D>
-void print(int n, const char* scheme, const Row& r, const Comm& comm) {
+void print(int n, const char* integrator, const char* scheme, const Row& r, const Comm& comm) {
   const double cells = std::pow(static_cast<double>(n), D);
   const double k = 1e6 / cells;
   const StepStats& s = r.st;
   const double staged = s.advection_s + s.mac_s + s.helmholtz_s + s.projection_s + s.pressure_s;
   if (comm.rank() != 0) return;
   std::printf(
-      "| %dD %d^%d | %.0f | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %d / %d / %d "
+      "| %dD %d^%d | %s | %.0f | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %d / %d "
+      "/ %d "
       "/ %d |\n",
-      D, n, D, cells, scheme, r.wall * k, r.cpu * k, s.advection_s * k, s.mac_s * k, s.helmholtz_s * k,
-      s.projection_s * k, s.pressure_s * k, (r.wall - staged) * k, s.ghost_s * k, s.mac_iterations,
-      s.helmholtz_iterations, s.projection_iterations, s.pressure_iterations);
+      D, n, D, integrator, cells, scheme, r.wall * k, r.cpu * k, s.advection_s * k, s.mac_s * k,
+      s.helmholtz_s * k, s.projection_s * k, s.pressure_s * k, (r.wall - staged) * k, s.ghost_s * k,
+      s.mac_iterations, s.helmholtz_iterations, s.projection_iterations, s.pressure_iterations);
   std::fflush(stdout);
 }
 
 template <int D>
-void run_and_print(int n, const char* only, int steps, const Comm& comm) {
+void run_and_print(int n, const char* only, int steps, const Comm& comm, const std::string& which) {
   for (const Scheme& sc : kSchemes) {
     if (only && std::strcmp(only, sc.name) != 0) continue;
-    print<D>(n, sc.name, run<D>(n, sc.scheme, steps, comm), comm);
+    if (which != "hierarchy") print<D>(n, "level", sc.name, run<D>(n, sc.scheme, steps, comm, false), comm);
+    if (which != "level") print<D>(n, "hierarchy", sc.name, run<D>(n, sc.scheme, steps, comm, true), comm);
   }
 }
 
@@ -146,13 +181,14 @@ int main(int argc, char** argv) {
     const int dim = std::atoi(argv[1]), n = std::atoi(argv[2]);
     const char* only = argc >= 4 && std::strcmp(argv[3], "all") != 0 ? argv[3] : nullptr;
     const int steps = argc >= 5 ? std::atoi(argv[4]) : 5;
+    const std::string which = argc >= 6 ? argv[5] : "both";
     if (dim == 2)
-      run_and_print<2>(n, only, steps, comm);
+      run_and_print<2>(n, only, steps, comm, which);
     else
-      run_and_print<3>(n, only, steps, comm);
+      run_and_print<3>(n, only, steps, comm, which);
     return 0;
   }
-  for (int n : {128, 256}) run_and_print<2>(n, nullptr, 5, comm);
-  for (int n : {32, 64}) run_and_print<3>(n, nullptr, 5, comm);
+  for (int n : {128, 256}) run_and_print<2>(n, nullptr, 5, comm, "both");
+  for (int n : {32, 64}) run_and_print<3>(n, nullptr, 5, comm, "both");
   return 0;
 }

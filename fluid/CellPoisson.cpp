@@ -157,6 +157,26 @@ CellPoisson<D>::Impl::Impl(const amr::Level<D>& lev, double a, double bt, Scalar
       for (int d = 0; d < D; ++d)
         vals[k * nent + neighbour_entry(d, 0)] = vals[k * nent + neighbour_entry(d, 1)] = off_diag[d];
     }
+    // A level that does not cover the domain: no coupling to a cell beyond its boxes (hypre's
+    // structured multigrid needs those entries zero; a zero value there for the operator).
+    if (level.num_cells() < geom.domain.num_cells())
+      for (int d = 0; d < D; ++d)
+        for (int side = 0; side < 2; ++side) {
+          amr::Box<D> layer = box;
+          layer.lo[d] = layer.hi[d] = side == 0 ? box.lo[d] - 1 : box.hi[d] + 1;
+          amr::for_each_cell(layer, [&](const amr::IntVect<D>& n) {
+            amr::IntVect<D> p = n;
+            for (int a = 0; a < D; ++a) {
+              const int lo = geom.domain.lo[a], len = geom.domain.size(a);
+              if (geom.periodic[a]) p[a] = lo + ((p[a] - lo) % len + len) % len;
+            }
+            if (!geom.domain.contains(p)) return;  // a physical side: the boundary condition below
+            if (amr::contains(level.layout.boxes(), p)) return;
+            amr::IntVect<D> in = n;
+            in[d] += side == 0 ? 1 : -1;
+            vals[linear_index(box, in) * nent + neighbour_entry(d, side)] = 0.0;
+          });
+        }
     auto& types = face_types.emplace_back();
     for_each_boundary_face(box, geom, [&](int d, int side, const amr::IntVect<D>& i) {
       const BcType t = bc(d, side, face_center(geom, i, d, side), time).type;
@@ -279,6 +299,31 @@ void CellPoisson<D>::Impl::apply(const amr::LevelData<D>& phi, int pc, amr::Leve
   for (int li = 0; li < work.num_local(); ++li) fill_bc_ghosts(work.patch(li), 0, geom, bc, time);
   laplacian(work, 0, r, rc, 1, level);
   axpby(alpha, work, 0, -beta, r, rc, r, rc, 1);
+}
+
+template <int D>
+void CellPoisson<D>::vcycle(const amr::LevelData<D>& r, amr::LevelData<D>& e) const {
+  const Impl& s = *impl_;
+  if (!s.pfmg) throw Error(s.describe() + ": vcycle needs the PFMG preconditioner");
+  s.check_field(r, 0, "r");
+  s.check_field(e, 0, "e");
+  for (int li = 0; li < r.num_local(); ++li) {
+    const auto& p = r.patch(li);
+    s.rhs.patch(li).copy_from(p, p.box(), 0, 0, 1);
+    auto lo = hypre_index(p.box().lo), hi = hypre_index(p.box().hi);
+    hypre_check(HYPRE_StructVectorSetBoxValues(s.b, lo.data(), hi.data(), s.rhs.patch(li).data()),
+                "HYPRE_StructVectorSetBoxValues");
+  }
+  hypre_check(HYPRE_StructVectorAssemble(s.b), "HYPRE_StructVectorAssemble");
+  HYPRE_StructPFMGSolve(s.pfmg, s.A, s.b, s.x);  // one cycle (max_iter 1); "not converged" is expected
+  HYPRE_ClearAllErrors();
+  for (int li = 0; li < e.num_local(); ++li) {
+    auto& out = s.sol.patch(li);
+    auto lo = hypre_index(out.box().lo), hi = hypre_index(out.box().hi);
+    hypre_check(HYPRE_StructVectorGetBoxValues(s.x, lo.data(), hi.data(), out.data()),
+                "HYPRE_StructVectorGetBoxValues");
+    e.patch(li).copy_from(out, out.box(), 0, 0, 1);
+  }
 }
 
 template <int D>

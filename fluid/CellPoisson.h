@@ -80,6 +80,12 @@ class CellPoisson {
   double relative_residual(const amr::LevelData<D>& phi, const amr::LevelData<D>& f, double time,
                            int phi_comp = 0, int f_comp = 0) const;
 
+  // e = one PFMG V-cycle from a zero guess applied to r, with homogeneous boundary conditions: the
+  // level solve of composite multigrid (CompositeFAC.h). On a level that does not cover the domain
+  // the stencil reaches no cell beyond its boxes (a zero correction there). Needs the PFMG
+  // preconditioner (PoissonOptions::Preconditioner::pfmg). Collective.
+  void vcycle(const amr::LevelData<D>& r, amr::LevelData<D>& e) const;
+
   // Changes the absolute tolerance for the following solves (see PoissonOptions::abs_tol).
   void set_abs_tol(double abs_tol);
   bool singular() const;

@@ -3,7 +3,8 @@
 #include <HYPRE.h>
 #include <HYPRE_IJ_mv.h>
 #include <HYPRE_parcsr_ls.h>
-#include <krylov.h>  // hypre_(Flex)GMRESData / hypre_BiCGSTABData: the residual norms hypre logs
+#include <_hypre_parcsr_mv.h>  // hypre_ParVector's local data, for the FAC preconditioner
+#include <krylov.h>            // hypre_(Flex)GMRESData / hypre_BiCGSTABData: the residual norms hypre logs
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include "amr/Composite.h"
 #include "amr/Error.h"
 #include "amr/Transfer.h"
+#include "fluid/CompositeFAC.h"
 #include "fluid/Hypre.h"
 #include "fluid/Operators.h"
 
@@ -81,10 +83,13 @@ struct CompositePoisson<D>::Impl {
 
   HYPRE_IJMatrix A = nullptr;
   HYPRE_ParCSRMatrix parA = nullptr;
-  HYPRE_IJVector vb = nullptr, vx = nullptr;
-  HYPRE_ParVector parb = nullptr, parx = nullptr;
+  HYPRE_IJVector vb = nullptr, vx = nullptr, vr = nullptr;
+  HYPRE_ParVector parb = nullptr, parx = nullptr, parr = nullptr;
+  std::unique_ptr<CompositeFAC<D>> fac;  // Preconditioner::fac
   HYPRE_Solver krylov = nullptr, amg = nullptr;
   bool jacobi = false;  // diagonal scaling instead of BoomerAMG (CompositePoissonOptions::preconditioner)
+  std::unique_ptr<CellPoisson<D>> level_solver;  // one level with level_pfmg
+  std::int64_t level_cells = 0;
 
   enum class Kind { uncovered, covered, outside };
   struct Loc {
@@ -168,10 +173,14 @@ struct CompositePoisson<D>::Impl {
     for (const auto& [c, w] : s.fine) expand(l, c, k * w, b, t);
   }
 
+  // hypre's preconditioner calls for CompositeFAC (the solver handle is this Impl).
+  static HYPRE_Int fac_solve(HYPRE_Solver solver, HYPRE_ParCSRMatrix A, HYPRE_ParVector b, HYPRE_ParVector x);
+  static HYPRE_Int fac_setup(HYPRE_Solver, HYPRE_ParCSRMatrix, HYPRE_ParVector, HYPRE_ParVector) { return 0; }
+
   void number();
   void build_ghost_stencils();
   void assemble(double time);
-  void setup_solver();
+  void setup_solver(double time);
   void setup_amg();
   void create_krylov(HYPRE_PtrToParSolverFcn pre_solve, HYPRE_PtrToParSolverFcn pre_setup);
   template <typename F>
@@ -339,7 +348,7 @@ void CompositePoisson<D>::Impl::assemble(double time) {
   hypre_check(HYPRE_IJMatrixAssemble(A), "HYPRE_IJMatrixAssemble");
   hypre_check(HYPRE_IJMatrixGetObject(A, reinterpret_cast<void**>(&parA)), "HYPRE_IJMatrixGetObject");
 
-  for (HYPRE_IJVector* v : {&vb, &vx}) {
+  for (HYPRE_IJVector* v : {&vb, &vx, &vr}) {
     hypre_check(HYPRE_IJVectorCreate(comm.get(), ilower, iupper, v), "HYPRE_IJVectorCreate");
     hypre_check(HYPRE_IJVectorSetObjectType(*v, HYPRE_PARCSR), "HYPRE_IJVectorSetObjectType");
     hypre_check(HYPRE_IJVectorInitialize(*v), "HYPRE_IJVectorInitialize");
@@ -350,10 +359,31 @@ void CompositePoisson<D>::Impl::assemble(double time) {
   }
   HYPRE_IJVectorGetObject(vb, reinterpret_cast<void**>(&parb));
   HYPRE_IJVectorGetObject(vx, reinterpret_cast<void**>(&parx));
+  HYPRE_IJVectorGetObject(vr, reinterpret_cast<void**>(&parr));
 }
 
 template <int D>
-void CompositePoisson<D>::Impl::setup_solver() {
+HYPRE_Int CompositePoisson<D>::Impl::fac_solve(HYPRE_Solver solver, HYPRE_ParCSRMatrix A, HYPRE_ParVector b,
+                                               HYPRE_ParVector x) {
+  Impl& s = *reinterpret_cast<Impl*>(solver);
+  auto data = [](HYPRE_ParVector v) {
+    return hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(v)));
+  };
+  const double* bd = data(b);
+  double* xd = data(x);
+  const std::size_t n = s.vol.size();
+  s.fac->apply(bd, xd, [&](const double*, double* out) {
+    // out = b − A x: x is the correction being built (apply writes into x's data).
+    HYPRE_ParVectorCopy(b, s.parr);
+    HYPRE_ParCSRMatrixMatvec(-1.0, A, x, 1.0, s.parr);
+    const double* rd = data(s.parr);
+    std::copy(rd, rd + n, out);
+  });
+  return 0;
+}
+
+template <int D>
+void CompositePoisson<D>::Impl::setup_solver(double time) {
   using O = CompositePoissonOptions;
   double inv_h2 = 0;  // Σ_d h_d⁻² of the finest level: the largest off-diagonal sum of any row
   for (int d = 0; d < D; ++d) {
@@ -365,7 +395,15 @@ void CompositePoisson<D>::Impl::setup_solver() {
            (opt.preconditioner == O::Preconditioner::jacobi ||
             (opt.preconditioner == O::Preconditioner::automatic && kappa <= opt.jacobi_max_condition));
   HYPRE_PtrToParSolverFcn pre_solve = HYPRE_BoomerAMGSolve, pre_setup = HYPRE_BoomerAMGSetup;
-  if (jacobi) {
+  const bool fac_wanted = opt.preconditioner == O::Preconditioner::fac ||
+                          (opt.preconditioner == O::Preconditioner::automatic && opt.composite_multigrid);
+  if (!jacobi && fac_wanted && h->num_levels() > 1) {
+    std::vector<typename CompositeFAC<D>::Row> rows(vol.size());
+    for_each_local_row([&](int l, int li, int, const IntVect<D>& i, int row) { rows[row] = {l, li, i}; });
+    fac = std::make_unique<CompositeFAC<D>>(*h, alpha, beta, bc, time, std::move(rows), singular);
+    pre_solve = fac_solve;
+    pre_setup = fac_setup;
+  } else if (jacobi) {
     pre_solve = HYPRE_ParCSRDiagScale;
     pre_setup = HYPRE_ParCSRDiagScaleSetup;
     opt.krylov = opt.jacobi_krylov;  // every later dispatch on the Krylov method reads opt.krylov
@@ -424,7 +462,7 @@ template <int D>
 void CompositePoisson<D>::Impl::create_krylov(HYPRE_PtrToParSolverFcn pre_solve,
                                               HYPRE_PtrToParSolverFcn pre_setup) {
   using O = CompositePoissonOptions;
-  HYPRE_Solver pre = jacobi ? nullptr : amg;
+  HYPRE_Solver pre = jacobi ? nullptr : fac ? reinterpret_cast<HYPRE_Solver>(this) : amg;
   switch (opt.krylov) {
     case O::Krylov::gmres:
       hypre_check(HYPRE_ParCSRGMRESCreate(comm.get(), &krylov), "HYPRE_ParCSRGMRESCreate");
@@ -493,10 +531,30 @@ CompositePoisson<D>::CompositePoisson(const amr::Hierarchy<D>& h, double alpha, 
   s.opt = options;
   s.comm = h.comm();
   for (int l = 0; l < h.num_levels(); ++l) s.layout_ids.push_back(h.level(l).layout.id());
+  if (h.num_levels() == 1 && options.level_pfmg) {
+    PoissonOptions o;
+    o.rel_tol = options.rel_tol;
+    o.max_iter = options.max_iter;
+    o.print_level = options.print_level;
+    o.jacobi_max_condition = options.level_jacobi_max_condition;
+    o.preconditioner = options.preconditioner == CompositePoissonOptions::Preconditioner::boomeramg
+                           ? PoissonOptions::Preconditioner::pfmg
+                       : options.preconditioner == CompositePoissonOptions::Preconditioner::jacobi
+                           ? PoissonOptions::Preconditioner::jacobi
+                           : PoissonOptions::Preconditioner::automatic;
+    s.level_solver = std::make_unique<CellPoisson<D>>(h.level(0), alpha, beta, s.bc, o, time);
+    s.level_cells = h.level(0).num_cells();
+    s.nglobal = s.level_cells;
+    s.singular = s.level_solver->singular();
+    s.jacobi = !s.level_solver->uses_pfmg();
+    set_abs_tol(options.abs_tol);
+    s.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return;
+  }
   s.number();
   s.build_ghost_stencils();
   s.assemble(time);
-  s.setup_solver();
+  s.setup_solver(time);
   set_abs_tol(options.abs_tol);
   s.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -520,6 +578,7 @@ CompositePoisson<D>::~CompositePoisson() {
   if (s.amg) HYPRE_BoomerAMGDestroy(s.amg);
   if (s.vb) HYPRE_IJVectorDestroy(s.vb);
   if (s.vx) HYPRE_IJVectorDestroy(s.vx);
+  if (s.vr) HYPRE_IJVectorDestroy(s.vr);
   if (s.A) HYPRE_IJMatrixDestroy(s.A);
 }
 
@@ -533,6 +592,7 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
   if (!same) throw Error(s.describe() + ": the hierarchy was regridded since the set-up; make a new solver");
   if (static_cast<int>(phi.size()) != h.num_levels() || static_cast<int>(f.size()) != h.num_levels())
     throw Error(s.describe() + ": phi and f must be given on every level of the hierarchy");
+  if (s.level_solver) return s.level_solver->solve(*phi[0], *f[0], time, phi_comp, f_comp);
 
   const std::size_t n = s.vol.size();
   std::vector<double> rhs(n), guess(n);
@@ -647,6 +707,11 @@ void CompositePoisson<D>::set_abs_tol(double abs_tol) {
   Impl& s = *impl_;
   if (!(abs_tol >= 0)) throw InputError("CompositePoisson::set_abs_tol: abs_tol must be >= 0");
   s.opt.abs_tol = abs_tol;
+  if (s.level_solver) {
+    // ||b − Aφ||₂ of the unscaled rows ≤ abs_tol √N: a residual of abs_tol per cell, as below.
+    s.level_solver->set_abs_tol(abs_tol * std::sqrt(static_cast<double>(s.level_cells)));
+    return;
+  }
   const double a = abs_tol * s.vol_norm;  // on the volume-scaled residual hypre sees
   switch (s.opt.krylov) {
     case CompositePoissonOptions::Krylov::gmres:
@@ -668,6 +733,10 @@ bool CompositePoisson<D>::singular() const {
 template <int D>
 bool CompositePoisson<D>::uses_jacobi() const {
   return impl_->jacobi;
+}
+template <int D>
+bool CompositePoisson<D>::uses_level_solver() const {
+  return impl_->level_solver != nullptr;
 }
 template <int D>
 std::int64_t CompositePoisson<D>::num_unknowns() const {

@@ -59,12 +59,22 @@ struct CompositePoissonOptions {
   // κ ≈ 1 + 4β Σ_d h_d⁻² / α of the condition number (h of the finest level; a Gershgorin bound away
   // from the coarse–fine rows, whose quadratic ghost weights are partly negative) is at most
   // jacobi_max_condition (measured: Jacobi + BiCGSTAB the faster up to κ ≈ 8.7 in 2D and 7.7 in 3D,
-  // docs/performance.md), and then runs jacobi_krylov instead of krylov. A singular problem (α = 0)
-  // always takes BoomerAMG, whatever is asked.
-  enum class Preconditioner { automatic, boomeramg, jacobi };
+  // docs/performance.md), and then runs jacobi_krylov instead of krylov, and otherwise the composite
+  // multigrid (fac) on 2+ levels when composite_multigrid, BoomerAMG otherwise. A singular problem
+  // (α = 0) never takes Jacobi.
+  // fac: the geometric composite multigrid of CompositeFAC.h (level solves by PFMG), on 2+ levels.
+  enum class Preconditioner { automatic, boomeramg, jacobi, fac };
   Preconditioner preconditioner = Preconditioner::boomeramg;
   double jacobi_max_condition = 8;
   Krylov jacobi_krylov = Krylov::bicgstab;
+  bool composite_multigrid = true;  // what `automatic` takes where it does not take Jacobi
+  // A hierarchy of one level is a uniform grid: with `level_pfmg` its solve is CellPoisson's (hypre
+  // Struct PCG with a PFMG V-cycle, or diagonal scaling when κ ≤ level_jacobi_max_condition), the
+  // solver of a uniform grid, 3–8× cheaper per iteration than BoomerAMG on the same matrix; the
+  // tolerances keep their meaning (abs_tol per cell). Off: the assembled composite matrix with the
+  // options above, on one level too (for comparisons).
+  bool level_pfmg = true;
+  double level_jacobi_max_condition = 4;
 };
 
 template <int D>
@@ -94,8 +104,10 @@ class CompositePoisson {
   void set_abs_tol(double abs_tol);
 
   bool singular() const;
-  // True when the solver is preconditioned by diagonal scaling rather than BoomerAMG.
+  // True when the solver is preconditioned by diagonal scaling rather than BoomerAMG or PFMG.
   bool uses_jacobi() const;
+  // True when the solve is CellPoisson's on the one level (level_pfmg).
+  bool uses_level_solver() const;
   std::int64_t num_unknowns() const;  // uncovered cells of all levels
   double setup_seconds() const;       // wall time of the constructor on this rank
 

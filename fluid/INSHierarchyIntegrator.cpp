@@ -78,6 +78,8 @@ INSHierarchyIntegrator<D>::INSHierarchyIntegrator(amr::Hierarchy<D>& h, const Fl
   if (!(props.mu > 0)) throw InputError("fluid viscosity must be positive, got " + std::to_string(props.mu));
   solver_.rel_tol = options.solver.rel_tol;
   solver_.max_iter = options.solver.max_iter;
+  solver_.preconditioner = CompositePoissonOptions::Preconditioner::automatic;
+  solver_.composite_multigrid = options.composite_multigrid;
   const int g = std::max(1, advection_ghost_width(options.scheme));
   auto add = [&](const char* name, int ncomp, int ghost,
                  amr::RefineLimiter refine = amr::RefineLimiter::none) {

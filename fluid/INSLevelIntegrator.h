@@ -54,6 +54,10 @@ struct INSOptions {
   // the same convergence (measured there); the implicit one costs D Helmholtz solves per step, so the
   // explicit one is kept where it was measured to be harmless. 0: always implicit.
   double implicit_predictor_above = 1.0;
+  // On a hierarchy of 2+ levels, the composite solves that diagonal scaling does not take are
+  // preconditioned by the geometric composite multigrid (CompositeFAC.h); false: by BoomerAMG (for
+  // comparisons; docs/performance.md, "Composite multigrid").
+  bool composite_multigrid = true;
 };
 
 // Solver iterations and time of one step, by stage. The stages do not overlap: advection_s includes the

@@ -3,10 +3,13 @@
 // it returns, PCG+PFMG iteration counts, reuse of one set-up for new boundary values, and errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "fluid/CellPoisson.h"
+#include "fluid/Operators.h"
 #include "hypre_env.h"
 #include "manufactured.h"
 
@@ -351,4 +354,59 @@ TEST(CellPoisson, RejectsBadCoefficientsOptionsAndFields) {
   const auto other = unit_level<D>(8, {}, 8);
   LevelData<D> phi(other.layout, other.owners, 1, 0), f(lev.layout, lev.owners, 1, 0);
   EXPECT_THROW(solver.solve(phi, f, 0.0), Error);
+}
+
+TEST(CellPoisson, OneVcycleRemovesMostOfTheErrorOnAWholeAndOnAPartialLevel) {
+  // r = A φ for a smooth φ that vanishes beyond the boxes; one V-cycle from zero must come close to φ.
+  for (bool partial : {false, true}) {
+    amr::Level<2> L;
+    L.geom = amr::Geometry<2>(amr::Box<2>({0, 0}, {63, 63}), {0, 0}, {1, 1}, {false, false});
+    const amr::Box<2> region = partial ? amr::Box<2>({16, 16}, {47, 47}) : L.geom.domain;
+    L.layout = amr::Layout<2>(amr::tile(region, 16));
+    L.owners.assign(L.layout.size(), 0);
+    const ScalarBc<2> bc = [](int, int, const std::array<double, 2>&, double) {
+      return FaceBc{BcType::dirichlet, 0.0};
+    };
+    PoissonOptions o;
+    o.preconditioner = PoissonOptions::Preconditioner::pfmg;
+    CellPoisson<2> solver(L, 0.0, 1.0, bc, o);
+    amr::LevelData<2> phi(L.layout, L.owners, 1, 0, L.comm), r(L.layout, L.owners, 1, 0, L.comm),
+        e(L.layout, L.owners, 1, 0, L.comm);
+    const double lo = partial ? 0.25 : 0.0, w = partial ? 0.5 : 1.0;
+    phi.set(L.geom, [&](const std::array<double, 2>& x, int) {
+      return std::sin(M_PI * (x[0] - lo) / w) * std::sin(M_PI * (x[1] - lo) / w);
+    });
+    // The operator with a zero correction beyond the boxes: the partial level's own matrix.
+    amr::LevelData<2> big(L.layout, L.owners, 1, 1, L.comm);
+    big.copy_from(phi, 0, 0, 1);
+    for (int li = 0; li < big.num_local(); ++li) {
+      auto& p = big.patch(li);
+      amr::for_each_cell(p.ghost_box(), [&](const amr::IntVect<2>& i) {
+        if (!region.contains(i)) p(i) = 0.0;
+      });
+    }
+    big.fill_boundary(L.geom);
+    for (int li = 0; li < big.num_local(); ++li) {
+      auto& p = big.patch(li);
+      amr::for_each_cell(p.ghost_box(), [&](const amr::IntVect<2>& i) {
+        if (!L.geom.domain.contains(i)) {
+          // Dirichlet 0 at the side: ghost = −inside.
+          amr::IntVect<2> in = i;
+          for (int d = 0; d < 2; ++d) in[d] = std::clamp(in[d], L.geom.domain.lo[d], L.geom.domain.hi[d]);
+          p(i) = -p(in);
+        }
+      });
+    }
+    laplacian(big, 0, r, 0, 1, L);
+    axpby(-1.0, r, 0, 0.0, r, 0, r, 0, 1);
+    solver.vcycle(r, e);
+    double err = 0, size = 0;
+    for (int li = 0; li < e.num_local(); ++li)
+      amr::for_each_cell(e.patch(li).box(), [&](const amr::IntVect<2>& i) {
+        err = std::max(err, std::abs(e.patch(li)(i) - phi.patch(li)(i)));
+        size = std::max(size, std::abs(phi.patch(li)(i)));
+      });
+    std::printf("%s level: one V-cycle leaves %.3e of %.3e\n", partial ? "partial" : "whole", err, size);
+    EXPECT_LT(err, 0.3 * size);  // measured 0.27 (whole), 0.24 (partial; 24 before the couplings were cut)
+  }
 }

@@ -178,13 +178,54 @@ TEST(CompositePoisson, OneLevelAgreesWithCellPoisson) {
     const Manufactured<2> m(c.periodic);
     const ScalarBc<2> bc = [&m](int, int, const std::array<double, 2>& x, double) { return m.dirichlet(x); };
     const double alpha = periodic ? 0.0 : 1.0, beta = 0.5;
-    CompositePoisson<2> comp(*h, alpha, beta, bc);
+    // The one-level solve is CellPoisson's (level_pfmg), or the assembled matrix with BoomerAMG.
+    CompositePoissonOptions matrix;
+    matrix.level_pfmg = false;
+    CompositePoisson<2> comp(*h, alpha, beta, bc), assembled(*h, alpha, beta, bc, matrix);
+    EXPECT_TRUE(comp.uses_level_solver());
+    EXPECT_FALSE(assembled.uses_level_solver());
     CellPoisson<2> cell(h->level(0), alpha, beta, bc);
-    Field<2> a(*h, 1, 1), b(*h, 1, 1), f(*h, 1, 0);
+    Field<2> a(*h, 1, 1), b(*h, 1, 1), d(*h, 1, 1), f(*h, 1, 0);
     f.set(*h, [&](const auto& x, int) { return m.rhs(x, alpha, beta); });
     comp.solve(a.ptrs(), f.ptrs(), 0.0);
+    assembled.solve(d.ptrs(), f.ptrs(), 0.0);
     cell.solve(b.data[0], f.data[0], 0.0);
     EXPECT_LT(max_diff(a.data[0], b.data[0]), 1e-8) << (periodic ? "periodic" : "Dirichlet");
+    EXPECT_LT(max_diff(d.data[0], b.data[0]), 1e-8) << (periodic ? "periodic" : "Dirichlet");
+  }
+}
+
+TEST(CompositePoisson, AbsoluteToleranceIsAResidualPerCellOnOneLevelAndOnTheAssembledMatrix) {
+  // rel_tol out of reach, so abs_tol alone stops the solve: the root-mean-square residual of the
+  // unscaled equation (α − βL)φ = f over the cells must be at most abs_tol on both paths, and not far
+  // below it (each stops within a few iterations of the bound).
+  for (bool level_pfmg : {true, false}) {
+    Config<2> c;
+    c.n0 = 64;
+    auto h = make_hierarchy(c, 1);
+    const Manufactured<2> m(c.periodic);
+    const ScalarBc<2> bc = [&m](int, int, const std::array<double, 2>& x, double) { return m.dirichlet(x); };
+    CompositePoissonOptions o;
+    o.level_pfmg = level_pfmg;
+    o.rel_tol = 1e-15;
+    o.abs_tol = 1e-6;
+    CompositePoisson<2> solver(*h, 0.0, 1.0, bc, o);
+    EXPECT_EQ(solver.uses_level_solver(), level_pfmg);
+    Field<2> phi(*h, 1, 1), f(*h, 1, 0), r(*h, 1, 0);
+    f.set(*h, [&](const auto& x, int) { return m.rhs(x, 0.0, 1.0); });
+    const SolveInfo info = solver.solve(phi.ptrs(), f.ptrs(), 0.0);
+    solver.apply(phi.ptrs(), r.ptrs(), 0.0);
+    double ss = 0;
+    const auto& L = r.data[0];
+    for (int li = 0; li < L.num_local(); ++li)
+      amr::for_each_cell(L.patch(li).box(), [&](const IntVect<2>& i) {
+        ss += std::pow(L.patch(li)(i) - f.data[0].patch(li)(i), 2);
+      });
+    const double rms = std::sqrt(ss / static_cast<double>(h->level(0).num_cells()));
+    std::printf("%s: %d iterations, rms residual %.2e (abs_tol 1e-6)\n", level_pfmg ? "PFMG" : "BoomerAMG",
+                info.iterations, rms);
+    EXPECT_LE(rms, 1e-6);
+    EXPECT_GE(rms, 1e-9);
   }
 }
 
@@ -298,4 +339,78 @@ TEST(CompositePoisson, NonConvergenceThrowsWithResidualHistory) {
       EXPECT_LT(h[1], h[0]) << what;
     }
   }
+}
+
+namespace {
+CompositePoissonOptions fac_options() {
+  CompositePoissonOptions o;
+  o.preconditioner = CompositePoissonOptions::Preconditioner::fac;
+  return o;
+}
+}  // namespace
+
+TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests) {
+  // 2 and 3 levels, ratios 2 and 4, Dirichlet and periodic (singular), 2D and 3D: the solution of the
+  // FAC-preconditioned solve is the BoomerAMG one to the tolerance, satisfies the matrix-free operator,
+  // and takes at most 12 iterations (measured 8–11; BoomerAMG 7–8).
+  struct Case {
+    int levels;
+    std::vector<int> ratios;
+    bool periodic;
+  };
+  for (const Case& k :
+       {Case{2, {2}, false}, Case{2, {4}, true}, Case{3, {2, 4}, false}, Case{3, {4, 2}, true}}) {
+    const Config<2> c = hierarchy_config<2>(k.levels, k.ratios, k.periodic);
+    const Result a = solve_manufactured(c, 2), f = solve_manufactured(c, 2, fac_options());
+    std::printf(
+        "2D %d levels ratios %d,%d %s: BoomerAMG %d iterations, FAC %d; errors %.6e %.6e, residual %.1e\n",
+        k.levels, k.ratios[0], k.ratios.size() > 1 ? k.ratios[1] : 0, k.periodic ? "periodic" : "Dirichlet",
+        a.iterations, f.iterations, a.err, f.err, f.residual);
+    EXPECT_NEAR(f.err, a.err, 1e-8 * a.err + 1e-12);
+    EXPECT_LT(f.residual, 1e-10 * std::sqrt(static_cast<double>(f.unknowns)) * std::pow(16.0, 2));
+    EXPECT_LE(f.iterations, 12);
+  }
+  for (const Case& k : {Case{2, {2}, false}, Case{2, {4}, true}}) {
+    const Config<3> c = hierarchy_config<3>(k.levels, k.ratios, k.periodic);
+    const Result a = solve_manufactured(c, 2), f = solve_manufactured(c, 2, fac_options());
+    std::printf("3D %d levels ratio %d %s: BoomerAMG %d iterations, FAC %d; errors %.6e %.6e\n", k.levels,
+                k.ratios[0], k.periodic ? "periodic" : "Dirichlet", a.iterations, f.iterations, a.err, f.err);
+    EXPECT_NEAR(f.err, a.err, 1e-8 * a.err + 1e-12);
+    EXPECT_LE(f.iterations, 12);
+  }
+}
+
+TEST(CompositeFAC, IterationsDoNotGrowWithTheGridOrTheNumberOfLevels) {
+  // The convergence factor of a multigrid does not depend on h: the same iterations to 1e-10 at
+  // scales 1, 2, 4 (measured 9, 8, 8 on 2 levels and on 3).
+  for (int levels : {2, 3}) {
+    const Config<2> c =
+        hierarchy_config<2>(levels, levels == 2 ? std::vector<int>{2} : std::vector<int>{2, 2}, false);
+    std::vector<int> its;
+    for (int s : {1, 2, 4}) its.push_back(solve_manufactured(c, s, fac_options()).iterations);
+    std::printf("%d levels: FAC iterations %d %d %d at scales 1, 2, 4\n", levels, its[0], its[1], its[2]);
+    EXPECT_LE(its[2], its[0] + 1);
+    EXPECT_LE(its[2], 12);
+  }
+}
+
+TEST(CompositeFAC, TheExactDiscreteSolutionIsAFixedPoint) {
+  // Started from the solution of a first solve, a second solve has nothing to do: zero iterations
+  // or one, and the same solution.
+  const Config<2> c = hierarchy_config<2>(3, {2, 4}, false);
+  auto h = make_hierarchy(c, 1);
+  const Manufactured<2> m(c.periodic);
+  const ScalarBc<2> bc = [&m](int, int, const std::array<double, 2>& x, double) { return m.dirichlet(x); };
+  CompositePoisson<2> solver(*h, 0.0, 1.0, bc, fac_options());
+  Field<2> phi(*h, 1, 1), f(*h, 1, 0);
+  f.set(*h, [&](const auto& x, int) { return m.rhs(x, 0.0, 1.0); });
+  solver.solve(phi.ptrs(), f.ptrs(), 0.0);
+  std::vector<amr::LevelData<2>> first;
+  for (auto& d : phi.data) {
+    first.emplace_back(d.layout(), d.owners(), 1, 0, d.comm());
+    first.back().copy_from(d, 0, 0, 1);
+  }
+  const SolveInfo again = solver.solve(phi.ptrs(), f.ptrs(), 0.0);
+  EXPECT_LE(again.iterations, 1);
+  for (int l = 0; l < h->num_levels(); ++l) EXPECT_LT(max_diff(phi.data[l], first[l]), 1e-9);
 }

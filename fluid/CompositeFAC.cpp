@@ -1,0 +1,86 @@
+#include "fluid/CompositeFAC.h"
+
+#include <algorithm>
+
+#include "amr/Error.h"
+#include "amr/Transfer.h"
+
+namespace valveflow::fluid {
+
+template <int D>
+CompositeFAC<D>::CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc,
+                              double time, std::vector<Row> rows, bool singular)
+    : h_(&h), rows_(std::move(rows)), singular_(singular) {
+  // Red–black Gauss–Seidel, no pre- and 3 post-smoothing sweeps per PFMG level (IBAMR's FAC
+  // defaults): 10–11 GMRES iterations to 1e-10 on 2 and 3 levels, 2D and 3D, against 13–17 with one
+  // Jacobi sweep each way (docs/performance.md, "Composite multigrid").
+  PoissonOptions o;
+  o.preconditioner = PoissonOptions::Preconditioner::pfmg;
+  o.relax_type = 2;
+  o.num_pre_relax = 0;
+  o.num_post_relax = 3;
+  const int nl = h.num_levels();
+  for (int l = 0; l < nl; ++l) {
+    const amr::Level<D>& L = h.level(l);
+    level_.push_back(std::make_unique<CellPoisson<D>>(L, alpha, beta, bc, o, time));
+    r_.emplace_back(L.layout, L.owners, 1, 0, L.comm);
+    p_.emplace_back(L.layout, L.owners, 1, 0, L.comm);
+    covers_domain_.push_back(L.num_cells() == L.geom.domain.num_cells());
+  }
+  res_.resize(rows_.size());
+  first_.assign(nl + 1, rows_.size());
+  for (std::size_t n = 0; n < rows_.size(); ++n) {
+    const Row& w = rows_[n];
+    if (n > 0 && rows_[n - 1].level > w.level) throw Error("CompositeFAC: the rows must be in level order");
+    first_[w.level] = std::min(first_[w.level], n);
+    rcell_.push_back(&r_[w.level].patch(w.li)(w.cell));
+    pcell_.push_back(&p_[w.level].patch(w.li)(w.cell));
+    inv_vol_.push_back(1.0 / h.level(w.level).geom.cell_volume());
+  }
+  for (int l = nl - 1; l >= 0; --l) first_[l] = std::min(first_[l], first_[l + 1]);
+}
+
+template <int D>
+CompositeFAC<D>::~CompositeFAC() = default;
+
+template <int D>
+void CompositeFAC<D>::correct(int k, const double* res, double* e) {
+  const amr::Hierarchy<D>& h = *h_;
+  const int L = h.finest_level();
+  const std::size_t n0 = first_[k], n1 = rows_.size();
+  // Restriction: the unscaled residual of every uncovered cell of levels k..L, then the covered cells
+  // from the finer level's average, finest first.
+  for (std::size_t n = n0; n < n1; ++n) *rcell_[n] = res[n] * inv_vol_[n];
+  for (int l = L; l > k; --l) amr::average_down(r_[l], h.level(l), r_[l - 1], h.level(l - 1), 0, 1);
+  if (singular_ && covers_domain_[k]) {
+    // Only the part in the range can be corrected; the constant is left to the Krylov method.
+    const double mean = r_[k].sum(0) / static_cast<double>(h.level(k).num_cells());
+    for (int li = 0; li < r_[k].num_local(); ++li)
+      amr::for_each_cell(r_[k].patch(li).box(),
+                         [&](const amr::IntVect<D>& i) { r_[k].patch(li)(i) -= mean; });
+  }
+  level_[k]->vcycle(r_[k], p_[k]);
+  // Prolongation: level k's correction as it is, interpolated to the finer levels (conservative
+  // quadratic: 15 instead of 16–17 iterations with ratio 4, 8 instead of 9 with ratio 2).
+  for (int l = k + 1; l <= L; ++l)
+    amr::interpolate_from_coarse(p_[l - 1], h.level(l - 1), p_[l], h.level(l), 0, 1,
+                                 amr::RefineLimiter::quadratic);
+  for (std::size_t n = n0; n < n1; ++n) e[n] += *pcell_[n];
+}
+
+template <int D>
+void CompositeFAC<D>::apply(const double* b, double* e, const Residual& residual) {
+  const int L = h_->finest_level();
+  std::fill(e, e + rows_.size(), 0.0);
+  correct(0, b, e);
+  for (int k = 1; k <= L; ++k)
+    for (int pass = 0; pass < (h_->ratio(k) == 4 ? 2 : 1); ++pass) {
+      residual(e, res_.data());
+      correct(k, res_.data(), e);
+    }
+}
+
+template class CompositeFAC<2>;
+template class CompositeFAC<3>;
+
+}  // namespace valveflow::fluid

@@ -1,0 +1,69 @@
+// CompositeFAC<D>: a fast adaptive composite (FAC) multigrid preconditioner for the composite operator
+// V(α − βL^comp) of CompositePoisson (reference/MULTIGRID.md, "FAC"; McCormick's FAC as IBAMR's
+// FACPreconditioner and AMReX's MLMG arrange it): one application, coarse to fine, is for each level k
+//   1. the composite residual r − A e (the assembled composite matrix: refluxing and the quadratic
+//      coarse–fine stencils are in it),
+//   2. restricted to every cell of level k — an uncovered cell takes its own row, a covered one the
+//      average of the finer level's (the fine flux balance of the composite rows over it),
+//   3. one PFMG V-cycle of level k's own operator (α − βL_k) over level k's boxes (CellPoisson::vcycle;
+//      below level 0 PFMG keeps coarsening, the level-0 correction is the coarse-grid solve),
+//   4. the correction added to the rows of level k and, interpolated (conservative quadratic), of
+//      every finer level;
+// a level refined by 4 from the one below takes steps 1–4 twice (11 instead of 15–17 iterations).
+// Level k's solve sees a zero correction beyond its boxes; the composite residual of the next level
+// puts the coarse–fine coupling back. A second sweep from the finest level back down (a symmetric
+// cycle) was measured: 9 instead of 10–11 GMRES iterations at 1.4–1.9× the cost of each. Used as
+// the preconditioner of hypre's Krylov methods on the composite matrix (not symmetric: GMRES or
+// BiCGSTAB). Iterations to 1e-10 do not grow with the grid (10 at 128² and 256² base grids in 2D, 11
+// at 32³ and 48³ in 3D).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "amr/Hierarchy.h"
+#include "amr/LevelData.h"
+#include "fluid/BoundaryConditions.h"
+#include "fluid/CellPoisson.h"
+
+namespace valveflow::fluid {
+
+template <int D>
+class CompositeFAC {
+ public:
+  // A local row of the composite system: the uncovered cell `cell` of patch `li` on level `level`.
+  struct Row {
+    int level, li;
+    amr::IntVect<D> cell;
+  };
+  // out = b − A e over this rank's rows (collective), for the e being built.
+  using Residual = std::function<void(const double* e, double* out)>;
+
+  // rows: this rank's rows in the order of the composite vectors. `singular`: the composite problem
+  // has a null space of constants (α = 0, no Dirichlet face). Collective.
+  CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc, double time,
+               std::vector<Row> rows, bool singular);
+  ~CompositeFAC();
+
+  // e = M⁻¹ b on this rank's rows (volume-scaled, as the composite matrix's rows). Collective.
+  void apply(const double* b, double* e, const Residual& residual);
+
+ private:
+  void correct(int k, const double* res, double* e);
+
+  const amr::Hierarchy<D>* h_;
+  std::vector<Row> rows_;
+  bool singular_;
+  std::vector<std::unique_ptr<CellPoisson<D>>> level_;  // per level
+  std::vector<amr::LevelData<D>> r_, p_;  // per level: restricted residual; correction (interpolated)
+  std::vector<bool> covers_domain_;
+  std::vector<double> res_;
+  // Per row: its cell in r_ and p_ of its level, and its volume; rows are in level order, those of
+  // levels ≥ k from first_[k] on.
+  std::vector<double*> rcell_, pcell_;
+  std::vector<double> inv_vol_;
+  std::vector<std::size_t> first_;
+};
+
+}  // namespace valveflow::fluid
