@@ -24,7 +24,6 @@
 #include "drivers/FluidScene.h"
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
-#include "fluid/INSLevelIntegrator.h"
 
 namespace valveflow::driver {
 
@@ -50,7 +49,7 @@ struct Vortex {
 class TaylorGreenDirichletRunner : public SceneRunner {
  public:
   void run(const Scene& scene, RunContext& ctx) override {
-    FluidSetup<2> S = make_fluid_level<2>(scene, ctx, "taylor_green_dirichlet", true);
+    FluidSetup<2> S = make_fluid_setup<2>(scene, ctx, "taylor_green_dirichlet");
     const auto& g = S.geom;
     const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
     Vortex v;
@@ -77,13 +76,7 @@ class TaylorGreenDirichletRunner : public SceneRunner {
           ctx, ins, [&](const std::array<double, 2>& x, int c) { return v.u(x, c, t); },
           [&](const std::array<double, 2>& x) { return v.p(x, tp); });
     };
-    if (S.amr()) {
-      finish(*make_fluid_hierarchy<2>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, u0));
-    } else {
-      INSLevelIntegrator<2> ins(*S.level, FluidProperties{rho, mu}, fluid_options(scene), bc);
-      ins.initialize(u0);
-      finish(ins);
-    }
+    finish(*make_fluid_hierarchy<2>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, u0));
   }
 };
 
@@ -129,7 +122,7 @@ class LidCavityRunner : public SceneRunner {
  public:
   void run(const Scene& scene, RunContext& ctx) override {
     if (scene.dim() == 3) return run_lid_cavity_3d(scene, ctx);
-    FluidSetup<2> S = make_fluid_level<2>(scene, ctx, "lid_cavity", true);
+    FluidSetup<2> S = make_fluid_setup<2>(scene, ctx, "lid_cavity");
     const auto& g = S.geom;
     const double Re = scene.get_double("cavity.reynolds"), rho = scene.get_double("fluid.rho");
     const VelocityBoundary<2> bc = scene_boundary<2>(scene, g);
@@ -144,45 +137,28 @@ class LidCavityRunner : public SceneRunner {
     // Centre lines: u on x = ½ and v on y = ½, as the mean of the two cell columns/rows beside them
     // (n even), with the wall values at the ends.
     std::vector<double> yu{0.0}, uc{0.0}, xv{0.0}, vc{0.0};
-    if (S.amr()) {
-      auto ins = make_fluid_hierarchy<2>(S, props, fluid_options(scene), bc, zero);
-      change = advance_fluid<2>(scene, ctx, *ins, dt, tol, step, t);
-      // Sampled on the finest level there (PointSampler: linear between the two cells beside the
-      // line, their mean) at the cell centres of the finest spacing.
-      const Hierarchy<2>& h = ins->hierarchy();
-      const int nf = h.geometry(h.max_levels() - 1).domain.size(0);
-      std::vector<PointSampler<2>::Point> pts;
-      for (int k = 0; k < nf; ++k) {
-        const double s = (k + 0.5) / nf;
-        pts.push_back({g.prob_lo[0] + 0.5 * side, g.prob_lo[1] + s * side});
-        pts.push_back({g.prob_lo[0] + s * side, g.prob_lo[1] + 0.5 * side});
-      }
-      std::vector<const Level<2>*> levels;
-      std::vector<const LevelData<2>*> data;
-      for (int l = 0; l < h.num_levels(); ++l) {
-        levels.push_back(&h.level(l));
-        data.push_back(&ins->fields()(ins->velocity_field(), l));
-      }
-      const std::vector<double> val = PointSampler<2>(levels, pts).sample(data, 0, 2);
-      for (int k = 0; k < nf; ++k) {
-        yu.push_back((k + 0.5) / nf), uc.push_back(val[(2 * k) * 2 + 0]);
-        xv.push_back((k + 0.5) / nf), vc.push_back(val[(2 * k + 1) * 2 + 1]);
-      }
-    } else {
-      INSLevelIntegrator<2> ins(*S.level, props, fluid_options(scene), bc);
-      ins.initialize(zero);
-      change = advance_fluid<2>(scene, ctx, ins, dt, tol, step, t);
-      const int n0 = g.domain.size(0), n1 = g.domain.size(1);
-      const std::vector<double> u = gather_cells<2>(ins.velocity(), 0, *S.level),
-                                v = gather_cells<2>(ins.velocity(), 1, *S.level);
-      for (int j = 0; j < n1; ++j) {
-        yu.push_back((g.center(1, j) - g.prob_lo[1]) / side);
-        uc.push_back(0.5 * (u[j * n0 + n0 / 2 - 1] + u[j * n0 + n0 / 2]));
-      }
-      for (int i = 0; i < n0; ++i) {
-        xv.push_back((g.center(0, i) - g.prob_lo[0]) / side);
-        vc.push_back(0.5 * (v[(n1 / 2 - 1) * n0 + i] + v[(n1 / 2) * n0 + i]));
-      }
+    auto ins = make_fluid_hierarchy<2>(S, props, fluid_options(scene), bc, zero);
+    change = advance_fluid<2>(scene, ctx, *ins, dt, tol, step, t);
+    // Sampled on the finest level there (PointSampler: linear between the two cells beside the
+    // line, their mean) at the cell centres of the finest spacing.
+    const Hierarchy<2>& h = ins->hierarchy();
+    const int nf = h.geometry(h.max_levels() - 1).domain.size(0);
+    std::vector<PointSampler<2>::Point> pts;
+    for (int k = 0; k < nf; ++k) {
+      const double s = (k + 0.5) / nf;
+      pts.push_back({g.prob_lo[0] + 0.5 * side, g.prob_lo[1] + s * side});
+      pts.push_back({g.prob_lo[0] + s * side, g.prob_lo[1] + 0.5 * side});
+    }
+    std::vector<const Level<2>*> levels;
+    std::vector<const LevelData<2>*> data;
+    for (int l = 0; l < h.num_levels(); ++l) {
+      levels.push_back(&h.level(l));
+      data.push_back(&ins->fields()(ins->velocity_field(), l));
+    }
+    const std::vector<double> val = PointSampler<2>(levels, pts).sample(data, 0, 2);
+    for (int k = 0; k < nf; ++k) {
+      yu.push_back((k + 0.5) / nf), uc.push_back(val[(2 * k) * 2 + 0]);
+      xv.push_back((k + 0.5) / nf), vc.push_back(val[(2 * k + 1) * 2 + 1]);
     }
     yu.push_back(1.0), uc.push_back(1.0);
     xv.push_back(1.0), vc.push_back(0.0);
@@ -230,7 +206,7 @@ class LidCavityRunner : public SceneRunner {
 class PoiseuilleRunner : public SceneRunner {
  public:
   void run(const Scene& scene, RunContext& ctx) override {
-    FluidSetup<2> S = make_fluid_level<2>(scene, ctx, "poiseuille_channel", true);
+    FluidSetup<2> S = make_fluid_setup<2>(scene, ctx, "poiseuille_channel");
     const auto& g = S.geom;
     const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
     const double dp = scene.get_double("channel.pressure_drop");
@@ -249,36 +225,22 @@ class PoiseuilleRunner : public SceneRunner {
     const double tol = scene.get_double("channel.steady_tol");
     std::int64_t step = 0;
     double t = 0, change = 0, flux = 0, peak = 0;
-    if (S.amr()) {
-      auto ins = make_fluid_hierarchy<2>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, zero);
-      change = advance_fluid<2>(scene, ctx, *ins, dt, tol, step, t);
-      const Hierarchy<2>& h = ins->hierarchy();
-      // The flux averaged over x: the composite integral of u over the length; the peak the mean of
-      // the centre-line samples at the cell centres of level 0 in x.
-      flux = composite_integral<2>(h, ins->fields(), ins->velocity_field(), 0) / Lx;
-      std::vector<PointSampler<2>::Point> pts;
-      const int n0 = g.domain.size(0);
-      for (int i = 0; i < n0; ++i) pts.push_back({g.center(0, i), g.prob_lo[1] + 0.5 * H});
-      std::vector<const Level<2>*> levels;
-      std::vector<const LevelData<2>*> data;
-      for (int l = 0; l < h.num_levels(); ++l) {
-        levels.push_back(&h.level(l));
-        data.push_back(&ins->fields()(ins->velocity_field(), l));
-      }
-      for (double v : PointSampler<2>(levels, pts).sample(data, 0, 1)) peak += v / n0;
-    } else {
-      INSLevelIntegrator<2> ins(*S.level, FluidProperties{rho, mu}, fluid_options(scene), bc);
-      ins.initialize(zero);
-      change = advance_fluid<2>(scene, ctx, ins, dt, tol, step, t);
-      const int n0 = g.domain.size(0), n1 = g.domain.size(1);
-      const std::vector<double> u = gather_cells<2>(ins.velocity(), 0, *S.level);
-      for (int j = 0; j < n1; ++j)
-        for (int i = 0; i < n0; ++i) {
-          flux += u[j * n0 + i] * g.dx(1) / n0;
-          if (n1 % 2 == 0 ? (j == n1 / 2 - 1 || j == n1 / 2) : j == n1 / 2)
-            peak += u[j * n0 + i] / (n0 * (n1 % 2 == 0 ? 2 : 1));
-        }
+    auto ins = make_fluid_hierarchy<2>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, zero);
+    change = advance_fluid<2>(scene, ctx, *ins, dt, tol, step, t);
+    const Hierarchy<2>& h = ins->hierarchy();
+    // The flux averaged over x: the composite integral of u over the length; the peak the mean of
+    // the centre-line samples at the cell centres of level 0 in x.
+    flux = composite_integral<2>(h, ins->fields(), ins->velocity_field(), 0) / Lx;
+    std::vector<PointSampler<2>::Point> pts;
+    const int n0 = g.domain.size(0);
+    for (int i = 0; i < n0; ++i) pts.push_back({g.center(0, i), g.prob_lo[1] + 0.5 * H});
+    std::vector<const Level<2>*> levels;
+    std::vector<const LevelData<2>*> data;
+    for (int l = 0; l < h.num_levels(); ++l) {
+      levels.push_back(&h.level(l));
+      data.push_back(&ins->fields()(ins->velocity_field(), l));
     }
+    for (double v : PointSampler<2>(levels, pts).sample(data, 0, 1)) peak += v / n0;
     ctx.summary().set_instrument("flux", flux);
     ctx.summary().set_instrument("flux_exact", Q);
     ctx.summary().set_instrument("flux_rel_error", std::abs(flux - Q) / Q);

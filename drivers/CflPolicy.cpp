@@ -24,8 +24,6 @@ void CflPolicy::record(Summary& s) const {
   s.set_instrument("cfl_reductions", static_cast<double>(reductions_));
 }
 
-template double CflPolicy::step_dt(RunContext&, const fluid::INSLevelIntegrator<2>&, double, double);
-template double CflPolicy::step_dt(RunContext&, const fluid::INSLevelIntegrator<3>&, double, double);
 template double CflPolicy::step_dt(RunContext&, const fluid::INSHierarchyIntegrator<2>&, double, double);
 template double CflPolicy::step_dt(RunContext&, const fluid::INSHierarchyIntegrator<3>&, double, double);
 

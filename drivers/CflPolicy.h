@@ -11,7 +11,6 @@
 #include "drivers/Run.h"
 #include "drivers/Scene.h"
 #include "fluid/INSHierarchyIntegrator.h"
-#include "fluid/INSLevelIntegrator.h"
 
 namespace valveflow::driver {
 
@@ -20,7 +19,7 @@ class CflPolicy {
   explicit CflPolicy(const Scene& scene);
   bool reduces() const { return reduce_; }
   // The Δt for the step from t: dt, unless "reduce" and max|u|dt/h exceeds the integrator's limit.
-  // Ins: fluid::INSLevelIntegrator<D> or fluid::INSHierarchyIntegrator<D> (courant_number, max_cfl).
+  // Ins: fluid::INSHierarchyIntegrator<D> (courant_number, max_cfl).
   template <class Ins>
   double step_dt(RunContext& ctx, const Ins& ins, double t, double dt);
   std::int64_t reductions() const { return reductions_; }

@@ -8,7 +8,6 @@
 #include "amr/Loop.h"
 #include "drivers/RunCheckpoint.h"
 #include "fluid/INSHierarchyIntegrator.h"
-#include "fluid/INSLevelIntegrator.h"
 
 namespace valveflow::driver {
 
@@ -16,10 +15,6 @@ using namespace amr;
 using namespace fluid;
 
 namespace {
-template <int D>
-const Geometry<D>& level0(const INSLevelIntegrator<D>& ins) {
-  return ins.level().geom;
-}
 template <int D>
 const Geometry<D>& level0(const INSHierarchyIntegrator<D>& ins) {
   return ins.hierarchy().geometry(0);
@@ -34,10 +29,6 @@ bool finite(const LevelData<D>& q) {
       for_each_cell(q.patch(li).box(),
                     [&](const IntVect<D>& i) { ok = ok && std::isfinite(q.patch(li)(i, c)); });
   return ok;
-}
-template <int D>
-bool velocity_finite(const INSLevelIntegrator<D>& ins, Comm comm) {
-  return !comm.any(!finite(ins.velocity()));
 }
 template <int D>
 bool velocity_finite(const INSHierarchyIntegrator<D>& ins, Comm comm) {
@@ -117,8 +108,6 @@ void FluidRun<D, Ins>::run(const Hooks& hooks) {
   if (written != step_) checkpoint();
 }
 
-template class FluidRun<2, INSLevelIntegrator<2>>;
-template class FluidRun<3, INSLevelIntegrator<3>>;
 template class FluidRun<2, INSHierarchyIntegrator<2>>;
 template class FluidRun<3, INSHierarchyIntegrator<3>>;
 

@@ -1,6 +1,6 @@
-// The stepping loop of every fluid scene, on one level (INSLevelIntegrator) or on a hierarchy
-// (INSHierarchyIntegrator), with what a run needs around the steps: the restart from --restart,
-// checkpoints every output.checkpoint_interval steps and at the end, the stop on SIGINT/SIGTERM
+// The stepping loop of every fluid scene (INSHierarchyIntegrator, on one level or many), with what a
+// run needs around the steps: the restart from --restart, checkpoints every
+// output.checkpoint_interval steps and at the end, the stop on SIGINT/SIGTERM
 // (RunContext::stop_requested) after a checkpoint, and a step that fails or leaves a non-finite
 // velocity, which ends the run with an Error naming the step and time and keeps the last checkpoint.
 // The scene keeps its time series and instruments in the hooks.
@@ -16,7 +16,7 @@
 
 namespace valveflow::driver {
 
-template <int D, class Ins>  // Ins: fluid::INSLevelIntegrator<D> or fluid::INSHierarchyIntegrator<D>
+template <int D, class Ins>  // Ins: fluid::INSHierarchyIntegrator<D>
 class FluidRun {
  public:
   struct Hooks {

@@ -33,12 +33,9 @@ AdvectionScheme scheme_of(const std::string& s) {
 }  // namespace
 
 template <int D>
-FluidSetup<D> make_fluid_level(const Scene& scene, RunContext& ctx, const std::string& kind, bool allow_amr) {
+FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx, const std::string& kind) {
   if (scene.dim() != D)
     throw InputError(fmt::format("{}: {} is a {}D scene (dim = {})", scene.where("dim"), kind, D, D));
-  if (!allow_amr && scene.get_int("amr.levels") != 1)
-    throw InputError(scene.where("amr.levels") + ": " + kind +
-                     " runs on a uniform grid so far (amr.levels = 1)");
   FluidSetup<D> s;
   s.geom = scene_geometry<D>(scene);
   for (int d = 0; d < D; ++d)
@@ -51,13 +48,9 @@ FluidSetup<D> make_fluid_level(const Scene& scene, RunContext& ctx, const std::s
   s.finest_dx = gf.dx(0);
   for (int d = 1; d < D; ++d) s.finest_dx = std::min(s.finest_dx, gf.dx(d));
   s.tag_vorticity = scene.get_double("amr.tag_vorticity");
-  if (params.max_levels > 1) {
-    if (params.fixed_boxes.empty() && !(s.tag_vorticity > 0))
-      throw InputError(scene.where("amr.levels") + ": " + kind +
-                       " on more than one level needs amr.refine_boxes or amr.tag_vorticity > 0");
-    return s;
-  }
-  s.level = &s.h->set_level(0, chop(BoxList<D>{s.geom.domain}, params.max_box_size, params.blocking_factor));
+  if (params.max_levels > 1 && params.fixed_boxes.empty() && !(s.tag_vorticity > 0))
+    throw InputError(scene.where("amr.levels") + ": " + kind +
+                     " on more than one level needs amr.refine_boxes or amr.tag_vorticity > 0");
   return s;
 }
 
@@ -101,52 +94,6 @@ double fluid_time_step(const Scene& scene, double h, double U) {
 }
 
 template <int D>
-double advance_fluid(const Scene& scene, RunContext& ctx, INSLevelIntegrator<D>& ins, double dt,
-                     double steady_tol, std::int64_t& step, double& t) {
-  const Level<D>& level = ins.level();
-  const double t_end = scene.get_double("time.end");
-  const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
-  FluidRun<D, INSLevelIntegrator<D>> run(scene, ctx, ins, dt, false);
-  CflPolicy cfl(scene);
-  // A run whose Δt was reduced continues with the reduced Δt of its checkpoint.
-  if (run.restore() && cfl.reduces() && run.checkpoint_dt() > 0) run.set_dt(run.checkpoint_dt());
-  TimeSeries& ts =
-      ctx.open_timeseries({"step", "t", "dt"}, {"max_du_dt", "max_div_u", "kinetic_energy", "step_wall_s"});
-  LevelData<D> prev(level.layout, level.owners, D, 0, level.comm);
-  double change = INFINITY;
-  auto w0 = std::chrono::steady_clock::now();
-  typename FluidRun<D, INSLevelIntegrator<D>>::Hooks hooks;
-  hooks.more = [&] { return run.t() < t_end - 1e-12 * run.dt(); };
-  hooks.before = [&] {
-    prev.copy_from(ins.velocity(), 0, 0, D);
-    run.set_dt(cfl.step_dt(ctx, ins, run.t(), run.dt()));
-    w0 = std::chrono::steady_clock::now();
-  };
-  hooks.after = [&] {
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    double c = 0;
-    for (int li = 0; li < prev.num_local(); ++li)
-      for_each_cell(prev.patch(li).box(), [&](const IntVect<D>& i) {
-        for (int k = 0; k < D; ++k)
-          c = std::max(c, std::abs(ins.velocity().patch(li)(i, k) - prev.patch(li)(i, k)));
-      });
-    change = ctx.comm().max(c) / run.dt();
-    if (run.step() % ts_every == 0)
-      ts.row({static_cast<double>(run.step()), run.t(), run.dt(), change, ins.max_divergence(),
-              kinetic_energy(ins), wall});
-    return !(steady_tol > 0 && change < steady_tol);
-  };
-  run.run(hooks);
-  step = run.step();
-  t = run.t();
-  Summary& s = ctx.summary();
-  set_run_summary<D>(s, ins, step, t);
-  s.set_instrument("max_du_dt", change);
-  cfl.record(s);
-  return change;
-}
-
-template <int D>
 double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator<D>& ins, double dt,
                      double steady_tol, std::int64_t& step, double& t) {
   const Hierarchy<D>& h = ins.hierarchy();
@@ -154,19 +101,24 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   const double t_end = scene.get_double("time.end");
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
   FluidRun<D, INSHierarchyIntegrator<D>> run(scene, ctx, ins, dt, false);
-  if (!run.restore()) ins.init_from_scratch(0.0);
+  CflPolicy cfl(scene);
+  if (!run.restore())
+    ins.init_from_scratch(0.0);
+  else if (cfl.reduces() && run.checkpoint_dt() > 0)
+    run.set_dt(run.checkpoint_dt());  // a run whose Δt was reduced continues with the reduced Δt
   const std::int64_t regrid_every = scene.get_int("amr.regrid_interval");
-  TimeSeries& ts =
-      ctx.open_timeseries({"step", "t", "dt"}, {"max_du_dt", "max_div_u", "levels", "cells", "step_wall_s"});
+  TimeSeries& ts = ctx.open_timeseries(
+      {"step", "t", "dt"}, {"max_du_dt", "max_div_u", "kinetic_energy", "levels", "cells", "step_wall_s"});
   std::vector<LevelData<D>> prev;
   double change = INFINITY;
   auto w0 = std::chrono::steady_clock::now();
   typename FluidRun<D, INSHierarchyIntegrator<D>>::Hooks hooks;
-  hooks.more = [&] { return run.t() < t_end - 1e-12 * dt; };
+  hooks.more = [&] { return run.t() < t_end - 1e-12 * run.dt(); };
   hooks.before = [&] {
     // As taylor_green: before the step whose number is a multiple of the interval, so a restart
     // regrids where the uninterrupted run did.
     if (regrid_every > 0 && run.step() > 0 && run.step() % regrid_every == 0) ins.regrid(0, run.t());
+    run.set_dt(cfl.step_dt(ctx, ins, run.t(), run.dt()));
     prev.clear();
     for (int l = 0; l < h.num_levels(); ++l) {
       const LevelData<D>& u = ins.fields()(uf, l);
@@ -186,10 +138,11 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
           for (int k = 0; k < D; ++k)
             c = std::max(c, std::abs(ins.fields()(uf, l).patch(li)(i, k) - prev[l].patch(li)(i, k)));
         });
-    change = ctx.comm().max(c) / dt;
+    change = ctx.comm().max(c) / run.dt();
     if (run.step() % ts_every == 0)
-      ts.row({static_cast<double>(run.step()), run.t(), dt, change, ins.max_divergence(),
-              static_cast<double>(h.num_levels()), static_cast<double>(h.num_cells()), wall});
+      ts.row({static_cast<double>(run.step()), run.t(), run.dt(), change, ins.max_divergence(),
+              kinetic_energy(ins), static_cast<double>(h.num_levels()), static_cast<double>(h.num_cells()),
+              wall});
     return !(steady_tol > 0 && change < steady_tol);
   };
   run.run(hooks);
@@ -198,6 +151,7 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   Summary& s = ctx.summary();
   set_run_summary<D>(s, ins, step, t);
   s.set_instrument("max_du_dt", change);
+  cfl.record(s);
   return change;
 }
 
@@ -215,39 +169,12 @@ std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSHierarchyIntegrator<D
 }
 
 template <int D>
-std::string level_digest(const Level<D>& level, const std::vector<const LevelData<D>*>& fields) {
-  // Per box (all fields, components, cells), then the box digests in box order: the same on any
-  // number of ranks.
-  std::vector<std::uint64_t> mine(level.size(), 0), boxes(level.size(), 0);
-  for (int b = 0; b < level.size(); ++b) {
-    if (!level.owns(b)) continue;
-    Digest d;
-    for (const LevelData<D>* f : fields) {
-      const CellData<D>& p = f->patch(f->local_index(b));
-      for (int c = 0; c < p.ncomp(); ++c)
-        for_each_cell(p.box(), [&](const IntVect<D>& i) { d.add(p(i, c)); });
-    }
-    mine[b] = d.value();
-  }
-  MPI_Allreduce(mine.data(), boxes.data(), level.size(), MPI_UINT64_T, MPI_SUM, level.comm.get());
-  Digest all;
-  for (auto v : boxes) all.add(v);
-  return all.hex();
-}
-
-template <int D>
-double kinetic_energy(const INSLevelIntegrator<D>& ins) {
-  // Summed in box order (LevelData::sum): the same on any number of ranks.
-  const Level<D>& level = ins.level();
-  const double vol = level.geom.cell_volume();
-  LevelData<D> e(level.layout, level.owners, 1, 0, level.comm);
-  for (int li = 0; li < e.num_local(); ++li)
-    for_each_cell(e.patch(li).box(), [&](const IntVect<D>& i) {
-      double s = 0;
-      for (int c = 0; c < D; ++c) s += std::pow(ins.velocity().patch(li)(i, c), 2);
-      e.patch(li)(i) = 0.5 * ins.density() * s * vol;
-    });
-  return e.sum(0);
+double kinetic_energy(const INSHierarchyIntegrator<D>& ins) {
+  double e = 0;
+  for (int c = 0; c < D; ++c)
+    e += composite_integral<D>(ins.hierarchy(), ins.fields(), ins.velocity_field(), c,
+                               [](double v, const std::array<double, D>&) { return v * v; });
+  return 0.5 * ins.density() * e;
 }
 
 template <int D>
@@ -265,28 +192,6 @@ std::vector<double> gather_cells(const LevelData<D>& q, int c, const Level<D>& l
 }
 
 template <int D>
-std::array<ErrorNorms, 2> exact_errors(RunContext& ctx, INSLevelIntegrator<D>& ins,
-                                       const std::function<double(const std::array<double, D>&, int)>& u,
-                                       const std::function<double(const std::array<double, D>&)>& p) {
-  const fluid::FlowErrors e = fluid::flow_errors<D>(ins.velocity(), ins.pressure(), ins.level().geom, u, p);
-  const ErrorNorms eu{e.u.L1, e.u.L2, e.u.max}, ep{e.p.L1, e.p.L2, e.p.max};
-  ctx.summary().set_error("u", eu);
-  ctx.summary().set_error("p", ep);
-  return {eu, ep};
-}
-
-template <int D>
-void set_run_summary(Summary& s, INSLevelIntegrator<D>& ins, std::int64_t step, double t) {
-  s.set_dim(D);
-  s.set_levels(1);
-  s.set_cells(ins.level().num_cells());
-  s.set_steps(step);
-  s.set_t_end(t);
-  s.set_max_div_u(ins.max_divergence());
-  s.set_state_digest(level_digest<D>(ins.level(), {&ins.velocity(), &ins.pressure()}));
-}
-
-template <int D>
 void set_run_summary(Summary& s, INSHierarchyIntegrator<D>& ins, std::int64_t step, double t) {
   const Hierarchy<D>& h = ins.hierarchy();
   s.set_dim(D);
@@ -298,27 +203,20 @@ void set_run_summary(Summary& s, INSHierarchyIntegrator<D>& ins, std::int64_t st
   s.set_state_digest(fmt::format("{:016x}", ins.state_digest()));
 }
 
-#define VALVEFLOW_FLUID_SCENE(D)                                                                            \
-  template std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy<D>(                              \
-      FluidSetup<D>&, const FluidProperties&, const INSOptions&, VelocityBoundary<D>,                       \
-      const std::function<double(const std::array<double, D>&, int)>&);                                     \
-  template double advance_fluid<D>(const Scene&, RunContext&, INSHierarchyIntegrator<D>&, double, double,   \
-                                   std::int64_t&, double&);                                                 \
-  template std::array<ErrorNorms, 2> exact_errors<D>(                                                       \
-      RunContext&, INSHierarchyIntegrator<D>&,                                                              \
-      const std::function<double(const std::array<double, D>&, int)>&,                                      \
-      const std::function<double(const std::array<double, D>&)>&);                                          \
-  template FluidSetup<D> make_fluid_level<D>(const Scene&, RunContext&, const std::string&, bool);          \
-  template double advance_fluid<D>(const Scene&, RunContext&, INSLevelIntegrator<D>&, double, double,       \
-                                   std::int64_t&, double&);                                                 \
-  template std::string level_digest<D>(const Level<D>&, const std::vector<const LevelData<D>*>&);           \
-  template void set_run_summary<D>(Summary&, INSLevelIntegrator<D>&, std::int64_t, double);                 \
-  template void set_run_summary<D>(Summary&, INSHierarchyIntegrator<D>&, std::int64_t, double);             \
-  template double kinetic_energy<D>(const INSLevelIntegrator<D>&);                                          \
-  template std::vector<double> gather_cells<D>(const LevelData<D>&, int, const Level<D>&);                  \
-  template std::array<ErrorNorms, 2> exact_errors<D>(                                                       \
-      RunContext&, INSLevelIntegrator<D>&, const std::function<double(const std::array<double, D>&, int)>&, \
-      const std::function<double(const std::array<double, D>&)>&);
+#define VALVEFLOW_FLUID_SCENE(D)                                                                          \
+  template std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy<D>(                            \
+      FluidSetup<D>&, const FluidProperties&, const INSOptions&, VelocityBoundary<D>,                     \
+      const std::function<double(const std::array<double, D>&, int)>&);                                   \
+  template double advance_fluid<D>(const Scene&, RunContext&, INSHierarchyIntegrator<D>&, double, double, \
+                                   std::int64_t&, double&);                                               \
+  template std::array<ErrorNorms, 2> exact_errors<D>(                                                     \
+      RunContext&, INSHierarchyIntegrator<D>&,                                                            \
+      const std::function<double(const std::array<double, D>&, int)>&,                                    \
+      const std::function<double(const std::array<double, D>&)>&);                                        \
+  template FluidSetup<D> make_fluid_setup<D>(const Scene&, RunContext&, const std::string&);              \
+  template void set_run_summary<D>(Summary&, INSHierarchyIntegrator<D>&, std::int64_t, double);           \
+  template double kinetic_energy<D>(const INSHierarchyIntegrator<D>&);                                    \
+  template std::vector<double> gather_cells<D>(const LevelData<D>&, int, const Level<D>&);
 VALVEFLOW_FLUID_SCENE(2)
 VALVEFLOW_FLUID_SCENE(3)
 #undef VALVEFLOW_FLUID_SCENE

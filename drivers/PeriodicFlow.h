@@ -1,6 +1,7 @@
-// The run of a flow with a known solution on a periodic box, on one level (INSLevelIntegrator) or on
-// a hierarchy (amr.levels > 1: INSHierarchyIntegrator on amr.refine_boxes or on vorticity tags,
-// regridded every amr.regrid_interval steps), shared by the taylor_green and advected_vortex scenes.
+// The run of a flow with a known solution on a periodic box, on one level or on a hierarchy
+// (amr.levels > 1: levels on amr.refine_boxes or on vorticity tags, regridded every
+// amr.regrid_interval steps), through INSHierarchyIntegrator, shared by the taylor_green and
+// advected_vortex scenes.
 // A Flow gives the initial velocity u(x, c, 0), the velocity scale speed() that sets Δt from time.cfl,
 // and, when exact(), the solution u(x, c, t), p(x, t) against which summary.json reports the errors.
 #pragma once
@@ -23,7 +24,6 @@
 #include "drivers/SceneHierarchy.h"
 #include "fluid/FlowErrors.h"
 #include "fluid/INSHierarchyIntegrator.h"
-#include "fluid/INSLevelIntegrator.h"
 #include "fluid/VorticityTags.h"
 
 namespace valveflow::driver::periodic_flow {
@@ -33,9 +33,9 @@ inline std::int64_t steps_to(double t_end, double dt0) {
   return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(t_end / dt0 - 1e-9)));
 }
 
-// amr.levels > 1. tag_key: the scene's vorticity threshold key (0: amr.refine_boxes only).
+// tag_key: the scene's vorticity threshold key (0: amr.refine_boxes only, with amr.levels > 1).
 template <int D, class Flow>
-void run_amr(const Scene& scene, RunContext& ctx, const Flow& flow, const std::string& tag_key) {
+void run_flow(const Scene& scene, RunContext& ctx, const Flow& flow, const std::string& tag_key) {
   using namespace amr;
   using namespace fluid;
   const Geometry<D> geom = scene_geometry<D>(scene);
@@ -43,7 +43,7 @@ void run_amr(const Scene& scene, RunContext& ctx, const Flow& flow, const std::s
   // The scene's own threshold wins over the common amr.tag_vorticity.
   const double tag_w =
       scene.get_double(tag_key) > 0 ? scene.get_double(tag_key) : scene.get_double("amr.tag_vorticity");
-  if (params.fixed_boxes.empty() && !(tag_w > 0))
+  if (params.max_levels > 1 && params.fixed_boxes.empty() && !(tag_w > 0))
     throw InputError(scene.where("amr.levels") + ": " + scene.kind() +
                      " on more than one level needs amr.refine_boxes or " + tag_key +
                      " (or amr.tag_vorticity) > 0");
@@ -65,7 +65,7 @@ void run_amr(const Scene& scene, RunContext& ctx, const Flow& flow, const std::s
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
   const std::int64_t regrid_every = scene.get_int("amr.regrid_interval");
   FluidRun<D, INSHierarchyIntegrator<D>> run(scene, ctx, ins, dt, true);
-  if (!run.restore()) h.init_from_scratch(ins, 0.0);
+  if (!run.restore()) ins.init_from_scratch(0.0);
   // time.cfl_violation = "reduce": checked once on the grids of the start, as on one level (the
   // velocity scale of these flows never grows), refitting Δt so that the run ends at time.end. A
   // restart continues with its checkpoint's Δt (FluidRun counts time from the checkpoint when it
@@ -81,12 +81,16 @@ void run_amr(const Scene& scene, RunContext& ctx, const Flow& flow, const std::s
     dt = run.restarted() ? dr : t_end / static_cast<double>(steps_needed);
     run.set_dt(dt);
   }
-  TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, {"max_div_u", "levels", "cells", "step_wall_s"});
+  TimeSeries& ts = ctx.open_timeseries(
+      {"step", "t", "dt"}, {"kinetic_energy", "max_div_u", "iterations", "levels", "cells", "step_wall_s"});
   double t = run.t(), step_wall = 0, cell_steps = 0;
   std::int64_t step = run.step();
   auto record = [&] {
-    ts.row({static_cast<double>(step), t, dt, ins.max_divergence(), static_cast<double>(h.num_levels()),
-            static_cast<double>(h.num_cells()), step_wall});
+    const auto& st = ins.stats();
+    ts.row({static_cast<double>(step), t, dt, kinetic_energy<D>(ins), ins.max_divergence(),
+            static_cast<double>(st.mac_iterations + st.helmholtz_iterations + st.projection_iterations +
+                                st.pressure_iterations),
+            static_cast<double>(h.num_levels()), static_cast<double>(h.num_cells()), step_wall});
   };
   if (!run.restarted()) record();
   auto w0 = std::chrono::steady_clock::now();
@@ -128,92 +132,14 @@ void run_amr(const Scene& scene, RunContext& ctx, const Flow& flow, const std::s
             st.projection_iterations, st.pressure_iterations);
 }
 
-// One level (amr.levels = 1).
-template <int D, class Flow>
-void run_uniform(const Scene& scene, RunContext& ctx, const Flow& flow) {
-  using namespace amr;
-  using namespace fluid;
-  const Geometry<D> geom = scene_geometry<D>(scene);
-  const auto params = scene_hierarchy_params<D>(scene);
-  Hierarchy<D> h(geom, params, ctx.comm());
-  const BoxList<D> boxes = chop(BoxList<D>{geom.domain}, params.max_box_size, params.blocking_factor);
-  const Level<D>& level = h.set_level(0, boxes);
-  FluidProperties props{scene.get_double("fluid.rho"), scene.get_double("fluid.mu")};
-  INSLevelIntegrator<D> ins(level, props, fluid_options(scene));
-  ins.initialize([&](const std::array<double, D>& x, int c) { return flow.u(x, c, 0.0); });
-
-  const double t_end = scene.get_double("time.end");
-  const double h0 = geom.dx(0);
-  const double dt0 = scene.get_double("time.dt") > 0 ? scene.get_double("time.dt")
-                                                     : scene.get_double("time.cfl") * h0 / flow.speed();
-  std::int64_t steps_needed = steps_to(t_end, dt0);
-  double dt = t_end / static_cast<double>(steps_needed);  // ends exactly at time.end
-  // time.cfl_violation = "reduce": checked once, since the velocity scale of these flows never grows.
-  CflPolicy cfl(scene);
-  if (const double dr = cfl.step_dt(ctx, ins, 0.0, dt); dr < dt) {
-    steps_needed = steps_to(t_end, dr);
-    dt = t_end / static_cast<double>(steps_needed);
-  }
-  const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
-
-  FluidRun<D, INSLevelIntegrator<D>> run(scene, ctx, ins, dt, true);
-  run.restore();
-  TimeSeries& ts =
-      ctx.open_timeseries({"step", "t", "dt"}, {"kinetic_energy", "max_div_u", "iterations", "step_wall_s"});
-  double t = run.t(), step_wall = 0;
-  std::int64_t step = run.step();
-  auto record = [&] {
-    const auto& s = ins.stats();
-    ts.row({static_cast<double>(step), t, dt, kinetic_energy<D>(ins), ins.max_divergence(),
-            static_cast<double>(s.mac_iterations + s.helmholtz_iterations + s.projection_iterations +
-                                s.pressure_iterations),
-            step_wall});
-  };
-  if (!run.restarted()) record();
-  auto w0 = std::chrono::steady_clock::now();
-  typename FluidRun<D, INSLevelIntegrator<D>>::Hooks hooks;
-  hooks.more = [&] { return run.step() < steps_needed; };
-  hooks.before = [&] { w0 = std::chrono::steady_clock::now(); };
-  hooks.after = [&] {
-    step_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    step = run.step();
-    t = run.t();
-    if (step % ts_every == 0) record();
-    return true;
-  };
-  run.run(hooks);
-
-  Summary& s = ctx.summary();
-  set_run_summary<D>(s, ins, step, t);
-  cfl.record(s);
-  s.set_instrument("cell_steps", static_cast<double>(level.num_cells()) * static_cast<double>(step));
-  if (flow.exact()) {
-    // Volume-weighted norms; the pressure (at t − Δt/2) is compared with both means removed.
-    const double tp = t - 0.5 * dt;
-    const FlowErrors e = flow_errors<D>(
-        ins.velocity(), ins.pressure(), geom,
-        [&](const std::array<double, D>& x, int c) { return flow.u(x, c, t); },
-        [&](const std::array<double, D>& x) { return flow.p(x, tp); });
-    s.set_error("u", {e.u.L1, e.u.L2, e.u.max});
-    s.set_error("p", {e.p.L1, e.p.L2, e.p.max});
-  }
-  const auto& st = ins.stats();
-  ctx.log()("{}: {} steps, last step iterations mac {} helmholtz {} projection {} pressure {}", scene.kind(),
-            step, st.mac_iterations, st.helmholtz_iterations, st.projection_iterations,
-            st.pressure_iterations);
-}
-
-// Either, by amr.levels, after checking that every axis is periodic.
+// After checking that every axis is periodic.
 template <int D, class Flow>
 void run(const Scene& scene, RunContext& ctx, const Flow& flow, const std::string& tag_key) {
   const amr::Geometry<D> geom = scene_geometry<D>(scene);
   for (int d = 0; d < D; ++d)
     if (!geom.periodic[d])
       throw InputError(scene.where("domain.periodic") + ": " + scene.kind() + " needs every axis periodic");
-  if (scene.get_int("amr.levels") > 1)
-    run_amr<D>(scene, ctx, flow, tag_key);
-  else
-    run_uniform<D>(scene, ctx, flow);
+  run_flow<D>(scene, ctx, flow, tag_key);
 }
 
 }  // namespace valveflow::driver::periodic_flow

@@ -63,7 +63,7 @@ struct EthierSteinman {
 class EthierSteinmanRunner : public SceneRunner {
  public:
   void run(const Scene& scene, RunContext& ctx) override {
-    FluidSetup<3> S = make_fluid_level<3>(scene, ctx, "ethier_steinman", true);
+    FluidSetup<3> S = make_fluid_setup<3>(scene, ctx, "ethier_steinman");
     const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
     EthierSteinman es;
     es.a = scene.get_double("ethier.a");
@@ -95,13 +95,7 @@ class EthierSteinmanRunner : public SceneRunner {
           ctx, ins, [&](const std::array<double, 3>& x, int c) { return es.u(x, c, t); },
           [&](const std::array<double, 3>& x) { return rho * es.p(x, tp); });
     };
-    if (S.amr()) {
-      finish(*make_fluid_hierarchy<3>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, u0));
-    } else {
-      INSLevelIntegrator<3> ins(*S.level, FluidProperties{rho, mu}, fluid_options(scene), bc);
-      ins.initialize(u0);
-      finish(ins);
-    }
+    finish(*make_fluid_hierarchy<3>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, u0));
   }
 };
 
@@ -149,7 +143,7 @@ bool whole_pressure_duct(const Scene& scene) {
 class PoiseuillePipeRunner : public SceneRunner {
  public:
   void run(const Scene& scene, RunContext& ctx) override {
-    FluidSetup<3> S = make_fluid_level<3>(scene, ctx, "poiseuille_pipe", true);
+    FluidSetup<3> S = make_fluid_setup<3>(scene, ctx, "poiseuille_pipe");
     const auto& g = S.geom;
     const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
     VelocityBoundary<3> bc = scene_boundary<3>(scene, g);
@@ -167,36 +161,15 @@ class PoiseuillePipeRunner : public SceneRunner {
     std::int64_t step = 0;
     double t = 0, change = 0, q_mid = 0, q_in = 0, q_out = 0;
     const double tol = scene.get_double("pipe.steady_tol");
-    std::unique_ptr<INSHierarchyIntegrator<3>> hins;
-    std::unique_ptr<INSLevelIntegrator<3>> lins;
-    if (S.amr()) {
-      hins = make_fluid_hierarchy<3>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, zero);
-      change = advance_fluid<3>(scene, ctx, *hins, dt, tol, step, t);
-      // The flux averaged over x: the composite integral of u over the box over its length (the same
-      // as the mid cross-section's at steady state, to the divergence the projections leave); the
-      // end-face fluxes over the composite faces of x = lo and x = hi.
-      const Hierarchy<3>& h = hins->hierarchy();
-      q_mid = composite_integral<3>(h, hins->fields(), hins->velocity_field(), 0) / Lx;
-      q_in = hins->boundary_flux(0, 0);
-      q_out = hins->boundary_flux(0, 1);
-    } else {
-      lins = std::make_unique<INSLevelIntegrator<3>>(*S.level, FluidProperties{rho, mu}, fluid_options(scene),
-                                                     bc);
-      lins->initialize(zero);
-      change = advance_fluid<3>(scene, ctx, *lins, dt, tol, step, t);
-      // Flux through the mid cross-section (cell averages of the two planes beside it, n even) and
-      // through the end faces.
-      const int n0 = g.domain.size(0), n1 = g.domain.size(1), n2 = g.domain.size(2);
-      const std::vector<double> u = gather_cells<3>(lins->velocity(), 0, *S.level);
-      const double dA = g.dx(1) * g.dx(2);
-      for (int k = 0; k < n2; ++k)
-        for (int j = 0; j < n1; ++j) {
-          const std::size_t row = static_cast<std::size_t>((k * n1 + j) * n0);
-          q_mid += 0.5 * (u[row + n0 / 2 - 1] + u[row + n0 / 2]) * dA;
-        }
-      q_in = lins->boundary_flux(0, 0);
-      q_out = lins->boundary_flux(0, 1);
-    }
+    auto hins = make_fluid_hierarchy<3>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, zero);
+    change = advance_fluid<3>(scene, ctx, *hins, dt, tol, step, t);
+    // The flux averaged over x: the composite integral of u over the box over its length (the same
+    // as the mid cross-section's at steady state, to the divergence the projections leave); the
+    // end-face fluxes over the composite faces of x = lo and x = hi.
+    const Hierarchy<3>& h = hins->hierarchy();
+    q_mid = composite_integral<3>(h, hins->fields(), hins->velocity_field(), 0) / Lx;
+    q_in = hins->boundary_flux(0, 0);
+    q_out = hins->boundary_flux(0, 1);
     ctx.summary().set_instrument("flux_mid", q_mid);
     ctx.summary().set_instrument("flux_in", q_in);
     ctx.summary().set_instrument("flux_out", q_out);
@@ -210,10 +183,7 @@ class PoiseuillePipeRunner : public SceneRunner {
         return c == 0 ? duct.u(x[1] - y0, x[2] - z0) : 0.0;
       };
       const auto pe = [&](const std::array<double, 3>& x) { return p_in - duct.G * (x[0] - x0); };
-      if (hins)
-        exact_errors<3>(ctx, *hins, ue, pe);
-      else
-        exact_errors<3>(ctx, *lins, ue, pe);
+      exact_errors<3>(ctx, *hins, ue, pe);
     }
   }
 
@@ -226,7 +196,7 @@ class PoiseuillePipeRunner : public SceneRunner {
 
 // ------------------------------------------------------------------ lid_cavity in 3D
 void run_lid_cavity_3d(const Scene& scene, RunContext& ctx) {
-  FluidSetup<3> S = make_fluid_level<3>(scene, ctx, "lid_cavity", true);
+  FluidSetup<3> S = make_fluid_setup<3>(scene, ctx, "lid_cavity");
   const auto& g = S.geom;
   const double Re = scene.get_double("cavity.reynolds"), rho = scene.get_double("fluid.rho");
   const double side = g.prob_hi[0] - g.prob_lo[0];
@@ -243,55 +213,30 @@ void run_lid_cavity_3d(const Scene& scene, RunContext& ctx) {
   // mirror-symmetric about z = ½).
   std::vector<double> ys, uc, xs, vc;
   std::vector<double> u, v, w;
-  const Level<3>* level0 = S.level;
-  std::unique_ptr<INSHierarchyIntegrator<3>> hins;
-  std::unique_ptr<INSLevelIntegrator<3>> lins;
   const int n0 = g.domain.size(0), n1 = g.domain.size(1), n2 = g.domain.size(2);
   const auto idx = [&](int i, int j, int k) { return static_cast<std::size_t>((k * n1 + j) * n0 + i); };
-  if (S.amr()) {
-    hins = make_fluid_hierarchy<3>(S, props, fluid_options(scene), bc, zero);
-    change = advance_fluid<3>(scene, ctx, *hins, dt, tol, step, t);
-    // Sampled at the cell centres of the finest spacing (PointSampler: multi-linear, the finest level
-    // there; on the centre lines that is the mean of the four cell lines around them).
-    const Hierarchy<3>& h = hins->hierarchy();
-    const int nf = h.geometry(h.max_levels() - 1).domain.size(0);
-    std::vector<PointSampler<3>::Point> pts;
-    const double mid = 0.5 * side;
-    for (int k = 0; k < nf; ++k) {
-      const double s = (k + 0.5) / nf * side;
-      pts.push_back({g.prob_lo[0] + mid, g.prob_lo[1] + s, g.prob_lo[2] + mid});
-      pts.push_back({g.prob_lo[0] + s, g.prob_lo[1] + mid, g.prob_lo[2] + mid});
-    }
-    const std::vector<double> val = sample_velocity(*hins, pts, 0, 2);
-    for (int k = 0; k < nf; ++k) {
-      ys.push_back((k + 0.5) / nf), uc.push_back(val[(2 * k) * 2 + 0]);
-      xs.push_back((k + 0.5) / nf), vc.push_back(val[(2 * k + 1) * 2 + 1]);
-    }
-    level0 = &h.level(0);
-    const LevelData<3>& u0 = hins->fields()(hins->velocity_field(), 0);
-    u = gather_cells<3>(u0, 0, *level0), v = gather_cells<3>(u0, 1, *level0),
-    w = gather_cells<3>(u0, 2, *level0);
-  } else {
-    lins = std::make_unique<INSLevelIntegrator<3>>(*S.level, props, fluid_options(scene), bc);
-    lins->initialize(zero);
-    change = advance_fluid<3>(scene, ctx, *lins, dt, tol, step, t);
-    u = gather_cells<3>(lins->velocity(), 0, *S.level), v = gather_cells<3>(lins->velocity(), 1, *S.level),
-    w = gather_cells<3>(lins->velocity(), 2, *S.level);
-    // n even: the mean of the four cell lines around the centre line.
-    const auto mid4 = [&](const std::vector<double>& q, int axis, int m) {
-      double s = 0;
-      for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b) {
-          const int p1 = (axis == 0 ? n1 : n0) / 2 - 1 + a, p2 = n2 / 2 - 1 + b;
-          s += axis == 1 ? q[idx(p1, m, p2)] : q[idx(m, p1, p2)];
-        }
-      return 0.25 * s;
-    };
-    for (int j = 0; j < n1; ++j)
-      ys.push_back((g.center(1, j) - g.prob_lo[1]) / side), uc.push_back(mid4(u, 1, j));
-    for (int i = 0; i < n0; ++i)
-      xs.push_back((g.center(0, i) - g.prob_lo[0]) / side), vc.push_back(mid4(v, 0, i));
+  auto hins = make_fluid_hierarchy<3>(S, props, fluid_options(scene), bc, zero);
+  change = advance_fluid<3>(scene, ctx, *hins, dt, tol, step, t);
+  // Sampled at the cell centres of the finest spacing (PointSampler: multi-linear, the finest level
+  // there; on the centre lines that is the mean of the four cell lines around them).
+  const Hierarchy<3>& h = hins->hierarchy();
+  const int nf = h.geometry(h.max_levels() - 1).domain.size(0);
+  std::vector<PointSampler<3>::Point> pts;
+  const double mid = 0.5 * side;
+  for (int k = 0; k < nf; ++k) {
+    const double s = (k + 0.5) / nf * side;
+    pts.push_back({g.prob_lo[0] + mid, g.prob_lo[1] + s, g.prob_lo[2] + mid});
+    pts.push_back({g.prob_lo[0] + s, g.prob_lo[1] + mid, g.prob_lo[2] + mid});
   }
+  const std::vector<double> val = sample_velocity(*hins, pts, 0, 2);
+  for (int k = 0; k < nf; ++k) {
+    ys.push_back((k + 0.5) / nf), uc.push_back(val[(2 * k) * 2 + 0]);
+    xs.push_back((k + 0.5) / nf), vc.push_back(val[(2 * k + 1) * 2 + 1]);
+  }
+  const Level<3>* level0 = &h.level(0);
+  const LevelData<3>& u0 = hins->fields()(hins->velocity_field(), 0);
+  u = gather_cells<3>(u0, 0, *level0), v = gather_cells<3>(u0, 1, *level0),
+  w = gather_cells<3>(u0, 2, *level0);
   const double lid = bc.velocity(
       1, 1, {0.5 * (g.prob_lo[0] + g.prob_hi[0]), g.prob_hi[1], 0.5 * (g.prob_lo[2] + g.prob_hi[2])}, 0, t);
   if (ctx.is_root()) {

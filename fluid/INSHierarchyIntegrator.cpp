@@ -790,6 +790,24 @@ void INSHierarchyIntegrator<D>::restore(const amr::CheckpointReader<D>& in) {
       throw InputError("checkpoint '" + in.path() + "' refines level " + std::to_string(l) + " by " +
                        std::to_string(in.ratio(l)) + ", the scene by " + std::to_string(h_.ratio(l)) +
                        " (amr.ratio)");
+  // Levels on fixed refine boxes must be the checkpoint's: a run on other boxes would go on silently
+  // on the checkpoint's levels, which its scene does not describe.
+  const auto& fixed = h_.params().fixed_boxes;
+  for (int l = 1; l < static_cast<int>(fixed.size()); ++l) {
+    if (fixed[l].empty()) continue;
+    auto sorted = [](amr::BoxList<D> b) {
+      std::sort(b.begin(), b.end(), [](const Box<D>& x, const Box<D>& y) {
+        return x.lo.v != y.lo.v ? x.lo.v < y.lo.v : x.hi.v < y.hi.v;
+      });
+      return b;
+    };
+    if (l >= nl || !(sorted(in.level_boxes(l)) == sorted(fixed[l])))
+      throw InputError("checkpoint '" + in.path() + "' has " + std::to_string(nl) + " level(s)" +
+                       (l < nl ? " and other boxes on level " + std::to_string(l) : std::string()) +
+                       ", the scene asks for level " + std::to_string(l) +
+                       " on its amr.refine_boxes (amr.levels = " + std::to_string(h_.max_levels()) +
+                       "): restart with the refinement the checkpoint was written with");
+  }
   for (int l = h_.finest_level(); l >= nl; --l) fields_.clear_level(l);
   h_.truncate(nl - 1);
   const bool centered = options_.scheme == AdvectionScheme::centered;

@@ -132,12 +132,28 @@ TEST(FluidRestart, CheckpointOfAnotherSceneKindDimensionOrGridIsAnInputErrorNami
       2);
   EXPECT_NE(err.find(chk), std::string::npos) << err;
   EXPECT_NE(err.find("level-0 grid"), std::string::npos) << err;
-  // The same kind on a hierarchy: a one-level state does not fit.
+  // The same kind on a fixed two-level hierarchy: a one-level state does not have its levels.
   EXPECT_EQ(run_err(cmd("taylor_green_2d_amr", "--set grid.n=16", dir / "f") + " --restart " + chk,
                     dir / "e4", err),
             2);
   EXPECT_NE(err.find(chk), std::string::npos) << err;
-  EXPECT_NE(err.find("ins_hierarchy"), std::string::npos) << err;
+  EXPECT_NE(err.find("amr.refine_boxes"), std::string::npos) << err;
+  // A two-level checkpoint with other refine boxes, or with fewer levels asked for.
+  const auto g = dir / "g";
+  ASSERT_EQ(run_quiet(cmd("taylor_green_2d_amr", "--set grid.n=16 --set time.max_steps=2", g)), 0);
+  const std::string chk2 = (g / "checkpoints" / "chk_00000002.h5").string();
+  EXPECT_EQ(run_err(cmd("taylor_green_2d_amr",
+                        "--set grid.n=16 --set \"amr.refine_boxes=[1, 0.0, 0.0, 0.5, 0.5]\"", dir / "h") +
+                        " --restart " + chk2,
+                    dir / "e5", err),
+            2);
+  EXPECT_NE(err.find("other boxes on level 1"), std::string::npos) << err;
+  EXPECT_EQ(run_err(cmd("taylor_green_2d_amr", "--set grid.n=16 --set amr.levels=1 --set amr.refine_boxes=[]",
+                        dir / "i") +
+                        " --restart " + chk2,
+                    dir / "e6", err),
+            2);
+  EXPECT_NE(err.find("2 levels, the scene allows 1"), std::string::npos) << err;
 }
 
 TEST(FluidRestart, DivergedRunNamesTheStepAndKeepsItsLastFiniteCheckpoint) {
