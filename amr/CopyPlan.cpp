@@ -32,6 +32,7 @@ CopyPlan<D>::CopyPlan(const Layout<D>& src, const Owners& src_owners, const Layo
   const int me = comm.rank();
   const auto shifts = periodic_shifts(geom);
   std::map<int, std::vector<Item>> send, recv;
+  std::size_t order = 0;
   // Every rank walks the same items in the same order (dst box, region piece, shift, src box), so
   // sender and receiver pack and unpack a message in the same order without sending a header.
   for (int b = 0; b < dst.size(); ++b) {
@@ -44,7 +45,7 @@ CopyPlan<D>::CopyPlan(const Layout<D>& src, const Owners& src_owners, const Layo
           if (!dst_local && !src_local) continue;
           const Box<D> ov = src[a] & want_src;
           if (ov.empty()) continue;
-          Item it{a, b, ov.shift(s), s};
+          Item it{a, b, ov.shift(s), s, order++};
           if (dst_local && src_local)
             local_.push_back(it);
           else if (src_local)
@@ -121,6 +122,64 @@ void CopyPlan<D>::execute(const LevelData<D>& src, LevelData<D>& dst, int sc, in
       const auto qs = packed_strides(n);
       for (int k = 0; k < nc; ++k, q += it.region.num_cells())
         copy_box(b.data() + b.offset(it.region.lo, dc + k), b.strides(), q, qs, n);
+    }
+  }
+}
+
+template <int D>
+void CopyPlan<D>::execute_add_reverse(LevelData<D>& data, int c0, int nc) const {
+  constexpr int tag = 7002;
+  const MPI_Comm c = comm_.get();
+  reqs_.clear();
+  // Forward senders (owners of source boxes) now receive; forward receivers send their regions.
+  for (const auto& p : send_) {
+    p.buf.resize(p.cells * nc);
+    MPI_Irecv(p.buf.data(), static_cast<int>(p.buf.size()), MPI_DOUBLE, p.rank, tag, c,
+              &reqs_.emplace_back());
+  }
+  for (const auto& p : recv_) {
+    p.buf.resize(p.cells * nc);
+    double* q = p.buf.data();
+    for (const auto& it : p.items) {
+      const CellData<D>& b = data.patch(data.local_index(it.dst));
+      const IntVect<D> n = it.region.sizes();
+      const auto qs = packed_strides(n);
+      for (int k = 0; k < nc; ++k, q += it.region.num_cells())
+        copy_box(q, qs, b.data() + b.offset(it.region.lo, c0 + k), b.strides(), n);
+    }
+    MPI_Isend(p.buf.data(), static_cast<int>(p.buf.size()), MPI_DOUBLE, p.rank, tag, c,
+              &reqs_.emplace_back());
+  }
+  MPI_Waitall(static_cast<int>(reqs_.size()), reqs_.data(), MPI_STATUSES_IGNORE);
+  // Every contribution to this rank's source boxes, local or received, in the plan's item order.
+  struct Contribution {
+    const Item* item;
+    const double* packed;  // received values (x fastest per component), or null: read data's region
+  };
+  std::vector<Contribution> all;
+  for (const auto& it : local_) all.push_back({&it, nullptr});
+  for (const auto& p : send_) {
+    const double* q = p.buf.data();
+    for (const auto& it : p.items) {
+      all.push_back({&it, q});
+      q += static_cast<std::size_t>(it.region.num_cells()) * nc;
+    }
+  }
+  std::sort(all.begin(), all.end(),
+            [](const Contribution& a, const Contribution& b) { return a.item->order < b.item->order; });
+  for (const Contribution& k : all) {
+    const Item& it = *k.item;
+    CellData<D>& a = data.patch(data.local_index(it.src));
+    const CellData<D>* b = k.packed ? nullptr : &data.patch(data.local_index(it.dst));
+    const Box<D>& r = it.region;
+    const std::int64_t cells = r.num_cells();
+    for (int m = 0; m < nc; ++m) {
+      std::int64_t idx = 0;
+      for_each_cell(r, [&](const IntVect<D>& i) {
+        const double v = k.packed ? k.packed[m * cells + idx] : (*b)(i, c0 + m);
+        a(i - it.shift, c0 + m) += v;
+        ++idx;
+      });
     }
   }
 }

@@ -23,6 +23,7 @@ class CopyPlan {
     int dst;
     Box<D> region;
     IntVect<D> shift;
+    std::size_t order = 0;  // position in the walk every rank makes (the same on any rank count)
   };
 
   CopyPlan() = default;
@@ -43,6 +44,12 @@ class CopyPlan {
   // Message buffers live in the plan and are reused from call to call, so execute() allocates
   // nothing after its first call with a given component count; it is therefore not reentrant.
   void execute(const LevelData<D>& src, LevelData<D>& dst, int sc, int dc, int nc) const;
+  // The reverse of execute on one field (a plan whose source and destination layouts are the same,
+  // such as ghost_plan): adds the values of every destination region into the source cells it was
+  // filled from, components [c0, c0+nc). Each source cell receives its contributions in the plan's
+  // item order, whatever the distribution, so the sums do not depend on the number of ranks. The
+  // destination regions keep their values.
+  void execute_add_reverse(LevelData<D>& data, int c0, int nc) const;
 
   std::size_t num_items() const;
   std::size_t num_remote_cells() const;  // cells this rank sends

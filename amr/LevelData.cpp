@@ -54,6 +54,13 @@ void LevelData<D>::fill_boundary(const Geometry<D>& geom) {
   CopyPlan<D>::ghost_plan(layout_, owners_, ghost_, geom, comm_).execute(*this, *this, 0, 0, ncomp_);
 }
 
+template <int D>
+void LevelData<D>::sum_boundary(const Geometry<D>& geom, int c0, int nc) {
+  if (ghost_ == 0) return;
+  CopyPlan<D>::ghost_plan(layout_, owners_, ghost_, geom, comm_)
+      .execute_add_reverse(*this, c0, nc < 0 ? ncomp_ - c0 : nc);
+}
+
 namespace {
 // Gathers one value per box (owned values from every rank) so reductions run in box order.
 template <int D>

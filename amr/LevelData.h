@@ -49,6 +49,12 @@ class LevelData {
                  const Geometry<D>* geom = nullptr);
   // Fills ghost cells covered by other boxes of the same level, periodic images included.
   void fill_boundary(const Geometry<D>& geom);
+  // The reverse, the additive exchange that spreading needs: adds the value of every ghost cell
+  // covered by another box (or a periodic image, or the box itself across a period) into that valid
+  // cell, components [c0, c0+nc) (all when nc < 0). Each cell takes its contributions in a fixed
+  // order, so the result does not depend on the number of ranks; ghost cells keep their values, and
+  // ghosts no box covers (beyond a wall, at a coarse–fine interface) are dropped. Collective.
+  void sum_boundary(const Geometry<D>& geom, int c0 = 0, int nc = -1);
 
   // Reductions over valid cells, in box order, so they do not depend on the number of ranks.
   double sum(int c) const;
