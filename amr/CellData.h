@@ -1,6 +1,7 @@
 // CellData<D>: one patch's cell-centred data: ncomp components on a box grown by `ghost` layers,
 // stored contiguously, x fastest, one component after another. CellView/ConstCellView are the
-// non-owning views that kernels index with.
+// non-owning views that kernels index with. Built with VALVEFLOW_BOUNDS_CHECKS (CMake; on with the
+// sanitizers), every CellData access checks its cell and component and throws an Error naming them.
 #pragma once
 
 #include <array>
@@ -72,6 +73,9 @@ class CellData {
   std::ptrdiff_t comp_stride() const { return cstride_; }
 
   std::ptrdiff_t offset(const IntVect<D>& i, int c = 0) const {
+#ifdef VALVEFLOW_BOUNDS_CHECK
+    if (!gbox_.contains(i) || c < 0 || c >= ncomp_) out_of_range(i, c);
+#endif
     std::ptrdiff_t o = c * cstride_;
     for (int d = 0; d < D; ++d) o += (i[d] - gbox_.lo[d]) * stride_[d];
     return o;
@@ -111,6 +115,17 @@ class CellData {
   std::array<std::ptrdiff_t, D> stride_{};
   std::ptrdiff_t cstride_ = 0;
   std::vector<double> data_;
+
+  [[noreturn]] void out_of_range(const IntVect<D>& i, int c) const {
+    std::string s = "CellData: access to cell (";
+    for (int d = 0; d < D; ++d) s += (d ? ", " : "") + std::to_string(i[d]);
+    s += "), component " + std::to_string(c) + ", outside the patch's cells (";
+    for (int d = 0; d < D; ++d) s += (d ? ", " : "") + std::to_string(gbox_.lo[d]);
+    s += ") .. (";
+    for (int d = 0; d < D; ++d) s += (d ? ", " : "") + std::to_string(gbox_.hi[d]);
+    s += ") with " + std::to_string(ncomp_) + " component(s) (VALVEFLOW_BOUNDS_CHECKS)";
+    throw Error(s);
+  }
 };
 
 // Face-centred data of one patch: for each axis d, values on the faces normal to d, stored as

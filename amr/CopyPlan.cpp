@@ -5,6 +5,7 @@
 #include <map>
 #include <tuple>
 
+#include "amr/BoxSearch.h"
 #include "amr/LevelData.h"
 
 namespace valveflow::amr {
@@ -35,12 +36,17 @@ CopyPlan<D>::CopyPlan(const Layout<D>& src, const Owners& src_owners, const Layo
   std::size_t order = 0;
   // Every rank walks the same items in the same order (dst box, region piece, shift, src box), so
   // sender and receiver pack and unpack a message in the same order without sending a header.
+  // The source boxes each wanted region meets, found through a BoxSearch (increasing index, as a
+  // walk over all of them would give them): O(boxes) instead of O(boxes²).
+  const BoxSearch<D> search(src.boxes());
+  std::vector<int> cand;
   for (int b = 0; b < dst.size(); ++b) {
     const bool dst_local = dst_owners[b] == me;
     for (const auto& want : dst_regions[b]) {
       for (const auto& s : shifts) {
         const Box<D> want_src = want.shift(IntVect<D>::zero() - s);  // the cells in src index space
-        for (int a = 0; a < src.size(); ++a) {
+        search.intersecting(want_src, cand);
+        for (int a : cand) {
           const bool src_local = src_owners[a] == me;
           if (!dst_local && !src_local) continue;
           const Box<D> ov = src[a] & want_src;

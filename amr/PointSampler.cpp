@@ -1,5 +1,7 @@
 #include "amr/PointSampler.h"
 
+#include "amr/BoxSearch.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -76,6 +78,8 @@ PointSampler<D>::PointSampler(std::vector<const Level<D>*> levels, std::vector<P
     : levels_(std::move(levels)), points_(std::move(points)), where_(points_.size()) {
   if (levels_.empty()) throw Error("PointSampler: no levels");
   const Geometry<D>& g0 = levels_[0]->geom;
+  std::vector<BoxSearch<D>> search;  // point → box without a walk over every box
+  for (const Level<D>* lev : levels_) search.emplace_back(lev->layout.boxes());
   for (int p = 0; p < num_points(); ++p) {
     const Point& x = points_[p];
     for (int d = 0; d < D; ++d)
@@ -85,12 +89,11 @@ PointSampler<D>::PointSampler(std::vector<const Level<D>*> levels, std::vector<P
     bool found = false;
     for (int l = static_cast<int>(levels_.size()) - 1; l >= 0 && !found; --l) {
       const Level<D>& lev = *levels_[l];
-      const IntVect<D> i = containing_cell<D>(lev.geom, x);
-      for (int b = 0; b < lev.size() && !found; ++b)
-        if (lev.layout[b].contains(i)) {
-          where_[p] = {l, b};
-          found = true;
-        }
+      const int b = search[l].find(containing_cell<D>(lev.geom, x));
+      if (b >= 0) {
+        where_[p] = {l, b};
+        found = true;
+      }
     }
     if (!found)
       throw Error("PointSampler: point " + std::to_string(p) + " at " + str<D>(x) +

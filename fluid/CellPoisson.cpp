@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "amr/BoxSearch.h"
 #include "amr/Error.h"
 #include "fluid/Hypre.h"
 #include "fluid/Operators.h"
@@ -148,6 +149,8 @@ CellPoisson<D>::Impl::Impl(const amr::Level<D>& lev, double a, double bt, Scalar
   for (int e = 0; e < nent; ++e) entries[e] = e;
   bool has_dirichlet = false;
   std::vector<double> vals;
+  const bool partial = level.num_cells() < geom.domain.num_cells();
+  const amr::BoxSearch<D> search(partial ? level.layout.boxes() : amr::BoxList<D>{});
   for (int bi = 0; bi < level.size(); ++bi) {
     if (level.owners[bi] != me) continue;
     const amr::Box<D>& box = level.layout[bi];
@@ -159,19 +162,19 @@ CellPoisson<D>::Impl::Impl(const amr::Level<D>& lev, double a, double bt, Scalar
     }
     // A level that does not cover the domain: no coupling to a cell beyond its boxes (hypre's
     // structured multigrid needs those entries zero; a zero value there for the operator).
-    if (level.num_cells() < geom.domain.num_cells())
+    if (partial)
       for (int d = 0; d < D; ++d)
         for (int side = 0; side < 2; ++side) {
           amr::Box<D> layer = box;
           layer.lo[d] = layer.hi[d] = side == 0 ? box.lo[d] - 1 : box.hi[d] + 1;
           amr::for_each_cell(layer, [&](const amr::IntVect<D>& n) {
             amr::IntVect<D> p = n;
-            for (int a = 0; a < D; ++a) {
-              const int lo = geom.domain.lo[a], len = geom.domain.size(a);
-              if (geom.periodic[a]) p[a] = lo + ((p[a] - lo) % len + len) % len;
+            for (int e = 0; e < D; ++e) {
+              const int lo = geom.domain.lo[e], len = geom.domain.size(e);
+              if (geom.periodic[e]) p[e] = lo + ((p[e] - lo) % len + len) % len;
             }
             if (!geom.domain.contains(p)) return;  // a physical side: the boundary condition below
-            if (amr::contains(level.layout.boxes(), p)) return;
+            if (search.find(p) >= 0) return;
             amr::IntVect<D> in = n;
             in[d] += side == 0 ? 1 : -1;
             vals[linear_index(box, in) * nent + neighbour_entry(d, side)] = 0.0;

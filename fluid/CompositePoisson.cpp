@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 
+#include "amr/BoxSearch.h"
 #include "amr/CoarseFineInterp.h"
 #include "amr/Composite.h"
 #include "amr/Error.h"
@@ -62,7 +63,8 @@ struct CompositePoisson<D>::Impl {
   };
   std::vector<std::vector<Region>> regions;
   std::vector<std::vector<int>> first;
-  std::vector<amr::BoxList<D>> covered;  // per level: the cells under level l+1
+  std::vector<amr::BoxList<D>> covered;   // per level: the cells under level l+1
+  std::vector<amr::BoxSearch<D>> search;  // per level: cell → box
   HYPRE_BigInt ilower = 0, iupper = -1, nglobal = 0;
   std::vector<double> vol;  // per local row: the cell volume (row scale)
   double vol_norm = 0;      // ||V||₂ over all ranks
@@ -121,8 +123,7 @@ struct CompositePoisson<D>::Impl {
     if (hint >= 0 && L.layout[hint].contains(c))
       b = hint;
     else
-      for (int k = 0; k < L.size() && b < 0; ++k)
-        if (L.layout[k].contains(c)) b = k;
+      b = search[l].find(c);
     if (b < 0) return {Kind::outside, -1, -1, c};
     for (int r = first[l][b]; r < first[l][b + 1]; ++r) {
       const Box<D>& B = regions[l][r].box;
@@ -192,6 +193,8 @@ template <int D>
 void CompositePoisson<D>::Impl::number() {
   const int L = h->num_levels();
   const auto unc = amr::uncovered_regions(*h);
+  search.clear();
+  for (int l = 0; l < L; ++l) search.emplace_back(h->level(l).layout.boxes());
   regions.assign(L, {});
   first.assign(L, {});
   covered.assign(L, {});

@@ -45,3 +45,20 @@ TEST(FaceData, FaceBoxesHaveOneMoreFaceAlongTheirAxis) {
   EXPECT_EQ(f[1].box(), Box<3>({0, 0, 0}, {3, 5, 5}));
   EXPECT_EQ(f[2].box(), Box<3>({0, 0, 0}, {3, 4, 6}));
 }
+
+TEST(CellData, OutOfRangeAccessIsAnErrorInTheBoundsCheckedBuild) {
+#ifdef VALVEFLOW_BOUNDS_CHECK
+  CellData<2> p(Box<2>({0, 0}, {3, 3}), 2, 1);
+  EXPECT_NO_THROW(p(IntVect<2>{-1, 4}, 1));  // a ghost cell, the last component
+  try {
+    p(IntVect<2>{5, 0}, 0) = 1.0;
+    ADD_FAILURE() << "an access beyond the ghost cells went unchecked";
+  } catch (const valveflow::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cell (5, 0)"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(p(IntVect<2>{0, 0}, 2), valveflow::Error);
+  EXPECT_THROW(p(IntVect<2>{0, -2}, -1), valveflow::Error);
+#else
+  GTEST_SKIP() << "built without VALVEFLOW_BOUNDS_CHECKS (the sanitizer build has them)";
+#endif
+}
