@@ -15,6 +15,12 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 option(VALVEFLOW_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(VALVEFLOW_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(VALVEFLOW_BENCHMARKS "Build the benchmarks in bench/" ON)
+# Every CellData access checks its cell and component (an Error naming them when out of range); on
+# in the sanitizer build. A definition for every target, so that all code sees the same CellData.
+option(VALVEFLOW_BOUNDS_CHECKS "Check the index of every CellData access" ${VALVEFLOW_SANITIZE})
+if(VALVEFLOW_BOUNDS_CHECKS)
+  add_compile_definitions(VALVEFLOW_BOUNDS_CHECK=1)
+endif()
 
 add_library(valveflow_warnings INTERFACE)
 target_compile_options(valveflow_warnings INTERFACE -Wall -Wextra -Wshadow
@@ -42,6 +48,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+# muParser (formulas in scene files, drivers/Expression.h) ships a pkg-config file and no CMake config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 find_package(GTest REQUIRED)
 if(VALVEFLOW_BENCHMARKS)
   find_package(benchmark REQUIRED)

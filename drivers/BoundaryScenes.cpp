@@ -261,6 +261,7 @@ std::unique_ptr<SceneRunner> make_runner() {
 RunnerInfo taylor_green_dirichlet_runner() {
   RunnerInfo r;
   r.name = "taylor_green_dirichlet";
+  r.validate = validate_fluid_levels;
   r.doc =
       "The exact 2D Taylor–Green vortex u = (−cos πx sin πy, sin πx cos πy) e^{−2π²νt} on the rectangle "
       "domain.lo–domain.hi (the unit square, where ∂p/∂n = 0 on the sides; a shifted box has ∂p/∂n ≠ 0) "
@@ -273,6 +274,7 @@ RunnerInfo taylor_green_dirichlet_runner() {
 RunnerInfo lid_cavity_runner() {
   RunnerInfo r;
   r.name = "lid_cavity";
+  r.validate = validate_fluid_levels;
   r.doc =
       "The lid-driven square cavity or cube, its walls and lid from the boundary.* keys (the scene files "
       "move the y = hi face in x at speed 1), ν = side/`cavity.reynolds` for that lid speed (fluid.mu is "
@@ -296,6 +298,7 @@ RunnerInfo lid_cavity_runner() {
 RunnerInfo poiseuille_channel_runner() {
   RunnerInfo r;
   r.name = "poiseuille_channel";
+  r.validate = validate_fluid_levels;
   r.doc =
       "A 2D channel driven by the pressure difference `channel.pressure_drop` through traction sides (normal "
       "traction −p, zero tangential velocity) at x = lo and x = hi, no-slip walls in y, started from rest; "

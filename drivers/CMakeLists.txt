@@ -5,7 +5,8 @@ list(REMOVE_ITEM VALVEFLOW_DRIVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(valveflow_driver_lib ${VALVEFLOW_DRIVER_SOURCES})
 target_include_directories(valveflow_driver_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(valveflow_driver_lib PUBLIC valveflow_amr valveflow_fluid fmt::fmt
-                      PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11 Eigen3::Eigen valveflow_warnings)
+                      PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11 Eigen3::Eigen PkgConfig::MUPARSER
+                              valveflow_warnings)
 target_compile_definitions(valveflow_driver_lib PRIVATE VALVEFLOW_VERSION="${PROJECT_VERSION}"
                            VALVEFLOW_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
                            VALVEFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VALVEFLOW_HYPRE_VERSION="${HYPRE_VERSION}"

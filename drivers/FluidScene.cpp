@@ -17,6 +17,7 @@
 #include "drivers/CflPolicy.h"
 #include "drivers/FluidRun.h"
 #include "drivers/SceneHierarchy.h"
+#include "drivers/SceneKeys.h"
 
 namespace valveflow::driver {
 
@@ -33,12 +34,13 @@ AdvectionScheme scheme_of(const std::string& s) {
 }  // namespace
 
 template <int D>
-FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx, const std::string& kind) {
+FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx, const std::string& kind,
+                               bool periodic_ok) {
   if (scene.dim() != D)
     throw InputError(fmt::format("{}: {} is a {}D scene (dim = {})", scene.where("dim"), kind, D, D));
   FluidSetup<D> s;
   s.geom = scene_geometry<D>(scene);
-  for (int d = 0; d < D; ++d)
+  for (int d = 0; d < D && !periodic_ok; ++d)
     if (s.geom.periodic[d])
       throw InputError(fmt::format("{}: {} has physical boundaries on every side; make no axis periodic",
                                    scene.where("domain.periodic"), kind));
@@ -68,6 +70,27 @@ std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy(
     });
   }  // the levels are made by advance_fluid (from scratch, or from a checkpoint)
   return ins;
+}
+
+void validate_fluid_levels(const Scene& scene) {
+  const std::int64_t levels = scene.get_int("amr.levels");
+  if (levels <= 1) return;
+  const std::string own = scene.kind() + ".tag_vorticity";
+  const bool tags = scene.get_double("amr.tag_vorticity") > 0 || (find_key(own) && scene.get_double(own) > 0);
+  if (tags) return;
+  int finest = 0;
+  for (const RefineRegion& r : scene.refine_regions()) finest = std::max(finest, r.level);
+  if (finest == 0)
+    throw InputError(fmt::format(
+        "{}: amr.levels = {} needs the regions of amr.refine_boxes or vorticity tags (amr.tag_vorticity{}) "
+        "to make its finer levels; neither is given",
+        scene.where("amr.levels"), levels, find_key(own) ? " or " + own : std::string()));
+  if (finest < levels - 1)
+    throw InputError(fmt::format(
+        "{}: amr.levels = {} asks for levels up to {}, but amr.refine_boxes ({}) names regions up to "
+        "level {} only and no vorticity tags are on: add a region for level {} or lower amr.levels to {}",
+        scene.where("amr.levels"), levels, levels - 1, scene.where("amr.refine_boxes"), finest, levels - 1,
+        finest + 1));
 }
 
 INSOptions fluid_options(const Scene& scene) {
@@ -213,7 +236,7 @@ void set_run_summary(Summary& s, INSHierarchyIntegrator<D>& ins, std::int64_t st
       RunContext&, INSHierarchyIntegrator<D>&,                                                            \
       const std::function<double(const std::array<double, D>&, int)>&,                                    \
       const std::function<double(const std::array<double, D>&)>&);                                        \
-  template FluidSetup<D> make_fluid_setup<D>(const Scene&, RunContext&, const std::string&);              \
+  template FluidSetup<D> make_fluid_setup<D>(const Scene&, RunContext&, const std::string&, bool);        \
   template void set_run_summary<D>(Summary&, INSHierarchyIntegrator<D>&, std::int64_t, double);           \
   template double kinetic_energy<D>(const INSHierarchyIntegrator<D>&);                                    \
   template std::vector<double> gather_cells<D>(const LevelData<D>&, int, const Level<D>&);

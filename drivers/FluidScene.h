@@ -27,12 +27,13 @@ struct FluidSetup {
   double tag_vorticity = 0;  // amr.tag_vorticity: refine where |ω| exceeds it (0: no tags)
 };
 
-// The empty hierarchy of a `kind` scene in D dimensions with every axis non-periodic: one level, or
-// (amr.levels > 1) levels from amr.refine_boxes or from the cells where |ω| exceeds amr.tag_vorticity,
-// made by init_from_scratch (see advance_fluid); InputError naming dim, amr.levels or domain.periodic
-// otherwise.
+// The empty hierarchy of a `kind` scene in D dimensions with every axis non-periodic (or any axes
+// periodic when periodic_ok): one level, or (amr.levels > 1) levels from amr.refine_boxes or from the
+// cells where |ω| exceeds amr.tag_vorticity, made by init_from_scratch (see advance_fluid);
+// InputError naming dim, amr.levels or domain.periodic otherwise.
 template <int D>
-FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx, const std::string& kind);
+FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx, const std::string& kind,
+                               bool periodic_ok = false);
 
 // The integrator of a setup with the boundary bc, initialised with u0, tagging by s.tag_vorticity
 // when positive (fluid/VorticityTags.h); advance_fluid makes its levels.
@@ -40,6 +41,13 @@ template <int D>
 std::unique_ptr<fluid::INSHierarchyIntegrator<D>> make_fluid_hierarchy(
     FluidSetup<D>& s, const fluid::FluidProperties& props, const fluid::INSOptions& options,
     fluid::VelocityBoundary<D> bc, const std::function<double(const std::array<double, D>&, int)>& u0);
+
+// The validation of amr.levels that every fluid kind shares (RunnerInfo::validate, so `valveflow
+// check` makes it too): with more than one level, each finer level comes from amr.refine_boxes (a
+// region names the finest level that must cover it; the coarser ones follow) or from vorticity tags
+// (amr.tag_vorticity, or the kind's own KIND.tag_vorticity); a level that neither gives is an
+// InputError naming amr.levels, never a level dropped in silence.
+void validate_fluid_levels(const Scene& scene);
 
 // Advection scheme, solver tolerance and boundary.fringe_width.
 fluid::INSOptions fluid_options(const Scene& scene);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 #include <mpi.h>
+#include <muParserDef.h>
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
 
@@ -35,6 +36,7 @@ std::string build_info() {
   s += fmt::format("toml++    {}.{}.{}\n", TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH);
   s += fmt::format("fmt       {}.{}.{}\n", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100);
   s += fmt::format("CLI11     {}\n", CLI11_VERSION);
+  s += fmt::format("muParser  {}\n", mu::ParserVersion);
   return s;
 }
 

@@ -7,7 +7,7 @@ const std::vector<RunnerInfo>& runners() {
                                                 advected_vortex_runner(), taylor_green_dirichlet_runner(),
                                                 lid_cavity_runner(),      poiseuille_channel_runner(),
                                                 ethier_steinman_runner(), poiseuille_pipe_runner(),
-                                                selftest_runner()};
+                                                fluid_runner(),           selftest_runner()};
   return table;
 }
 

@@ -14,6 +14,7 @@
 
 #include "amr/Error.h"
 #include "drivers/BoundaryKeys.h"
+#include "drivers/Expression.h"
 #include "drivers/Probes.h"
 #include "drivers/Run.h"
 
@@ -118,10 +119,30 @@ bool is_table_prefix(const std::string& name) {
   for (const auto& k : scene_keys())
     for (auto dot = k.name.find('.'); dot != std::string::npos; dot = k.name.find('.', dot + 1))
       tables.push_back(k.name.substr(0, dot));
+  tables.emplace_back(kConstantsTable);
   const std::string s = suggest(name, tables);
   throw InputError(fmt::format("{}: unknown table [{}]{}", where, name,
                                s.empty() ? std::string(" (`valveflow keys` lists every key)")
                                          : fmt::format(" (did you mean [{}]?)", s)));
+}
+
+// A constant `constants.NAME` is not declared: any NAME that formulas can use, any finite number.
+KeyDecl constant_decl(const std::string& name) {
+  return double_key(name, std::nullopt, "-", "named constant");
+}
+
+void check_constant_name(const std::string& name, const std::string& where) {
+  if (const std::string p = constant_name_problem(name.substr(kConstantsTable.size() + 1)); !p.empty())
+    throw InputError(fmt::format("{}: key '{}': bad constant name: {}", where, name, p));
+}
+
+Value constant_value(const toml::node& n, const std::string& name, const std::string& where) {
+  check_constant_name(name, where);
+  const Value v = to_value(n, constant_decl(name), where);
+  if (!std::isfinite(std::get<double>(v)))
+    throw InputError(
+        fmt::format("{}: key '{}' must be a finite number, got {}", where, name, format_value(v)));
+  return v;
 }
 
 std::string trim(std::string_view s) {
@@ -189,6 +210,19 @@ Scene Scene::parse(std::string_view text, std::string source, const std::vector<
       const std::string name =
           prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
       const std::string where = fmt::format("{}:{}", s.source_, node.source().begin.line);
+      if (name == kConstantsTable) {
+        const toml::table* sub = node.as_table();
+        if (!sub)
+          throw InputError(fmt::format(
+              "{}: '{}' is a table of named constants ([constants], then `name = number` lines), not a value",
+              where, name));
+        for (const auto& [ckey, cnode] : *sub) {
+          const std::string cname = fmt::format("{}.{}", name, ckey.str());
+          const std::string cwhere = fmt::format("{}:{}", s.source_, cnode.source().begin.line);
+          s.values_[cname] = Entry{constant_value(cnode, cname, cwhere), cwhere};
+        }
+        continue;
+      }
       const KeyDecl* k = find_key(name);
       if (const toml::table* sub = node.as_table(); sub && !k) {
         if (!is_table_prefix(name)) unknown_table(where, name);
@@ -219,8 +253,10 @@ void Scene::apply_override(std::string_view assignment) {
     throw InputError(fmt::format("{}: expected key=value, e.g. --set grid.n=128", where));
   const std::string name = trim(assignment.substr(0, eq));
   const std::string text = trim(assignment.substr(eq + 1));
+  if (name == kConstantsTable)
+    throw InputError(fmt::format("{}: set one constant at a time, e.g. --set constants.nu=0.01", where));
   const KeyDecl* k = find_key(name);
-  if (!k) unknown_key(where, name);
+  if (!k && !is_constant_key(name)) unknown_key(where, name);
   // The value is read as a TOML value, so `[2,1]`, `1e-3` and `"a b"` mean what they mean in a file;
   // a string may also be given bare (`--set output.dir=out/x`).
   toml::table t;
@@ -229,6 +265,12 @@ void Scene::apply_override(std::string_view assignment) {
     t = toml::parse(std::string_view("v = " + text), std::string_view("--set"));
   } catch (const toml::parse_error&) {
     parsed = false;
+  }
+  if (!k) {  // constants.NAME, which may be new
+    check_constant_name(name, where);
+    if (!parsed) type_error(where, constant_decl(name), fmt::format("\"{}\"", text));
+    values_[name] = Entry{constant_value(*t.get("v"), name, where), where};
+    return;
   }
   if (k->type == KeyType::String && (!parsed || !t["v"].is_string())) {
     values_[name] = Entry{Value(text), where};
@@ -280,6 +322,12 @@ void Scene::fill_defaults_and_validate() {
     if (k.per_axis && length(v) != static_cast<std::size_t>(d))
       throw InputError(fmt::format("{}: key '{}' must have {} entries (one per axis, dim = {}), got {}",
                                    at(k.name), k.name, d, d, length(v)));
+    // inf and nan pass a half-open range and fail much later ("below -nan s"): no key takes them.
+    if (k.type == KeyType::Double || k.type == KeyType::DoubleArray)
+      for (double x : as_doubles(v))
+        if (!std::isfinite(x))
+          throw InputError(fmt::format("{}: key '{}' must be a finite number, got {}", at(k.name), k.name,
+                                       format_value(v)));
     if (k.range)
       for (double x : as_doubles(v))
         if (!k.range->contains(x))
@@ -413,6 +461,13 @@ std::vector<RefineRegion> Scene::refine_regions() const {
   return regions;
 }
 
+std::map<std::string, double> Scene::constants() const {
+  std::map<std::string, double> c;
+  for (const auto& [name, e] : values_)
+    if (is_constant_key(name)) c[name.substr(kConstantsTable.size() + 1)] = std::get<double>(e.value);
+  return c;
+}
+
 std::string Scene::to_toml() const {
   std::string out = fmt::format("# Resolved scene from {}: every key, defaults marked.\n", source_);
   std::vector<std::string> tables;
@@ -429,6 +484,10 @@ std::string Scene::to_toml() const {
       out += fmt::format("{} = {}{}\n", leaf, format_value(it->second.value),
                          it->second.where.empty() ? "  # default" : "");
     }
+  }
+  if (const auto c = constants(); !c.empty()) {
+    out += fmt::format("\n[{}]\n", kConstantsTable);
+    for (const auto& [name, v] : c) out += fmt::format("{} = {}\n", name, format_value(Value(v)));
   }
   return out;
 }

@@ -52,7 +52,12 @@ class Scene {
   std::vector<int> base_cells() const;
   std::vector<RefineRegion> refine_regions() const;
 
-  // The resolved scene as TOML: every key of the common tables and of this scene's kind.
+  // The named constants of the [constants] table (and `--set constants.NAME=VALUE`), for formulas
+  // (drivers/Expression.h); Scene::where("constants.NAME") locates each.
+  std::map<std::string, double> constants() const;
+
+  // The resolved scene as TOML: every key of the common tables and of this scene's kind, then the
+  // [constants] table.
   std::string to_toml() const;
 
  private:

@@ -58,6 +58,24 @@ amr::HierarchyParams<D> scene_hierarchy_params(const Scene& scene) {
                          std::to_string(r.level) + " reaches outside the domain");
       p.fixed_boxes[r.level].push_back(b);
     }
+    // A region names the finest level that must cover it: every coarser level (but 0) covers it too,
+    // with amr.nesting_buffer cells of its own around the finer level (proper nesting), aligned to
+    // the blocking factor and clipped to the domain. Without this a region for level 2 alone made
+    // no level at all, and a level-2 region outside the level-1 ones was cut away by the nesting.
+    for (int l = p.max_levels - 1; l >= 2; --l) {
+      if (p.fixed_boxes[l].empty()) continue;
+      const int bf = p.blocking_factor;
+      for (const auto& fine : p.fixed_boxes[l]) {
+        amr::Box<D> c = fine.coarsen(p.ratios[l - 1]).grow(p.nesting_buffer);
+        for (int d = 0; d < D; ++d) {
+          c.lo[d] = amr::floor_div(c.lo[d], bf) * bf;
+          c.hi[d] = (amr::floor_div(c.hi[d], bf) + 1) * bf - 1;
+        }
+        c = c & geoms[l - 1].domain;
+        if (!amr::covers(p.fixed_boxes[l - 1], c)) p.fixed_boxes[l - 1].push_back(c);
+      }
+      p.fixed_boxes[l - 1] = amr::make_disjoint(p.fixed_boxes[l - 1]);
+    }
     for (auto& boxes : p.fixed_boxes) boxes = amr::make_disjoint(boxes);
   }
   return p;

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "drivers/BoundaryKeys.h"
+#include "drivers/Expression.h"
 #include "drivers/Probes.h"
 #include "drivers/Run.h"
 
@@ -283,9 +284,17 @@ const KeyDecl* find_key(std::string_view name) {
   return nullptr;
 }
 
+bool is_constant_key(std::string_view name) {
+  return name.size() > kConstantsTable.size() + 1 &&
+         name.substr(0, kConstantsTable.size()) == kConstantsTable && name[kConstantsTable.size()] == '.';
+}
+
 std::string suggest_key(std::string_view name) {
   std::vector<std::string> names;
   for (const auto& k : scene_keys()) names.push_back(k.name);
+  // A misspelt constants table: its names are the user's, so the candidate keeps the name.
+  if (const auto dot = name.find('.'); dot != std::string_view::npos && dot + 1 < name.size())
+    names.push_back(fmt::format("{}.{}", kConstantsTable, name.substr(dot + 1)));
   return suggest(name, names);
 }
 
@@ -332,7 +341,8 @@ std::string keys_markdown() {
       "A scene is a TOML file. `key = value` lines under a `[table]` header define the key `table.key`;\n"
       "dotted keys (`grid.n = 64`) and inline tables mean the same. Every key below may be given on the\n"
       "command line as `--set key=value` (arrays as `--set domain.hi=[2,1]`), which wins over the file.\n"
-      "Keys not listed here are errors, as are values of the wrong type or outside the allowed range.\n"
+      "Keys not listed here are errors (but for the names of [`[constants]`](#constants)), as are values\n"
+      "of the wrong type or outside the allowed range.\n"
       "A key marked *one entry per axis* takes exactly `dim` entries; its default is cut to `dim`.\n"
       "Units: any consistent system; the units column names the cgs unit the heart-valve scenes use.\n\n"
       "`amr.refine_boxes` lists fixed refined regions as one flat array, `1 + 2*dim` numbers per\n"
@@ -361,6 +371,23 @@ std::string keys_markdown() {
       if (k.kind.empty() && k.table() == t) keys.push_back(&k);
     markdown_table(md, keys);
   }
+  md += fmt::format(
+      "\n## [constants]\n\n"
+      "Named numbers for the keys that take a formula. Each `name = number` line (an integer or a float)\n"
+      "defines one; the names are the scene's own, declared nowhere else, and `--set constants.NAME=VALUE`\n"
+      "sets one or adds a new one. A name starts with a letter or `_` and holds only letters, digits and\n"
+      "`_`; it may not be a variable of the formulas (`x`, `y`, `z`, `t`), a built-in constant (`pi`,\n"
+      "`_pi`, `_e`) or a function.\n\n"
+      "```toml\n[constants]\nnu = 0.01\nk = 6.283185307179586   # 2 pi\n```\n\n"
+      "A formula is a string in muParser's syntax (muParser 2.3) of the variables `x`, `y`, `z` (3D only)\n"
+      "and `t`, the constants and numbers, e.g. the Taylor–Green velocity\n"
+      "`\"-cos(k*x)*sin(k*y)*exp(-2*k^2*nu*t)\"`: `+ - * / ^` (`^` binds tighter than a sign: `-k^2` is\n"
+      "`-(k^2)`), comparisons `< <= > >= == !=`, `&&`, `||`, `c ? a : b`, and the functions\n\n"
+      "`{}`\n\n"
+      "(`log` and `ln` are the natural logarithm, `rint` rounds halves up, `min`, `max`, `sum` and `avg`\n"
+      "take any number of arguments). An unknown name or a syntax error in a formula is an input error\n"
+      "naming the key.\n",
+      fmt::join(expression_functions(), "`, `"));
   for (const auto& r : runners()) {
     md += fmt::format("\n## Scene kind `{}`\n\n{}\n", r.name, r.doc);
     std::vector<const KeyDecl*> keys;

@@ -2,6 +2,7 @@
 // values and one line of documentation. The declaration drives the parser (Scene.cpp), its error
 // messages, `valveflow keys` and docs/scenes.md. Keys common to every scene are declared in
 // SceneKeys.cpp; a scene kind (the `scene` key) declares its own keys in its runner (Runners.cpp).
+// The one exception: the names of the [constants] table (`constants.NAME`, any number) are the user's.
 #pragma once
 
 #include <cstdint>
@@ -68,6 +69,10 @@ KeyDecl strings_key(std::string name, std::vector<std::string> def, std::string 
 // All keys: the common ones followed by each scene kind's, in declaration order.
 const std::vector<KeyDecl>& scene_keys();
 const KeyDecl* find_key(std::string_view name);
+// The table of named constants for formulas, `constants.NAME = number` (drivers/Expression.h).
+inline constexpr std::string_view kConstantsTable = "constants";
+// True for "constants.NAME" (any NAME, checked when the scene is read).
+bool is_constant_key(std::string_view name);
 // The declared key nearest to `name` by edit distance (for "did you mean"), or "" when none is close.
 std::string suggest_key(std::string_view name);
 // The candidate nearest to `name` by edit distance, or "" when none is within a few typing slips.

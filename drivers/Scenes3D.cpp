@@ -273,6 +273,7 @@ std::unique_ptr<SceneRunner> make_runner() {
 RunnerInfo ethier_steinman_runner() {
   RunnerInfo r;
   r.name = "ethier_steinman";
+  r.validate = validate_fluid_levels;
   r.doc =
       "The exact unsteady 3D flow of Ethier & Steinman (1994) (NUMERICS §2.1, pressure with the minus sign), "
       "ν = fluid.mu/fluid.rho, on the domain (normally [−1,1]³) with its time-dependent velocity prescribed "
@@ -289,6 +290,7 @@ RunnerInfo ethier_steinman_runner() {
 RunnerInfo poiseuille_pipe_runner() {
   RunnerInfo r;
   r.name = "poiseuille_pipe";
+  r.validate = validate_fluid_levels;
   r.doc =
       "Steady 3D flow along x driven by the boundary.* pressure regions on the x faces, walls elsewhere, "
       "started from rest and run until max|Δu|/Δt < `pipe.steady_tol` or time.end. With whole-face "

@@ -104,7 +104,7 @@ StudyAxis parse_one_vary(std::string_view arg, const std::string& where) {
   if (eq == std::string_view::npos)
     throw InputError(fmt::format("{}: expected key=v1,v2,..., e.g. --vary grid.n=32,64,128", where));
   StudyAxis axis{trim(arg.substr(0, eq)), split_values(arg.substr(eq + 1), where), {}};
-  if (!find_key(axis.key)) {
+  if (!find_key(axis.key) && !is_constant_key(axis.key)) {  // a constant's value is checked per run
     const std::string s = suggest_key(axis.key);
     throw InputError(fmt::format("{}: unknown key '{}'{}", where, axis.key,
                                  s.empty() ? std::string(" (`valveflow keys` lists every key)")

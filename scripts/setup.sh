@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ninja-build git ca-certificates pkg-config python3
   libeigen3-dev libhdf5-openmpi-dev libopenmpi-dev openmpi-bin libhypre-dev
-  libgtest-dev libbenchmark-dev libtomlplusplus-dev libfmt-dev libcli11-dev)
+  libgtest-dev libbenchmark-dev libtomlplusplus-dev libfmt-dev libcli11-dev libmuparser-dev)
 # Plots in docs/, the work-precision plot of `valveflow study` and the optional ParaView reader test use
 # these when present (VALVEFLOW_VIZ=1 installs them); nothing else needs them.
 if [ "${VALVEFLOW_VIZ:-0}" = 1 ]; then

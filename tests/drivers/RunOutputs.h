@@ -1,6 +1,8 @@
 // Helpers for the tests that run the valveflow executable and read what it wrote.
 #pragma once
 
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -57,5 +59,12 @@ inline double json_error(const std::string& json, const std::string& field, cons
 
 // Runs a shell command with its output discarded; returns std::system's status.
 inline int run_quiet(const std::string& cmd) { return std::system((cmd + " > /dev/null 2>&1").c_str()); }
+
+// Exit status of a command, its stderr in `err` (through the file err_file).
+inline int run_err(const std::string& command, const std::filesystem::path& err_file, std::string& err) {
+  const int rc = std::system((command + " > /dev/null 2> " + err_file.string()).c_str());
+  err = slurp(err_file);
+  return WEXITSTATUS(rc);
+}
 
 }  // namespace valveflow::driver::testing

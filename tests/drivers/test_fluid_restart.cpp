@@ -37,13 +37,6 @@ std::string cmd(const std::string& scene, const std::string& sets, const fs::pat
          " --set output.progress_interval=0 --out " + out.string();
 }
 
-// Exit status of a run, its stderr in `err`.
-int run_err(const std::string& command, const fs::path& err_file, std::string& err) {
-  const int rc = std::system((command + " > /dev/null 2> " + err_file.string()).c_str());
-  err = slurp(err_file);
-  return WEXITSTATUS(rc);
-}
-
 std::string digest_of(const fs::path& out) {
   return json_string(slurp(out / "summary.json"), "state_digest");
 }

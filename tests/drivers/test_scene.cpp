@@ -101,7 +101,17 @@ TEST(Scene, OutOfRangeAndChoicesAreErrors) {
   EXPECT_EQ(parse_error("scene = \"nosuch\"\n"),
             "scene.toml:1: key 'scene' must be one of demo_blob, taylor_green, advected_vortex, "
             "taylor_green_dirichlet, lid_cavity, poiseuille_channel, ethier_steinman, poiseuille_pipe, "
-            "selftest, got \"nosuch\"");
+            "fluid, selftest, got \"nosuch\"");
+}
+
+TEST(Scene, InfiniteAndNanNumbersAreErrorsNamingTheKey) {
+  // time.end = inf passed its range [0, inf) and failed later as "below -nan s".
+  EXPECT_EQ(parse_error(kMinimal, {"time.end=inf"}),
+            "--set time.end=inf: key 'time.end' must be a finite number, got inf");
+  EXPECT_EQ(parse_error("scene = \"selftest\"\n[time]\ndt = nan\n"),
+            "scene.toml:3: key 'time.dt' must be a finite number, got nan");
+  EXPECT_NE(parse_error(kMinimal, {"domain.hi=[1.0, inf]"}).find("must be a finite number"),
+            std::string::npos);
 }
 
 TEST(Scene, MissingFileAndMissingKindAreInputErrors) {

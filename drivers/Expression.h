@@ -1,0 +1,83 @@
+// Expression: a formula from a scene file — initial data, a force, boundary values, an exact solution —
+// in x, y, z (3D only) and t with named constants, e.g. "-cos(k*x)*sin(k*y)*exp(-2*k^2*nu*t)".
+// The parsing and the bytecode are muParser's (2.3, Debian's libmuparser-dev); this file adds what a
+// scene needs around it: every mistake is an InputError at construction (not at the first evaluation)
+// naming the where-string, the key, the text and what is wrong, with "did you mean" for an unknown name.
+// The constants come from the scene's [constants] table (Scene::constants()), plus `pi` and muParser's
+// own `_pi` and `_e`.
+#pragma once
+
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace valveflow::driver {
+
+class Scene;
+
+// Why `name` cannot name a constant — not an identifier (a letter or '_', then letters, digits, '_'),
+// a variable (x, y, z, t: z in every dimension, so that --set dim=3 cannot change what a name means),
+// a built-in constant (pi, _pi, _e) or a function — or "" when it can.
+std::string constant_name_problem(std::string_view name);
+
+// The functions a formula may call (muParser's built-in ones, alphabetical), for messages and docs.
+const std::vector<std::string>& expression_functions();
+
+// A scalar formula f(x, t). Evaluation runs muParser's bytecode on the point copied into the
+// variables: no string work, about 60 ns for the Taylor–Green velocity (test_expression prints it).
+// muParser binds variables by address, so the parser and its variables live together on the heap:
+// a move keeps them valid; a copy recompiles the text (std::function needs copyable callables).
+// A moved-from expression may only be assigned to or destroyed. Evaluation writes the shared
+// variables, so one object must not be evaluated from two threads at once (copy it per thread).
+template <int D>
+class ScalarExpression {
+ public:
+  // `key` is the scene key the text came from and `where` its place ("scene.toml:12", Scene::where).
+  ScalarExpression(std::string text, std::map<std::string, double> constants, std::string key,
+                   std::string where);
+  ScalarExpression(const ScalarExpression& other);
+  ScalarExpression(ScalarExpression&&) noexcept;
+  ScalarExpression& operator=(const ScalarExpression& other);
+  ScalarExpression& operator=(ScalarExpression&&) noexcept;
+  ~ScalarExpression();
+
+  double operator()(const std::array<double, D>& x, double t) const;
+
+  const std::string& text() const { return text_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  struct Impl;
+  std::string text_, key_, where_;
+  std::map<std::string, double> constants_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A vector formula: one ScalarExpression per component, from a TOML array of D strings (component c
+// is named key[c] in messages).
+template <int D>
+class VectorExpression {
+ public:
+  VectorExpression(const std::vector<std::string>& texts, const std::map<std::string, double>& constants,
+                   const std::string& key, const std::string& where);
+
+  double operator()(const std::array<double, D>& x, int comp, double t) const {
+    return components_[static_cast<std::size_t>(comp)](x, t);
+  }
+  const ScalarExpression<D>& component(int comp) const { return components_[static_cast<std::size_t>(comp)]; }
+
+ private:
+  std::vector<ScalarExpression<D>> components_;
+};
+
+// The formula of a string key of `scene`, with the scene's constants and the key's place.
+template <int D>
+ScalarExpression<D> scalar_expression(const Scene& scene, const std::string& key);
+// The formulas of an array-of-strings key of `scene` (D entries).
+template <int D>
+VectorExpression<D> vector_expression(const Scene& scene, const std::string& key);
+
+}  // namespace valveflow::driver

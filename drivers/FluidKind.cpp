@@ -1,0 +1,199 @@
+// fluid: a flow composed in its scene file, without C++. Initial velocity and pressure, a body force and
+// an exact solution are formulas in x, y, z and t with the [constants] of the scene (drivers/Expression.h);
+// the boundaries are the boundary.* regions, or the exact velocity on every non-periodic side; the
+// hierarchy, time step, checkpoints and outputs are those of every fluid scene (FluidScene.h). The
+// force joins the step as a ForceSource of the integrator (fluid/StepExtensions.h), evaluated at
+// t^{n+½} at the cell centres of every level.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "amr/Loop.h"
+#include "drivers/BoundaryKeys.h"
+#include "drivers/Expression.h"
+#include "drivers/FluidScene.h"
+#include "drivers/Runners.h"
+#include "drivers/Scene.h"
+#include "drivers/SceneHierarchy.h"
+#include "fluid/FlowErrors.h"
+#include "fluid/StepExtensions.h"
+
+namespace valveflow::driver {
+
+namespace {
+
+using namespace amr;
+using namespace fluid;
+
+// f^{n+½} = flow.force at the cell centres, at t + Δt/2.
+template <int D>
+class FormulaForce : public ForceSource<D> {
+ public:
+  explicit FormulaForce(VectorExpression<D> f) : f_(std::move(f)) {}
+  void add_force(const Hierarchy<D>& h, const LevelFields<D>& f, double t, double dt) override {
+    const double th = t + 0.5 * dt;
+    for (int l = 0; l < h.num_levels(); ++l) {
+      const Geometry<D>& g = h.geometry(l);
+      LevelData<D>& F = *f[l];
+      for (int li = 0; li < F.num_local(); ++li)
+        for (int c = 0; c < D; ++c)
+          for_each_cell(F.patch(li).box(),
+                        [&](const IntVect<D>& i) { F.patch(li)(i, c) += f_(g.center(i), c, th); });
+    }
+  }
+
+ private:
+  VectorExpression<D> f_;
+};
+
+template <int D>
+void run_fluid(const Scene& scene, RunContext& ctx) {
+  FluidSetup<D> S = make_fluid_setup<D>(scene, ctx, "fluid", true);
+  const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
+  const VectorExpression<D> u0 = vector_expression<D>(scene, "flow.u");
+  std::optional<ScalarExpression<D>> p0, pe;
+  std::optional<VectorExpression<D>> ue;
+  if (!scene.get_string("flow.p").empty()) p0 = scalar_expression<D>(scene, "flow.p");
+  if (!scene.get_strings("flow.exact_u").empty()) ue = vector_expression<D>(scene, "flow.exact_u");
+  if (!scene.get_string("flow.exact_p").empty()) pe = scalar_expression<D>(scene, "flow.exact_p");
+  VelocityBoundary<D> bc(S.geom);
+  if (scene.get_bool("flow.exact_boundary")) {
+    // The exact velocity on every non-periodic side (validate_fluid makes sure flow.exact_u is given).
+    for (int a = 0; a < D; ++a)
+      for (int s = 0; s < 2 && !S.geom.periodic[a]; ++s) {
+        BoundaryRegion<D> r;
+        r.velocity = [e = *ue](const std::array<double, D>& x, int c, double t) { return e(x, c, t); };
+        r.key = scene.where("flow.exact_boundary") + ": key 'flow.exact_boundary'";
+        bc.add(a, s, r);
+      }
+  } else {
+    bc = scene_boundary<D>(scene, S.geom);
+  }
+  const auto u_init = [&u0](const std::array<double, D>& x, int c) { return u0(x, c, 0.0); };
+  auto ins = make_fluid_hierarchy<D>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, u_init);
+  if (p0) ins->initialize(u_init, [&p0](const std::array<double, D>& x) { return (*p0)(x, 0.0); });
+  if (!scene.get_strings("flow.force").empty())
+    ins->add_force_source(std::make_shared<FormulaForce<D>>(vector_expression<D>(scene, "flow.force")));
+  // The velocity scale of the time step: flow.speed, or max|u⁰| over the level-0 cell centres.
+  double U = scene.get_double("flow.speed");
+  if (!(U > 0)) {
+    for_each_cell(S.geom.domain, [&](const IntVect<D>& i) {
+      for (int c = 0; c < D; ++c) U = std::max(U, std::abs(u0(S.geom.center(i), c, 0.0)));
+    });
+    if (!(U > 0) && !(scene.get_double("time.dt") > 0))
+      throw InputError(fmt::format(
+          "{}: the initial velocity is zero, so time.cfl cannot set the time step; set flow.speed "
+          "(the velocity scale of the flow) or time.dt",
+          scene.where("flow.speed")));
+  }
+  const double t_end = scene.get_double("time.end");
+  const double dt0 = fluid_time_step(scene, S.finest_dx, U > 0 ? U : 1.0);
+  const double dt = t_end / std::max(1.0, std::ceil(t_end / dt0 - 1e-9));  // ends at time.end
+  std::int64_t step = 0;
+  double t = 0;
+  const double change = advance_fluid<D>(scene, ctx, *ins, dt, scene.get_double("flow.steady_tol"), step, t);
+  if (ue) {
+    // p is p^{n+½}: compared at t − Δt/2 (both means removed); without flow.exact_p only u.
+    const double tp = t - 0.5 * dt;
+    const auto u_exact = [&](const std::array<double, D>& x, int c) { return (*ue)(x, c, t); };
+    if (pe) {
+      exact_errors<D>(ctx, *ins, u_exact, [&](const std::array<double, D>& x) { return (*pe)(x, tp); });
+    } else {
+      const FlowErrors e =
+          flow_errors<D>(ins->hierarchy(), ins->fields(), ins->velocity_field(), ins->pressure_field(),
+                         u_exact, [](const std::array<double, D>&) { return 0.0; });
+      ctx.summary().set_error("u", {e.u.L1, e.u.L2, e.u.max});
+    }
+  }
+  if (scene.get_double("flow.steady_tol") > 0)
+    ctx.summary().set_instrument("steady", change < scene.get_double("flow.steady_tol") ? 1.0 : 0.0);
+}
+
+class FluidRunner : public SceneRunner {
+ public:
+  void run(const Scene& scene, RunContext& ctx) override {
+    if (scene.dim() == 2)
+      run_fluid<2>(scene, ctx);
+    else
+      run_fluid<3>(scene, ctx);
+  }
+};
+
+// Every formula parses, with the scene's constants, before any step (`valveflow check` too).
+void validate_fluid(const Scene& scene) {
+  validate_fluid_levels(scene);
+  auto check = [&](auto dim) {
+    constexpr int D = decltype(dim)::value;
+    vector_expression<D>(scene, "flow.u");
+    if (!scene.get_string("flow.p").empty()) scalar_expression<D>(scene, "flow.p");
+    if (!scene.get_strings("flow.force").empty()) vector_expression<D>(scene, "flow.force");
+    if (!scene.get_strings("flow.exact_u").empty()) vector_expression<D>(scene, "flow.exact_u");
+    if (!scene.get_string("flow.exact_p").empty()) scalar_expression<D>(scene, "flow.exact_p");
+  };
+  if (scene.dim() == 2)
+    check(std::integral_constant<int, 2>{});
+  else
+    check(std::integral_constant<int, 3>{});
+  if (scene.get_bool("flow.exact_boundary") && scene.get_strings("flow.exact_u").empty())
+    throw InputError(
+        fmt::format("{}: flow.exact_boundary = true takes the boundary velocity from flow.exact_u, "
+                    "which is not given",
+                    scene.where("flow.exact_boundary")));
+  if (!scene.get_string("flow.exact_p").empty() && scene.get_strings("flow.exact_u").empty())
+    throw InputError(fmt::format("{}: flow.exact_p needs flow.exact_u (the errors are of u and p)",
+                                 scene.where("flow.exact_p")));
+  if (scene.get_bool("flow.exact_boundary")) {
+    for (int a = 0; a < scene.dim(); ++a)
+      for (int s = 0; s < 2; ++s) {
+        const std::string k = "boundary." + face_name(a, s) + ".kind";
+        if (scene.is_set(k) && scene.get_string(k) != "wall")
+          throw InputError(
+              fmt::format("{}: key '{}': flow.exact_boundary = true sets every side's velocity; "
+                          "drop the boundary.* regions or set flow.exact_boundary = false",
+                          scene.where(k), k));
+      }
+  }
+}
+
+std::unique_ptr<SceneRunner> make_fluid_runner() { return std::make_unique<FluidRunner>(); }
+
+}  // namespace
+
+RunnerInfo fluid_runner() {
+  RunnerInfo r;
+  r.name = "fluid";
+  r.doc =
+      "A flow composed in the scene file: the initial velocity `flow.u` (and pressure `flow.p`), a body "
+      "force `flow.force` and an exact solution `flow.exact_u`, `flow.exact_p` are formulas in x, y, z and "
+      "t with the constants of the [constants] table (see *Formulas*). Periodic axes as domain.periodic "
+      "says; "
+      "on the other sides the boundary.* regions (walls elsewhere), or with `flow.exact_boundary = true` the "
+      "exact velocity. With an exact solution summary.json has the errors of u at time.end and of p at "
+      "time.end − Δt/2 (means removed). The time series has max|Δu|/Δt, max|D·u| and the kinetic energy.";
+  r.keys = {
+      strings_key("flow.u", {"0", "0", "0"}, "initial velocity: dim formulas in x, y, z (cm/s)").axis(),
+      string_key("flow.p", "",
+                 "initial pressure formula (dyn/cm^2); empty: found by the first step's iterations"),
+      strings_key("flow.force", {},
+                  "body force per volume: dim formulas in x, y, z, t (dyn/cm^3); empty: none"),
+      strings_key("flow.exact_u", {}, "exact velocity: dim formulas in x, y, z, t; empty: no errors"),
+      string_key("flow.exact_p", "", "exact pressure formula in x, y, z, t; empty: no pressure error"),
+      bool_key("flow.exact_boundary", false,
+               "the velocity on every non-periodic side is flow.exact_u (instead of the boundary.* regions)"),
+      double_key(
+          "flow.speed", 0.0, "cm/s",
+          "velocity scale of the time step from time.cfl; 0: max|flow.u| at t = 0 over the level-0 cells")
+          .in(Range::at_least(0)),
+      double_key("flow.steady_tol", 0.0, "cm/s^2",
+                 "stop when max|Δu|/Δt falls below this (0: run to time.end)")
+          .in(Range::at_least(0)),
+  };
+  r.validate = validate_fluid;
+  r.boundary_keys = true;
+  r.make = make_fluid_runner;
+  return r;
+}
+
+}  // namespace valveflow::driver

@@ -1,0 +1,86 @@
+// The `fluid` scene kind, a flow composed of formulas: the Taylor–Green scenes written as formulas give
+// the errors of their C++ kinds (periodic, and with the exact velocity on the walls); a forced flow
+// whose force is a formula converges at second order; bad formulas are input errors that name the key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "RunOutputs.h"
+#include "TempDir.h"
+
+namespace {
+using namespace valveflow::driver::testing;
+const std::string scenes = VALVEFLOW_SOURCE_DIR "/drivers/scenes/";
+
+std::string run_summary(const std::string& scene, const std::string& sets, const std::filesystem::path& out) {
+  const int rc = run_quiet(valveflow_exe + " run " + scenes + scene +
+                           ".toml --set output.progress_interval=0 " + sets + " --out " + out.string());
+  EXPECT_EQ(rc, 0) << scene << " " << sets;
+  return slurp(out / "summary.json");
+}
+
+void same_errors(const std::string& a, const std::string& b) {
+  for (const char* f : {"u", "p"})
+    for (const char* n : {"L1", "L2", "max"}) {
+      const double x = json_error(a, f, n), y = json_error(b, f, n);
+      EXPECT_GT(x, 0) << f << " " << n;
+      EXPECT_NEAR(x, y, 1e-9 * x) << f << " " << n;
+    }
+}
+}  // namespace
+
+TEST(FluidKind, TaylorGreenAsFormulasGivesTheErrorsOfTheTaylorGreenKind) {
+  TempDir dir;
+  same_errors(run_summary("taylor_green_2d", "--set grid.n=32", dir / "a"),
+              run_summary("fluid_taylor_green_2d", "--set grid.n=32", dir / "b"));
+}
+
+TEST(FluidKind, DirichletTaylorGreenAsFormulasGivesTheErrorsOfItsKind) {
+  TempDir dir;
+  same_errors(run_summary("taylor_green_dirichlet_2d", "--set grid.n=32", dir / "a"),
+              run_summary("fluid_taylor_green_dirichlet_2d", "--set grid.n=32", dir / "b"));
+}
+
+TEST(FluidKind, AForceGivenAsAFormulaConvergesAtSecondOrder) {
+  TempDir dir;
+  const std::string a = run_summary("fluid_forced_vortex_2d", "--set grid.n=64", dir / "a"),
+                    b = run_summary("fluid_forced_vortex_2d", "--set grid.n=128", dir / "b");
+  const double ou = std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")),
+               op = std::log2(json_error(a, "p", "L2") / json_error(b, "p", "L2"));
+  std::printf("forced vortex 64 -> 128: u L2 %.3e -> %.3e (order %.2f), p L2 %.3e -> %.3e (order %.2f)\n",
+              json_error(a, "u", "L2"), json_error(b, "u", "L2"), ou, json_error(a, "p", "L2"),
+              json_error(b, "p", "L2"), op);
+  // Measured (centred advection): u L2 1.45e-4 -> 3.70e-5 (1.97), p L2 2.06e-3 -> 4.98e-4 (2.05); from 32
+  // the velocity order is 1.78. With xsPPM7 the periodic vortex is pre-asymptotic on these grids
+  // (verification.md, Taylor–Green xsPPM7), here 1.73 for u over 64 -> 128.
+  EXPECT_GE(ou, 1.9);
+  EXPECT_GE(op, 1.8);
+  // Without the force the flow is not the forced one.
+  const std::string c =
+      run_summary("fluid_forced_vortex_2d", "--set grid.n=64 --set flow.force=[]", dir / "c");
+  EXPECT_GT(json_error(c, "u", "L2"), 10 * json_error(a, "u", "L2"));
+}
+
+TEST(FluidKind, BadFormulasAreInputErrorsNamingTheKeyAndNothingIsWritten) {
+  TempDir dir;
+  struct Case {
+    std::string set, expect;
+  };
+  for (const Case& k :
+       {Case{"\"flow.u=['sin(x', '0']\"", "flow.u[0]"}, Case{"\"flow.force=['0', 'nuu*x']\"", "did you mean"},
+        Case{"\"flow.exact_u=['x', 'z']\"", "flow.exact_u[1]"},
+        Case{"flow.exact_boundary=true --set flow.exact_u=[]", "flow.exact_boundary"},
+        Case{"\"flow.u=['0', '0', '0']\"", "flow.u"}}) {
+    const auto out = dir / "out";
+    std::string err;
+    for (const char* verb : {"check", "run"}) {
+      const int rc = run_err(valveflow_exe + " " + verb + " " + scenes + "fluid_taylor_green_2d.toml --set " +
+                                 k.set + (std::string(verb) == "run" ? " --out " + out.string() : ""),
+                             dir / "err", err);
+      EXPECT_EQ(rc, 2) << verb << " " << k.set << ": " << err;
+      EXPECT_NE(err.find(k.expect), std::string::npos) << verb << " " << k.set << ": " << err;
+    }
+    EXPECT_FALSE(std::filesystem::exists(out)) << k.set;
+  }
+}
