@@ -511,11 +511,15 @@ void INSHierarchyIntegrator<D>::predict_advective_velocity(double t, double dt) 
   Stopwatch w(stats_.advection_s);
   const int nl = h_.num_levels();
   define_faces();
+  const bool godunov =
+      options_.scheme == AdvectionScheme::godunov_xsppm7 || options_.scheme == AdvectionScheme::godunov_ppm;
+  normal_.resize(nl);
   for (int l = 0; l < nl; ++l) {
     const amr::Level<D>& level = h_.level(l);
     const LevelData<D>& u = fields_(u_, l);
     const LevelData<D>& q = fields_(q_pred_, l);
     FaceField<D>& adv = u_adv_[l];
+    if (godunov) normal_[l].resize(u.num_local());
     // Normal face states of u at t^{n+½}, upwinded by the face average of u^n; ghost faces keep
     // that average (only the Godunov transverse terms read them, next to the interface).
     face_average_with_ghosts(u, adv);
@@ -524,7 +528,12 @@ void INSHierarchyIntegrator<D>::predict_advective_velocity(double t, double dt) 
     for (int li = 0; li < u.num_local(); ++li) {
       const FaceData<D> guess = adv.patch(li);
       FaceData<D> faces(u.patch(li).box(), D, 0);
-      predict_face_states<D>(options_.scheme, q.patch(li), u.patch(li), guess, dt, dx, faces);
+      if (godunov) {
+        trace_normal_states<D>(options_.scheme, q.patch(li), u.patch(li), dt, dx, normal_[l][li]);
+        upwind_face_states<D>(normal_[l][li], guess, dt, dx, faces);
+      } else {
+        predict_face_states<D>(options_.scheme, q.patch(li), u.patch(li), guess, dt, dx, faces);
+      }
       for (int d = 0; d < D; ++d) {
         CellData<D>& out = adv[d].patch(li);
         amr::for_each_cell(out.box(), [&](const IntVect<D>& i) { out(i) = faces[d](i, d); });
@@ -598,7 +607,10 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
     const auto dx = level.geom.spacing();
     for (int li = 0; li < q.num_local(); ++li) {
       FaceData<D> faces(q.patch(li).box(), D, 0);
-      predict_face_states<D>(options_.scheme, q.patch(li), u.patch(li), adv[l].patch(li), dt, dx, faces);
+      if (centered)
+        predict_face_states<D>(options_.scheme, q.patch(li), u.patch(li), adv[l].patch(li), dt, dx, faces);
+      else  // the normal states of q_pred traced in predict_advective_velocity, upwinded by u_adv
+        upwind_face_states<D>(normal_[l][li], adv[l].patch(li), dt, dx, faces);
       // At a side where a component is Dirichlet its face state is the boundary value.
       bs_->set_face_states(faces, q.patch(li).box(), level.geom,
                            centered ? step_time_ : step_time_ + 0.5 * dt);

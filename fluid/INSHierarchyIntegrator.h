@@ -47,6 +47,7 @@
 #include "amr/Checkpoint.h"
 #include "amr/FieldSet.h"
 #include "amr/Hierarchy.h"
+#include "fluid/Advection.h"
 #include "fluid/BoundaryState.h"
 #include "fluid/CompositePoisson.h"
 #include "fluid/FaceField.h"
@@ -178,6 +179,9 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   amr::FieldSet<D> fields_;
   int u_, p_, q_pred_, u_star_, u_tilde_, rhs_, N_, N_now_, N_prev_, grad_, lap_, div_, phi_, u0_;
   std::vector<FaceField<D>> u_adv_;  // per level
+  // Godunov: the normal states of q_pred per level and patch, traced once and upwinded twice (by the
+  // predicted, then by the projected advective velocity), as INSLevelIntegrator does.
+  std::vector<std::vector<NormalStates<D>>> normal_;
   VectorFunction u_init_;
   ScalarFunction p_init_;
   Tagger tagger_;
