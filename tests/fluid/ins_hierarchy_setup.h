@@ -25,6 +25,15 @@ inline INSOptions tg_options(AdvectionScheme scheme) {
   return o;
 }
 
+// Level 1 over [1/4, 3/4]², level 2 over [3/8, 5/8]², ratio 2 each (coarsest 8 cells at scale 1).
+inline Config<2> three_levels() {
+  Config<2> c;
+  c.n0 = 8;
+  c.ratios = {2, 2};
+  c.boxes = {{amr::Box<2>({2, 2}, {5, 5})}, {amr::Box<2>({6, 6}, {9, 9})}};
+  return c;
+}
+
 // Finest spacing of a configuration at a scale.
 inline double finest_h(const Config<2>& c, int scale) {
   double h = 1.0 / (c.n0 * scale);

@@ -25,14 +25,6 @@ Config<2> two_levels(int R) {
   c.boxes = {{Box<2>({2, 2}, {5, 5})}};
   return c;
 }
-// Level 1 over [1/4, 3/4]^2, level 2 over [3/8, 5/8]^2, ratio 2 each.
-Config<2> three_levels() {
-  Config<2> c;
-  c.n0 = 8;
-  c.ratios = {2, 2};
-  c.boxes = {{Box<2>({2, 2}, {5, 5})}, {Box<2>({6, 6}, {9, 9})}};
-  return c;
-}
 
 double fit(double a, double c, double ratio) { return std::log(a / c) / std::log(ratio); }
 

@@ -114,14 +114,6 @@ Config<2> one_level() {
   c.n0 = 16;
   return c;
 }
-// Level 1 over [1/4, 3/4]², level 2 over [3/8, 5/8]², ratio 2 each (coarsest 8 cells at scale 1).
-Config<2> three_levels() {
-  Config<2> c;
-  c.n0 = 8;
-  c.ratios = {2, 2};
-  c.boxes = {{Box<2>({2, 2}, {5, 5})}, {Box<2>({6, 6}, {9, 9})}};
-  return c;
-}
 
 }  // namespace
 
