@@ -200,7 +200,22 @@ BoxList<D> Hierarchy<D>::clip_to_nesting(const BoxList<D>& fine, int l, const Bo
     }
     if (!in.empty()) blocked.push_back(in);
   }
-  return intersect(fine, blocked);
+  BoxList<D> kept = intersect(fine, blocked);
+  if (amr::num_cells(kept) == amr::num_cells(fine)) return kept;
+  // Each piece of the nesting domain was shrunk to whole blocks on its own, which drops a block that
+  // lies in the union of two pieces but in neither alone (a seam): keep every block of `fine` that
+  // the allowed cells cover, whichever pieces cover it.
+  kept.clear();
+  for (const auto& b : fine) {
+    IntVect<D> lo, hi;
+    for (int d = 0; d < D; ++d) lo[d] = floor_div(b.lo[d], bf), hi[d] = floor_div(b.hi[d], bf);
+    for_each_cell(Box<D>(lo, hi), [&](const IntVect<D>& k) {
+      Box<D> block(k * bf, k * bf + IntVect<D>::constant(bf - 1));
+      block = block & b;
+      if (!block.empty() && covers(allowed, block)) kept.push_back(block);
+    });
+  }
+  return simplify(kept);
 }
 
 template <int D>

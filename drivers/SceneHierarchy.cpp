@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "amr/CopyPlan.h"
+
 namespace valveflow::driver {
 
 template <int D>
@@ -71,8 +73,13 @@ amr::HierarchyParams<D> scene_hierarchy_params(const Scene& scene) {
           c.lo[d] = amr::floor_div(c.lo[d], bf) * bf;
           c.hi[d] = (amr::floor_div(c.hi[d], bf) + 1) * bf - 1;
         }
-        c = c & geoms[l - 1].domain;
-        if (!amr::covers(p.fixed_boxes[l - 1], c)) p.fixed_boxes[l - 1].push_back(c);
+        // Beyond a periodic side the buffer wraps to the other side (the nesting domain does too).
+        const amr::Geometry<D>& gc = geoms[l - 1];
+        for (const auto& s : amr::CopyPlan<D>::periodic_shifts(&gc)) {
+          const amr::Box<D> piece = c.shift(s) & gc.domain;
+          if (!piece.empty() && !amr::covers(p.fixed_boxes[l - 1], piece))
+            p.fixed_boxes[l - 1].push_back(piece);
+        }
       }
       p.fixed_boxes[l - 1] = amr::make_disjoint(p.fixed_boxes[l - 1]);
     }

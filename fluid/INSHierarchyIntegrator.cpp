@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <set>
 
 #include <fmt/format.h>
 
@@ -111,14 +110,17 @@ INSHierarchyIntegrator<D>::INSHierarchyIntegrator(amr::Hierarchy<D>& h, const Fl
   phi_full_ = add("phi_full", 1, 1);
   if (options.fringe_width > 0) fringe_ = add("fringe", D, 0);
   for (int l = 0; l < h.num_levels(); ++l) fields_.make_level(l, h.level(l));
-  // The regions driven by boundary models; their keys name their state in checkpoints.
-  std::set<std::string> keys;
+  // The regions driven by boundary models; "AXIS.SIDE.INDEX" (the region's place among its side's
+  // regions) names each one's state in checkpoints, whatever its message key.
+  std::array<std::array<int, 2>, D> index{};
   bs_->boundary().for_each_region([&](int axis, int side, const BoundaryRegion<D>& r) {
+    const int k = index[axis][side]++;
     if (!r.model) return;
-    if (r.key.empty() || !keys.insert(r.key).second)
-      throw InputError("boundary regions with a model need distinct keys (got '" + r.key +
-                       "' twice or empty): the key names the model's state in checkpoints");
-    models_.push_back({axis, side, &r});
+    if (r.velocity)
+      throw InputError(r.key +
+                       ": a region with a boundary model takes its values from the model; drop its "
+                       "velocity callback");
+    models_.push_back({axis, side, &r, fmt::format("boundary_model.{}.{}.{}", axis, side, k)});
   });
 }
 
@@ -771,8 +773,7 @@ void INSHierarchyIntegrator<D>::save(amr::CheckpointWriter<D>& out, amr::Checkpo
   meta.scalars["ins.have_pressure"] = have_pressure_ ? 1.0 : 0.0;
   meta.scalars["ins.have_previous_N"] = centered && have_previous_N_ ? 1.0 : 0.0;
   meta.scalars["ins.time"] = time_;  // the time of u (boundary ghosts of max_divergence)
-  for (const ModelRegion& m : models_)
-    meta.arrays["boundary_model." + m.region->key] = m.region->model->state();
+  for (const ModelRegion& m : models_) meta.arrays[m.name] = m.region->model->state();
   for (const auto& p : checkpoint_participants_) {
     meta.scalars["participant." + p->name() + ".version"] = p->version();
     p->save(out, meta);
@@ -803,17 +804,18 @@ void INSHierarchyIntegrator<D>::restore(const amr::CheckpointReader<D>& in) {
                        std::to_string(in.ratio(l)) + ", the scene by " + std::to_string(h_.ratio(l)) +
                        " (amr.ratio)");
   // Levels on fixed refine boxes must be the checkpoint's: a run on other boxes would go on silently
-  // on the checkpoint's levels, which its scene does not describe.
+  // on the checkpoint's levels, which its scene does not describe. Compared as sets of cells (the
+  // nesting clip may cut the requested boxes into other pieces).
   const auto& fixed = h_.params().fixed_boxes;
   for (int l = 1; l < static_cast<int>(fixed.size()); ++l) {
     if (fixed[l].empty()) continue;
-    auto sorted = [](amr::BoxList<D> b) {
-      std::sort(b.begin(), b.end(), [](const Box<D>& x, const Box<D>& y) {
-        return x.lo.v != y.lo.v ? x.lo.v < y.lo.v : x.hi.v < y.hi.v;
-      });
-      return b;
-    };
-    if (l >= nl || !(sorted(in.level_boxes(l)) == sorted(fixed[l])))
+    bool same = l < nl;
+    if (same) {
+      const amr::BoxList<D> have = in.level_boxes(l);
+      for (const auto& b : fixed[l]) same = same && amr::covers(have, b);
+      for (const auto& b : have) same = same && amr::covers(fixed[l], b);
+    }
+    if (!same)
       throw InputError("checkpoint '" + in.path() + "' has " + std::to_string(nl) + " level(s)" +
                        (l < nl ? " and other boxes on level " + std::to_string(l) : std::string()) +
                        ", the scene asks for level " + std::to_string(l) +
@@ -838,10 +840,10 @@ void INSHierarchyIntegrator<D>::restore(const amr::CheckpointReader<D>& in) {
   have_previous_N_ = with_N && meta_scalar(in, "ins.have_previous_N") != 0;
   time_ = meta_scalar(in, "ins.time");
   for (const ModelRegion& m : models_) {
-    const auto it = in.meta().arrays.find("boundary_model." + m.region->key);
+    const auto it = in.meta().arrays.find(m.name);
     if (it == in.meta().arrays.end())
       throw InputError("checkpoint '" + in.path() + "' has no state of the boundary model of " +
-                       m.region->key + ": it was written by a run without that model");
+                       m.region->key + " (" + m.name + "): it was written by a run without that model");
     m.region->model->set_state(it->second);
   }
   for (const auto& p : checkpoint_participants_) {

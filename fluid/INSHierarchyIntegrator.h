@@ -208,6 +208,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   struct ModelRegion {
     int axis, side;
     const BoundaryRegion<D>* region;  // in bs_'s boundary
+    std::string name;                 // of its state in checkpoints
   };
   std::vector<ModelRegion> models_;  // the regions with a BoundaryModel
 };

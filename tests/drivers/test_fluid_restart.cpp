@@ -216,3 +216,16 @@ TEST(FluidRestart, InterruptWritesACheckpointThatContinuesTheRun) {
   EXPECT_EQ(json_string(slurp(b / "summary.json"), "status"), "finished");
   EXPECT_EQ(json_number(slurp(b / "summary.json"), "steps"), steps + 2);
 }
+
+TEST(FluidRestart, RefineRegionsThatTheNestingReshapesRestartBitForBit) {
+  // A level-2 region against a periodic side (the coarser level's buffer wraps to the other side) and
+  // a level-2 region across the edge of the level-1 region (a block on the seam of two pieces of the
+  // nesting domain): the levels built were not the boxes asked for, and every restart was refused.
+  expect_restart_bit_for_bit(
+      "taylor_green_2d",
+      "--set grid.n=32 --set amr.levels=3 --set \"amr.refine_boxes=[2, 0, 0.25, 0.25, 0.75]\"", 2);
+  expect_restart_bit_for_bit("lid_cavity_2d",
+                             "--set grid.n=32 --set amr.levels=3 --set "
+                             "\"amr.refine_boxes=[1, 0, 0, 0.5, 1, 2, 0.375, 0.375, 0.625, 0.625]\"",
+                             2);
+}
