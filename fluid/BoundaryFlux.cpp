@@ -1,7 +1,11 @@
 #include "fluid/BoundaryFlux.h"
 
-#include <string>
+#include <mpi.h>
 
+#include <string>
+#include <vector>
+
+#include "amr/BoxSearch.h"
 #include "amr/Error.h"
 #include "amr/Loop.h"
 
@@ -20,15 +24,19 @@ double level_boundary_flux(const amr::LevelData<D>& u, const amr::Geometry<D>& g
     if (d != axis) area *= geom.dx(d);
   const int edge = side == 0 ? geom.domain.lo[axis] : geom.domain.hi[axis];
   const amr::IntVect<D> out = amr::IntVect<D>::unit(axis) * (side == 0 ? -1 : 1);
-  double q = 0;
+  // One partial sum per box, added in box order: the same to the last bit on any number of ranks
+  // (a boundary model's state, and so state_digest, is made of these fluxes).
+  std::vector<double> per_box(static_cast<std::size_t>(u.layout().size()), 0.0);
+  const amr::BoxSearch<D> under(covered);
   for (int li = 0; li < u.num_local(); ++li) {
     const amr::CellData<D>& p = u.patch(li);
+    double& q = per_box[static_cast<std::size_t>(u.box_index(li))];
     const amr::Box<D>& B = p.box();
     if ((side == 0 ? B.lo[axis] : B.hi[axis]) != edge) continue;
     amr::Box<D> layer = B;
     layer.lo[axis] = layer.hi[axis] = edge;
     amr::for_each_cell(layer, [&](const amr::IntVect<D>& i) {
-      if (!covered.empty() && amr::contains(covered, i)) return;
+      if (!covered.empty() && under.find(i) >= 0) return;
       if (region) {
         std::array<double, D> x = geom.center(i);
         x[axis] = side == 0 ? geom.prob_lo[axis] : geom.prob_hi[axis];
@@ -37,7 +45,11 @@ double level_boundary_flux(const amr::LevelData<D>& u, const amr::Geometry<D>& g
       q += 0.5 * (p(i, axis) + p(i + out, axis)) * area;
     });
   }
-  return u.comm().sum(q);
+  MPI_Allreduce(MPI_IN_PLACE, per_box.data(), static_cast<int>(per_box.size()), MPI_DOUBLE, MPI_SUM,
+                u.comm().get());  // one rank contributes to each entry: exact
+  double q = 0;
+  for (double v : per_box) q += v;
+  return q;
 }
 
 template <int D>
