@@ -1,5 +1,6 @@
 #include "amr/VizOutput.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -88,16 +89,18 @@ const LevelData<D>& field_on(const VizField<D>& f, std::size_t l, const Level<D>
 // VTK's cell ghost flag for a coarse cell covered by a finer level (vtkDataSetAttributes::REFINEDCELL).
 constexpr unsigned char kRefinedCell = 8;
 
-// Writes CellData/vtkGhostType on `coarse`: REFINEDCELL where `fine` covers the cell, 0 elsewhere.
-// ParaView 5.11 blanks covered cells of 3-D files itself but not of 2-D ones (one cell layer in z
-// is not coarsenable by its rule), so the flags are written explicitly for both.
+// Writes CellData/vtkGhostType on `coarse`: REFINEDCELL where `fine` covers the cell, 0 elsewhere
+// (everywhere on the finest level, fine == nullptr, since ParaView's reader reports an error for a
+// level without the array). ParaView 5.11 blanks covered cells of 3-D files itself; the flags are
+// written for 2-D files too.
 template <int D>
-void write_blanking(hid_t cell_data, const Level<D>& coarse, const Level<D>& fine, const std::string& path) {
-  if (fine.ratio < 2)
-    throw Error("visualization output '" + path + "': bad refinement ratio " + std::to_string(fine.ratio));
+void write_blanking(hid_t cell_data, const Level<D>& coarse, const Level<D>* fine, const std::string& path) {
+  if (fine && fine->ratio < 2)
+    throw Error("visualization output '" + path + "': bad refinement ratio " + std::to_string(fine->ratio));
   const auto off = cell_offsets<D>(coarse.layout.boxes());
   BoxList<D> covered;
-  for (const Box<D>& b : fine.layout) covered.push_back(b.coarsen(fine.ratio));
+  if (fine)
+    for (const Box<D>& b : fine->layout) covered.push_back(b.coarsen(fine->ratio));
   std::vector<h5::Run> runs;
   std::vector<unsigned char> flags;
   for (int b = 0; b < coarse.size(); ++b) {
@@ -123,7 +126,7 @@ void write_blanking(hid_t cell_data, const Level<D>& coarse, const Level<D>& fin
 
 template <int D>
 void write_vtkhdf_amr(const std::string& path, const std::vector<Level<D>>& levels,
-                      const std::vector<VizField<D>>& fields) {
+                      const std::vector<VizField<D>>& fields, std::optional<double> time) {
   if (!ends_with(path, ".hdf"))
     throw InputError("visualization output '" + path +
                      "': a VTKHDF AMR file must end in .hdf for ParaView 5.11");
@@ -142,11 +145,14 @@ void write_vtkhdf_amr(const std::string& path, const std::vector<Level<D>>& leve
     for (std::size_t l = 0; l < levels.size(); ++l) {
       const Level<D>& lev = levels[l];
       h5::Group g = h5::create_group(root, "Level" + std::to_string(l));
-      // In 2D the cells are one layer thick in z (k range 0..0), with the x spacing as thickness.
+      // In 2D the cells are one layer thick in z, with the x spacing as thickness.
       std::vector<double> h(3, lev.geom.dx(0));
       for (int d = 0; d < D; ++d) h[d] = lev.geom.dx(d);
       h5::write_attr(g, "Spacing", h);
-      // AMRBox indices count cells from the level's domain corner, which sits at Origin.
+      // AMRBox indices count cells from the level's domain corner, which sits at Origin (2D: k = 0,
+      // one cell layer). ParaView 5.11 recomputes the blanking of what it reads
+      // (vtkAMRUtilities::BlankCells) and cannot for a layer one cell thick, so it draws the covered
+      // coarse cells of 2-D files too, in the same plane (docs/visualization.md).
       std::vector<int> amrbox;
       for (const Box<D>& b : lev.layout) {
         for (int d = 0; d < 3; ++d) {
@@ -156,9 +162,12 @@ void write_vtkhdf_amr(const std::string& path, const std::vector<Level<D>>& leve
       }
       h5::write_vector(g, "AMRBox", amrbox, {static_cast<hsize_t>(lev.size()), 6}, comm.rank() == 0);
       h5::Group cd = h5::create_group(g, "CellData");
-      if (l + 1 < levels.size()) write_blanking(cd, lev, levels[l + 1], path);
+      write_blanking(cd, lev, l + 1 < levels.size() ? &levels[l + 1] : nullptr, path);
       h5::create_group(g, "PointData");
-      h5::create_group(g, "FieldData");
+      h5::Group fd = h5::create_group(g, "FieldData");
+      // The time of the data, as VTK's TimeValue field array, on every level (ParaView's reader looks
+      // for level 0's arrays on each); a series file lists the times for ParaView (write_file_series).
+      if (time) h5::write_vector(fd, "TimeValue", std::vector<double>{*time}, {1}, comm.rank() == 0);
       const auto off = cell_offsets<D>(lev.layout.boxes());
       for (const VizField<D>& f : fields) {
         const LevelData<D>& data = field_on(f, l, lev, path);
@@ -285,6 +294,20 @@ void write_xdmf_series(const std::string& path, const std::vector<XdmfStep>& ste
   write_text_atomic(path, x.str());
 }
 
+void write_file_series(const std::string& path, const std::vector<XdmfStep>& steps) {
+  if (!ends_with(path, ".series"))
+    throw InputError("visualization output '" + path + "': a file series must end in .series");
+  const fs::path dir = fs::absolute(fs::path(path)).parent_path();
+  std::ostringstream x;
+  x << "{\n  \"file-series-version\": \"1.0\",\n  \"files\": [";
+  for (std::size_t k = 0; k < steps.size(); ++k)
+    x << (k ? ",\n" : "\n") << "    {\"name\": \""
+      << fs::absolute(fs::path(steps[k].xmf_path)).lexically_relative(dir).string()
+      << "\", \"time\": " << num(steps[k].time) << "}";
+  x << "\n  ]\n}\n";
+  write_text_atomic(path, x.str());
+}
+
 // ------------------------------------------------------------------------------------ polylines
 
 void write_xdmf_polylines(const std::string& xmf_path, const std::vector<std::array<double, 3>>& points,
@@ -339,7 +362,7 @@ void write_xdmf_polylines(const std::string& xmf_path, const std::vector<std::ar
 
 #define VALVEFLOW_INSTANTIATE(D)                                                                            \
   template void write_vtkhdf_amr<D>(const std::string&, const std::vector<Level<D>>&,                       \
-                                    const std::vector<VizField<D>>&);                                       \
+                                    const std::vector<VizField<D>>&, std::optional<double>);                \
   template void write_xdmf_uniform<D>(const std::string&, const Level<D>&, const std::vector<VizField<D>>&, \
                                       double);
 VALVEFLOW_INSTANTIATE(2)

@@ -2,11 +2,14 @@
 //  - write_vtkhdf_amr: one VTKHDF OverlappingAMR file (.hdf) with all levels and cell fields;
 //  - write_xdmf_uniform: XDMF2 + HDF5 for one uniform level (2DCoRectMesh / 3DCoRectMesh);
 //  - write_xdmf_series: a temporal Collection that lists per-step XDMF files;
+//  - write_file_series: ParaView's .series index (JSON) of per-step files with their times, which
+//    ParaView 5.11 opens as one time series (for the .hdf files above);
 //  - write_xdmf_polylines: XDMF2 + HDF5 polylines (fibers, structures).
 // Every file is written under a temporary name and renamed, so a reader never sees half a file.
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,9 +33,11 @@ struct VizField {
 };
 
 // Collective over levels[0].comm; each rank writes the boxes it owns (MPI-IO). path must end in .hdf.
+// Every level has CellData/vtkGhostType (covered cells flagged); `time`, when given, is written as the
+// field array TimeValue of every level.
 template <int D>
 void write_vtkhdf_amr(const std::string& path, const std::vector<Level<D>>& levels,
-                      const std::vector<VizField<D>>& fields);
+                      const std::vector<VizField<D>>& fields, std::optional<double> time = std::nullopt);
 
 // `xmf_path` (ending in .xmf) and its data file (same name, .h5) for one level whose boxes tile
 // level.geom.domain exactly; fields use levels[0] only. Collective over level.comm.
@@ -47,6 +52,9 @@ struct XdmfStep {
   std::string xmf_path;
 };
 void write_xdmf_series(const std::string& path, const std::vector<XdmfStep>& steps);
+// `path` ends in .series; each step's file (xmf_path: any file ParaView reads, e.g. .hdf) is listed
+// relative to the series file's folder with its time. Written atomically by the calling rank.
+void write_file_series(const std::string& path, const std::vector<XdmfStep>& steps);
 
 // Per-node data of a polyline set.
 struct NodeField {

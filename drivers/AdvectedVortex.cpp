@@ -3,6 +3,7 @@
 // the composite velocity and pressure errors against the exact solution.
 #include "drivers/AdvectedVortex.h"
 
+#include "drivers/FluidOutputs.h"
 #include "drivers/FluidScene.h"
 #include "drivers/PeriodicFlow.h"
 #include "drivers/Runners.h"
@@ -52,7 +53,8 @@ class AdvectedVortexRunner : public SceneRunner {
 RunnerInfo advected_vortex_runner() {
   RunnerInfo r;
   r.name = "advected_vortex";
-  r.validate = validate_fluid_levels;
+  r.validate = validate_fluid_scene;
+  r.probe_fields = fluid_probe_fields();
   r.doc =
       "A shielded Gaussian vortex (stream function ∝ exp(−r²/2σ²), no net circulation; in 3D a column "
       "along z) carried by a uniform flow across a periodic box: an exact Navier–Stokes solution with a "

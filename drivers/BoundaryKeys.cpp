@@ -70,8 +70,7 @@ struct Table {
 };
 
 Table read_table(const Scene& scene, const std::string& k) {
-  std::filesystem::path file = scene.get_string(k);
-  if (file.is_relative()) file = std::filesystem::path(scene.source()).parent_path() / file;
+  const std::filesystem::path file = scene.get_file(k);
   std::ifstream in(file);
   if (!in || std::filesystem::is_directory(file))
     throw InputError(
@@ -247,7 +246,8 @@ std::vector<KeyDecl> boundary_keys() {
                       "waveform sine: [mean, amplitude, period] of mean + amplitude·sin(2πt/period)"));
       keys.push_back(string_key(k("table"), "",
                                 "waveform table: CSV file of t,value rows (linear in between, end values "
-                                "held), relative to the scene file"));
+                                "held), relative to the scene file")
+                         .file_path());
     }
   keys.push_back(int_key("boundary.fringe_width", 0, "cells",
                          "cells next to prescribed-velocity sides forced towards the boundary velocity "

@@ -21,6 +21,7 @@
 #include "amr/Composite.h"
 #include "amr/PointSampler.h"
 #include "drivers/BoundaryKeys.h"
+#include "drivers/FluidOutputs.h"
 #include "drivers/FluidScene.h"
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
@@ -63,9 +64,8 @@ class TaylorGreenDirichletRunner : public SceneRunner {
         bc.add(a, s, r);
       }
     const auto u0 = [&](const std::array<double, 2>& x, int c) { return v.u(x, c, 0.0); };
-    const double t_end = scene.get_double("time.end");
     const double dt0 = fluid_time_step(scene, S.finest_dx, 1.0);
-    const double dt = t_end / std::ceil(t_end / dt0 - 1e-9);
+    double dt = dt0;  // advance_fluid refits it to end at time.end
     std::int64_t step = 0;
     double t = 0;
     auto finish = [&](auto& ins) {
@@ -130,7 +130,7 @@ class LidCavityRunner : public SceneRunner {
     const double side = g.prob_hi[0] - g.prob_lo[0];
     const FluidProperties props{rho, rho * side / Re};
     const auto zero = [](const std::array<double, 2>&, int) { return 0.0; };
-    const double dt = fluid_time_step(scene, S.finest_dx, 1.0);
+    double dt = fluid_time_step(scene, S.finest_dx, 1.0);
     const double tol = scene.get_double("cavity.steady_tol");
     std::int64_t step = 0;
     double t = 0, change = 0;
@@ -221,7 +221,7 @@ class PoiseuilleRunner : public SceneRunner {
     }
     const auto zero = [](const std::array<double, 2>&, int) { return 0.0; };
     const double Umax = G * H * H / (8 * mu), Q = G * H * H * H / (12 * mu);
-    const double dt = fluid_time_step(scene, S.finest_dx, Umax);
+    double dt = fluid_time_step(scene, S.finest_dx, Umax);
     const double tol = scene.get_double("channel.steady_tol");
     std::int64_t step = 0;
     double t = 0, change = 0, flux = 0, peak = 0;
@@ -261,7 +261,8 @@ std::unique_ptr<SceneRunner> make_runner() {
 RunnerInfo taylor_green_dirichlet_runner() {
   RunnerInfo r;
   r.name = "taylor_green_dirichlet";
-  r.validate = validate_fluid_levels;
+  r.validate = validate_fluid_scene;
+  r.probe_fields = fluid_probe_fields();
   r.doc =
       "The exact 2D Taylor–Green vortex u = (−cos πx sin πy, sin πx cos πy) e^{−2π²νt} on the rectangle "
       "domain.lo–domain.hi (the unit square, where ∂p/∂n = 0 on the sides; a shifted box has ∂p/∂n ≠ 0) "
@@ -274,7 +275,8 @@ RunnerInfo taylor_green_dirichlet_runner() {
 RunnerInfo lid_cavity_runner() {
   RunnerInfo r;
   r.name = "lid_cavity";
-  r.validate = validate_fluid_levels;
+  r.validate = validate_fluid_scene;
+  r.probe_fields = fluid_probe_fields();
   r.doc =
       "The lid-driven square cavity or cube, its walls and lid from the boundary.* keys (the scene files "
       "move the y = hi face in x at speed 1), ν = side/`cavity.reynolds` for that lid speed (fluid.mu is "
@@ -298,7 +300,8 @@ RunnerInfo lid_cavity_runner() {
 RunnerInfo poiseuille_channel_runner() {
   RunnerInfo r;
   r.name = "poiseuille_channel";
-  r.validate = validate_fluid_levels;
+  r.validate = validate_fluid_scene;
+  r.probe_fields = fluid_probe_fields();
   r.doc =
       "A 2D channel driven by the pressure difference `channel.pressure_drop` through traction sides (normal "
       "traction −p, zero tangential velocity) at x = lo and x = hi, no-slip walls in y, started from rest; "

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "amr/Checkpoint.h"
 #include "amr/Composite.h"
@@ -24,6 +25,7 @@
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
+#include "drivers/VizSeries.h"
 
 namespace valveflow::driver {
 
@@ -211,6 +213,7 @@ void run_blob(const Scene& scene, RunContext& ctx) {
     }
     t = in.meta().time;
     step = in.meta().step;
+    ctx.set_restart_point(step, t);
     ctx.log()("restarted from {} at step {}, t = {}", in.path(), step, t);
   } else {
     h.init_from_scratch(blob, 0.0);
@@ -229,14 +232,16 @@ void run_blob(const Scene& scene, RunContext& ctx) {
     ts.row({static_cast<double>(step), t, dt, mass, mx, cx / mass, cy / mass,
             static_cast<double>(h.num_cells())});
   };
+  // viz/blob_<step>.hdf at step 0, every viz_interval steps and at the last step, with their times
+  // in viz/blob.hdf.series.
+  std::optional<VizSeries> series;
+  if (viz_every > 0) series.emplace(ctx, "blob");
   auto write_viz = [&] {
-    const auto dir = ctx.out_dir() / "viz";
-    if (ctx.is_root()) std::filesystem::create_directories(dir);
-    ctx.comm().barrier();
+    if (!series || series->last_step() == step) return;
     std::vector<const LevelData<D>*> lv;
     for (int l = 0; l < h.num_levels(); ++l) lv.push_back(&blob.fields()(blob.phi(), l));
-    write_vtkhdf_amr((dir / fmt::format("blob_{:08d}.hdf", step)).string(), levels_of(h),
-                     {VizField<D>("phi", lv)});
+    write_vtkhdf_amr(series->file(step).string(), levels_of(h), {VizField<D>("phi", lv)}, t);
+    series->add(step, t);
   };
   Probes<D> probes(scene, ctx);
   auto probe = [&] {
@@ -269,6 +274,7 @@ void run_blob(const Scene& scene, RunContext& ctx) {
     }
   }
   ctx.progress().finish(t, step, dt);
+  write_viz();
   write_checkpoint(ctx, h, blob, t, step, dt);
   if (step % ts_every != 0) record();
 

@@ -13,6 +13,7 @@
 #include "amr/Loop.h"
 #include "drivers/BoundaryKeys.h"
 #include "drivers/Expression.h"
+#include "drivers/FluidOutputs.h"
 #include "drivers/FluidScene.h"
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
@@ -88,9 +89,8 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
           "(the velocity scale of the flow) or time.dt",
           scene.where("flow.speed")));
   }
-  const double t_end = scene.get_double("time.end");
   const double dt0 = fluid_time_step(scene, S.finest_dx, U > 0 ? U : 1.0);
-  const double dt = t_end / std::max(1.0, std::ceil(t_end / dt0 - 1e-9));  // ends at time.end
+  double dt = dt0;  // advance_fluid refits it to end at time.end
   std::int64_t step = 0;
   double t = 0;
   const double change = advance_fluid<D>(scene, ctx, *ins, dt, scene.get_double("flow.steady_tol"), step, t);
@@ -123,7 +123,7 @@ class FluidRunner : public SceneRunner {
 
 // Every formula parses, with the scene's constants, before any step (`valveflow check` too).
 void validate_fluid(const Scene& scene) {
-  validate_fluid_levels(scene);
+  validate_fluid_scene(scene);
   auto check = [&](auto dim) {
     constexpr int D = decltype(dim)::value;
     vector_expression<D>(scene, "flow.u");
@@ -191,6 +191,7 @@ RunnerInfo fluid_runner() {
           .in(Range::at_least(0)),
   };
   r.validate = validate_fluid;
+  r.probe_fields = fluid_probe_fields();
   r.boundary_keys = true;
   r.make = make_fluid_runner;
   return r;

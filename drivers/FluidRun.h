@@ -1,9 +1,11 @@
 // The stepping loop of every fluid scene (INSHierarchyIntegrator, on one level or many), with what a
-// run needs around the steps: the restart from --restart, checkpoints every
-// output.checkpoint_interval steps and at the end, the stop on SIGINT/SIGTERM
+// run needs around the steps: the restart from --restart, the plan of steps to time.end, checkpoints
+// every output.checkpoint_interval steps and at the end, the stop on SIGINT/SIGTERM
 // (RunContext::stop_requested) after a checkpoint, and a step that fails or leaves a non-finite
-// velocity, which ends the run with an Error naming the step and time and keeps the last checkpoint.
-// The scene keeps its time series and instruments in the hooks.
+// velocity, which ends the run with an Error naming the step and time and keeps the last checkpoint
+// (a Courant check that refuses the first step of a run stays an InputError: the input asked for
+// it). It counts the work (cells of all levels summed over the steps, the instrument cell_steps,
+// carried across restarts). The scene keeps its time series and instruments in the hooks.
 #pragma once
 
 #include <cstdint>
@@ -34,9 +36,20 @@ class FluidRun {
   // Returns whether it restarted; call before any step and, on a hierarchy, instead of
   // init_from_scratch.
   bool restore();
-  // Steps until hooks.more() or hooks.after() says no, time.max_steps is reached or a stop is
-  // requested, then writes the final checkpoint.
+  // The steps from the current time (0, or the restart's) to t_end, of at most dt_max each: n =
+  // ⌈(t_end − t)/dt_max⌉ steps of (t_end − t)/n, logged when that is not dt_max. A restart keeps its
+  // checkpoint's Δt when that still lands on t_end (so that it continues the interrupted run bit for
+  // bit). InputError naming time.end when t_end is not after the restart's time. After it, run()
+  // stops at the last planned step.
+  void plan_fixed(double t_end, double dt_max);
+  // Steps whose Δt the hooks may change (set_dt in hooks.before); the last one is shortened to end
+  // at t_end. InputError as plan_fixed.
+  void plan_variable(double t_end);
+  // Steps until the plan is done, hooks.more() or hooks.after() says no, time.max_steps is reached or
+  // a stop is requested, then writes the final checkpoint.
   void run(const Hooks& hooks);
+  // Cells of all levels summed over the steps taken, restarts included.
+  double cell_steps() const { return cell_steps_; }
 
   std::int64_t step() const { return step_; }
   double t() const { return t_; }
@@ -51,6 +64,7 @@ class FluidRun {
 
  private:
   void checkpoint();
+  void check_end(double t_end) const;
 
   const Scene& scene_;
   RunContext& ctx_;
@@ -59,6 +73,11 @@ class FluidRun {
   bool time_from_step_;
   std::int64_t step_ = 0, step0_ = 0;
   double t_ = 0, t0_ = 0, checkpoint_dt_ = 0;
+  double dt_request_ = 0, checkpoint_request_ = 0;  // the dt_max of plan_fixed (this run, the checkpoint's)
+  double t_end_ = 0;
+  std::int64_t end_step_ = -1;  // the last planned step (fixed plan), −1 without one
+  bool variable_ = false;
+  double cell_steps_ = 0;
   bool restarted_ = false;
   std::filesystem::path last_;
 };

@@ -6,8 +6,10 @@
 #include <fmt/format.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "amr/Cluster.h"
 #include "amr/Composite.h"
@@ -93,6 +95,50 @@ void validate_fluid_levels(const Scene& scene) {
         finest + 1));
 }
 
+double estimated_fluid_cells(const Scene& scene) {
+  const std::vector<int> n = scene.base_cells();
+  double cells0 = 1;
+  for (int v : n) cells0 *= v;
+  const int dim = static_cast<int>(n.size());
+  const double ratio = static_cast<double>(scene.get_int("amr.ratio"));
+  const auto lo = scene.get_doubles("domain.lo"), hi = scene.get_doubles("domain.hi");
+  double cells = cells0;
+  const auto levels = static_cast<int>(scene.get_int("amr.levels"));
+  for (const RefineRegion& r : scene.refine_regions()) {
+    double f = 1;  // the region's share of the domain
+    for (int d = 0; d < dim; ++d) f *= std::clamp((r.hi[d] - r.lo[d]) / (hi[d] - lo[d]), 0.0, 1.0);
+    // The region's level and every coarser one above level 0 cover it.
+    for (int l = 1; l <= std::min(r.level, levels - 1); ++l) cells += f * cells0 * std::pow(ratio, l * dim);
+  }
+  return cells;
+}
+
+namespace {
+// MemAvailable of /proc/meminfo in bytes (0 when it cannot be read).
+double available_memory() {
+  std::FILE* f = std::fopen("/proc/meminfo", "r");
+  if (!f) return 0;
+  char line[256];
+  double kb = 0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "MemAvailable: %lf kB", &kb) == 1) break;
+  std::fclose(f);
+  return kb * 1024;
+}
+}  // namespace
+
+void validate_fluid_scene(const Scene& scene) {
+  validate_fluid_levels(scene);
+  const double cells = estimated_fluid_cells(scene), need = cells * kFluidBytesPerCell;
+  const double have = available_memory();
+  if (have > 0 && need > have)
+    throw InputError(fmt::format(
+        "{}: grid.n = {} makes about {:.3g} cells (level 0 and the fixed refine regions), which need about "
+        "{:.3g} GB at ~{:.0f} bytes per cell; this machine has {:.3g} GB available: lower grid.n, amr.levels "
+        "or the refine regions",
+        scene.where("grid.n"), scene.get_int("grid.n"), cells, need / 1e9, kFluidBytesPerCell, have / 1e9));
+}
+
 INSOptions fluid_options(const Scene& scene) {
   INSOptions o;
   o.scheme = scheme_of(scene.get_string("fluid.advection"));
@@ -117,7 +163,7 @@ double fluid_time_step(const Scene& scene, double h, double U) {
 }
 
 template <int D>
-double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator<D>& ins, double dt,
+double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator<D>& ins, double& dt,
                      double steady_tol, std::int64_t& step, double& t) {
   const Hierarchy<D>& h = ins.hierarchy();
   const int uf = ins.velocity_field();
@@ -125,10 +171,13 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
   FluidRun<D, INSHierarchyIntegrator<D>> run(scene, ctx, ins, dt, false);
   CflPolicy cfl(scene);
-  if (!run.restore())
-    ins.init_from_scratch(0.0);
-  else if (cfl.reduces() && run.checkpoint_dt() > 0)
-    run.set_dt(run.checkpoint_dt());  // a run whose Δt was reduced continues with the reduced Δt
+  if (!run.restore()) ins.init_from_scratch(0.0);
+  // A fixed Δt is refit to land on time.end; a Courant-limited one changes between steps (the
+  // checkpoint's on a restart, FluidRun::restore) and the last step is shortened.
+  if (cfl.reduces())
+    run.plan_variable(t_end);
+  else
+    run.plan_fixed(t_end, dt);
   const std::int64_t regrid_every = scene.get_int("amr.regrid_interval");
   TimeSeries& ts = ctx.open_timeseries(
       {"step", "t", "dt"}, {"max_du_dt", "max_div_u", "kinetic_energy", "levels", "cells", "step_wall_s"});
@@ -136,7 +185,6 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   double change = INFINITY;
   auto w0 = std::chrono::steady_clock::now();
   typename FluidRun<D, INSHierarchyIntegrator<D>>::Hooks hooks;
-  hooks.more = [&] { return run.t() < t_end - 1e-12 * run.dt(); };
   hooks.before = [&] {
     // As taylor_green: before the step whose number is a multiple of the interval, so a restart
     // regrids where the uninterrupted run did.
@@ -171,6 +219,7 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   run.run(hooks);
   step = run.step();
   t = run.t();
+  dt = run.dt();
   Summary& s = ctx.summary();
   set_run_summary<D>(s, ins, step, t);
   s.set_instrument("max_du_dt", change);
@@ -226,19 +275,19 @@ void set_run_summary(Summary& s, INSHierarchyIntegrator<D>& ins, std::int64_t st
   s.set_state_digest(fmt::format("{:016x}", ins.state_digest()));
 }
 
-#define VALVEFLOW_FLUID_SCENE(D)                                                                          \
-  template std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy<D>(                            \
-      FluidSetup<D>&, const FluidProperties&, const INSOptions&, VelocityBoundary<D>,                     \
-      const std::function<double(const std::array<double, D>&, int)>&);                                   \
-  template double advance_fluid<D>(const Scene&, RunContext&, INSHierarchyIntegrator<D>&, double, double, \
-                                   std::int64_t&, double&);                                               \
-  template std::array<ErrorNorms, 2> exact_errors<D>(                                                     \
-      RunContext&, INSHierarchyIntegrator<D>&,                                                            \
-      const std::function<double(const std::array<double, D>&, int)>&,                                    \
-      const std::function<double(const std::array<double, D>&)>&);                                        \
-  template FluidSetup<D> make_fluid_setup<D>(const Scene&, RunContext&, const std::string&, bool);        \
-  template void set_run_summary<D>(Summary&, INSHierarchyIntegrator<D>&, std::int64_t, double);           \
-  template double kinetic_energy<D>(const INSHierarchyIntegrator<D>&);                                    \
+#define VALVEFLOW_FLUID_SCENE(D)                                                                           \
+  template std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy<D>(                             \
+      FluidSetup<D>&, const FluidProperties&, const INSOptions&, VelocityBoundary<D>,                      \
+      const std::function<double(const std::array<double, D>&, int)>&);                                    \
+  template double advance_fluid<D>(const Scene&, RunContext&, INSHierarchyIntegrator<D>&, double&, double, \
+                                   std::int64_t&, double&);                                                \
+  template std::array<ErrorNorms, 2> exact_errors<D>(                                                      \
+      RunContext&, INSHierarchyIntegrator<D>&,                                                             \
+      const std::function<double(const std::array<double, D>&, int)>&,                                     \
+      const std::function<double(const std::array<double, D>&)>&);                                         \
+  template FluidSetup<D> make_fluid_setup<D>(const Scene&, RunContext&, const std::string&, bool);         \
+  template void set_run_summary<D>(Summary&, INSHierarchyIntegrator<D>&, std::int64_t, double);            \
+  template double kinetic_energy<D>(const INSHierarchyIntegrator<D>&);                                     \
   template std::vector<double> gather_cells<D>(const LevelData<D>&, int, const Level<D>&);
 VALVEFLOW_FLUID_SCENE(2)
 VALVEFLOW_FLUID_SCENE(3)

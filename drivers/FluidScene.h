@@ -49,6 +49,15 @@ std::unique_ptr<fluid::INSHierarchyIntegrator<D>> make_fluid_hierarchy(
 // InputError naming amr.levels, never a level dropped in silence.
 void validate_fluid_levels(const Scene& scene);
 
+// What every fluid kind validates (RunnerInfo::validate): validate_fluid_levels, and a grid that fits
+// in memory — the cells of level 0 and of the fixed refine regions at about kFluidBytesPerCell each
+// (measured: 1.05 kB per cell in 2D and 3D, docs/performance.md) against the memory the machine has
+// available (MemAvailable of /proc/meminfo), an InputError naming grid.n before anything is allocated.
+void validate_fluid_scene(const Scene& scene);
+inline constexpr double kFluidBytesPerCell = 1000;
+// The estimate of validate_fluid_scene: the cells of level 0 and of the fixed refine regions.
+double estimated_fluid_cells(const Scene& scene);
+
 // Advection scheme, solver tolerance and boundary.fringe_width.
 fluid::INSOptions fluid_options(const Scene& scene);
 
@@ -56,13 +65,14 @@ fluid::INSOptions fluid_options(const Scene& scene);
 // time.cfl_violation = "reduce" (advance_fluid then lowers Δt against the actual max|u|).
 double fluid_time_step(const Scene& scene, double h, double U);
 
-// Makes the levels (from scratch, or from --restart), then advances to time.end (or time.max_steps),
+// Makes the levels (from scratch, or from --restart), then advances to time.end (or time.max_steps)
+// in steps of at most dt (FluidRun::plan_fixed; dt is the Δt of the last step on return),
 // or until max|Δu|/Δt < steady_tol when that is positive, writing timeseries.csv (kinetic energy,
 // levels and cells; regrids every amr.regrid_interval steps) and the common summary entries,
 // state_digest included; Δt follows time.cfl_violation (CflPolicy.h). Continues from --restart and
 // writes checkpoints (FluidRun.h). Returns the last max|Δu|/Δt.
 template <int D>
-double advance_fluid(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins, double dt,
+double advance_fluid(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins, double& dt,
                      double steady_tol, std::int64_t& step, double& t);
 
 // Σ ½ρ|u|² V over the uncovered cells of every level (on every rank).

@@ -1,5 +1,7 @@
 // Log: DIR/log.txt, one line per event with the wall time since the run started; rank 0 writes,
-// flushing every line so that the log of a crashed run is complete up to the crash.
+// flushing every line so that the log of a crashed run is complete up to the crash. Lines written
+// before open() are kept and written first when it comes (a run opens its outputs only once its input
+// has been accepted, so that a refused run writes nothing).
 #pragma once
 
 #include <fmt/format.h>
@@ -7,7 +9,9 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace valveflow::driver {
 
@@ -19,8 +23,10 @@ class Log {
   ~Log() {
     if (file_) std::fclose(file_);
   }
-  // Throws valveflow::Error when the file cannot be created.
+  // Appends to `file` (when `write`), first the lines held so far. Throws valveflow::Error when the
+  // file cannot be created.
   void open(const std::filesystem::path& file, bool write);
+  bool is_open() const { return open_; }
 
   void write(std::string_view line);
   template <class... A>
@@ -30,6 +36,8 @@ class Log {
 
  private:
   std::FILE* file_ = nullptr;
+  bool open_ = false;
+  std::vector<std::string> held_;  // lines before open()
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 

@@ -28,11 +28,6 @@
 
 namespace valveflow::driver::periodic_flow {
 
-// The number of steps to t_end and their Δt (ending exactly at t_end) for a step of at most dt0.
-inline std::int64_t steps_to(double t_end, double dt0) {
-  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(t_end / dt0 - 1e-9)));
-}
-
 // tag_key: the scene's vorticity threshold key (0: amr.refine_boxes only, with amr.levels > 1).
 template <int D, class Flow>
 void run_flow(const Scene& scene, RunContext& ctx, const Flow& flow, const std::string& tag_key) {
@@ -60,30 +55,27 @@ void run_flow(const Scene& scene, RunContext& ctx, const Flow& flow, const std::
   const double hf = h.geometry(h.max_levels() - 1).dx(0);  // the time step follows the finest spacing
   const double dt0 = scene.get_double("time.dt") > 0 ? scene.get_double("time.dt")
                                                      : scene.get_double("time.cfl") * hf / flow.speed();
-  std::int64_t steps_needed = steps_to(t_end, dt0);
-  double dt = t_end / static_cast<double>(steps_needed);
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
   const std::int64_t regrid_every = scene.get_int("amr.regrid_interval");
-  FluidRun<D, INSHierarchyIntegrator<D>> run(scene, ctx, ins, dt, true);
+  FluidRun<D, INSHierarchyIntegrator<D>> run(scene, ctx, ins, dt0, true);
   if (!run.restore()) ins.init_from_scratch(0.0);
   // time.cfl_violation = "reduce": checked once on the grids of the start, as on one level (the
   // velocity scale of these flows never grows), refitting Δt so that the run ends at time.end. A
-  // restart continues with its checkpoint's Δt (FluidRun counts time from the checkpoint when it
-  // differs from this run's), which the reduction of the first run has already set.
+  // restart continues with its checkpoint's Δt, which the reduction of the first run has already set.
   CflPolicy cfl(scene);
-  double dr = dt;
-  if (run.restarted() && cfl.reduces() && run.checkpoint_dt() > 0)
-    dr = run.checkpoint_dt();
-  else if (!run.restarted())
-    dr = cfl.step_dt(ctx, ins, 0.0, dt);
-  if (dr != dt) {
-    steps_needed = run.step() + steps_to(t_end - run.t(), dr);
-    dt = run.restarted() ? dr : t_end / static_cast<double>(steps_needed);
-    run.set_dt(dt);
+  if (run.restarted() && cfl.reduces() && run.checkpoint_dt() > 0) {
+    run.plan_fixed(t_end, run.checkpoint_dt());
+  } else {
+    run.plan_fixed(t_end, dt0);
+    if (!run.restarted()) {
+      const double dr = cfl.step_dt(ctx, ins, 0.0, run.dt());
+      if (dr != run.dt()) run.plan_fixed(t_end, dr);
+    }
   }
+  double dt = run.dt();
   TimeSeries& ts = ctx.open_timeseries(
       {"step", "t", "dt"}, {"kinetic_energy", "max_div_u", "iterations", "levels", "cells", "step_wall_s"});
-  double t = run.t(), step_wall = 0, cell_steps = 0;
+  double t = run.t(), step_wall = 0;
   std::int64_t step = run.step();
   auto record = [&] {
     const auto& st = ins.stats();
@@ -95,11 +87,9 @@ void run_flow(const Scene& scene, RunContext& ctx, const Flow& flow, const std::
   if (!run.restarted()) record();
   auto w0 = std::chrono::steady_clock::now();
   typename FluidRun<D, INSHierarchyIntegrator<D>>::Hooks hooks;
-  hooks.more = [&] { return run.step() < steps_needed; };
   hooks.before = [&] {
     w0 = std::chrono::steady_clock::now();
     if (regrid_every > 0 && step > 0 && step % regrid_every == 0) ins.regrid(0, t);
-    cell_steps += static_cast<double>(h.num_cells());
   };
   hooks.after = [&] {
     step_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
@@ -113,8 +103,6 @@ void run_flow(const Scene& scene, RunContext& ctx, const Flow& flow, const std::
   Summary& s = ctx.summary();
   set_run_summary<D>(s, ins, step, t);
   cfl.record(s);
-  // The work of the run: cells (all levels) summed over its steps.
-  s.set_instrument("cell_steps", cell_steps);
   const FieldSet<D>& f = ins.fields();
   if (flow.exact()) {
     // Composite norms over uncovered cells; the pressure (at t − Δt/2) with both means removed.

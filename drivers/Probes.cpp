@@ -65,8 +65,18 @@ std::vector<ProbeLine> probe_lines(const Scene& scene) {
   return lines;
 }
 
-void validate_probes(const Scene& scene, const std::vector<std::string>& offered, const std::string& kind) {
+namespace {
+// The fields a kind offers in this dimension: the third velocity component "w" in 3D only.
+std::vector<std::string> in_dimension(std::vector<std::string> fields, int dim) {
+  if (dim < 3) std::erase(fields, std::string("w"));
+  return fields;
+}
+}  // namespace
+
+void validate_probes(const Scene& scene, const std::vector<std::string>& offered_any_dim,
+                     const std::string& kind) {
   const int d = scene.dim();
+  const std::vector<std::string> offered = in_dimension(offered_any_dim, d);
   const auto& pv = scene.get_doubles("probes.points");
   if (pv.size() % d != 0)
     throw InputError(fmt::format("{}: probes.points must hold dim = {} coordinates per point, got {} numbers",
@@ -165,9 +175,10 @@ Probes<D>::Probes(const Scene& scene, RunContext& ctx)
   }
   active_ = !points_.empty() || !lines_.empty();
   if (!active_) return;
+  ctx.open_outputs();
   columns_ = scene.get_strings("probes.fields");
   if (columns_.empty())
-    if (const RunnerInfo* r = find_runner(scene.kind())) columns_ = r->probe_fields;
+    if (const RunnerInfo* r = find_runner(scene.kind())) columns_ = in_dimension(r->probe_fields, D);
   if (!root_) return;
   std::filesystem::create_directories(dir_);
   if (points_.empty()) return;

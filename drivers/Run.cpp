@@ -1,6 +1,9 @@
 #include "drivers/Run.h"
 
 #include <csignal>
+#include <fstream>
+#include <regex>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -21,17 +24,104 @@ std::filesystem::path output_dir(const Scene& scene) {
   return std::filesystem::path("out") / std::filesystem::path(scene.source()).stem();
 }
 
+namespace fs = std::filesystem;
+
+namespace {
+// What a run writes into its directory (Run.h); only these are removed or cut.
+const std::vector<std::string> kRunOutputs = {
+    "scene.toml",     "summary.json",         "log.txt",
+    "timeseries.csv", "checkpoints",          "viz",
+    "probes",         "probe_u_vertical.csv", "probe_v_horizontal.csv"};
+
+// Keeps the header and the rows of a CSV file whose first number is at most `last`.
+void cut_rows(const fs::path& file, double last) {
+  if (!fs::exists(file)) return;
+  std::ifstream in(file);
+  std::string line, kept;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (!header) {
+      const double first = std::strtod(line.c_str(), nullptr);
+      if (first > last) continue;
+    }
+    header = false;
+    kept += line + "\n";
+  }
+  in.close();
+  write_file_atomically(file, kept);
+}
+
+// Removes the files in `dir` whose name matches `pattern` with a first group (a number) above `last`.
+void remove_after(const fs::path& dir, const std::regex& pattern, double last) {
+  if (!fs::is_directory(dir)) return;
+  std::vector<fs::path> doomed;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, pattern) && std::strtod(m[1].str().c_str(), nullptr) > last)
+      doomed.push_back(e.path());
+  }
+  for (const auto& p : doomed) fs::remove(p);
+}
+}  // namespace
+
+std::vector<std::string> run_outputs_in(const fs::path& dir) {
+  std::vector<std::string> found;
+  if (!fs::is_directory(dir)) return found;
+  for (const auto& name : kRunOutputs)
+    if (fs::exists(dir / name)) found.push_back(name);
+  return found;
+}
+
 RunContext::RunContext(const Scene& scene, RunOptions options, Comm comm)
     : options_(std::move(options)),
       comm_(comm),
       progress_(scene.get_double("output.progress_interval"), scene.get_double("time.end"),
                 scene.get_int("time.max_steps"), comm.rank() == 0),
-      start_(std::chrono::steady_clock::now()) {
-  log_.open(options_.out_dir / "log.txt", is_root());
+      start_(std::chrono::steady_clock::now()),
+      scene_toml_(scene.to_toml()) {}
+
+void RunContext::set_restart_point(std::int64_t step, double t) { restart_point_ = {step, t}; }
+
+void RunContext::open_outputs() {
+  if (outputs_open_) return;
+  outputs_open_ = true;
+  std::string failure;
+  if (is_root()) {
+    try {
+      const fs::path& dir = options_.out_dir;
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      if (ec) throw Error(fmt::format("cannot create output directory {}: {}", dir.string(), ec.message()));
+      if (!options_.restart && options_.force)
+        for (const auto& name : run_outputs_in(dir)) fs::remove_all(dir / name);
+      if (options_.restart && restart_point_) {
+        // Continue the history of the run in DIR from the restart point: what came after it goes.
+        const auto [step, t] = *restart_point_;
+        const double s = static_cast<double>(step);
+        cut_rows(dir / "timeseries.csv", s);
+        cut_rows(dir / "probes" / "points.csv", t);
+        remove_after(dir / "probes", std::regex(R"(line_\d+_t(.*)\.csv)"), t);
+        remove_after(checkpoint_dir(), std::regex(R"(chk_(\d+)\.h5)"), s);
+        remove_after(dir / "viz", std::regex(R"(.*_(\d{8})\.(hdf|xmf|h5))"), s);
+        cut_rows(dir / "viz" / "index.csv", s);
+        fs::remove(dir / "summary.json");
+      }
+      write_file_atomically(dir / "scene.toml", scene_toml_);
+      log_.open(dir / "log.txt", true);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  } else {
+    log_.open(options_.out_dir / "log.txt", false);
+  }
+  if (comm_.any(!failure.empty()))
+    throw Error(failure.empty() ? std::string("rank 0 could not open the output directory") : failure);
 }
 
 TimeSeries& RunContext::open_timeseries(std::vector<std::string> bookkeeping,
                                         std::vector<std::string> instruments) {
+  open_outputs();
   timeseries_.open(options_.out_dir / "timeseries.csv", std::move(bookkeeping), std::move(instruments),
                    is_root(), options_.restart.has_value());
   return timeseries_;
@@ -77,6 +167,15 @@ void check_run_options(const RunOptions& options) {
     throw InputError(
         fmt::format("output directory {} exists and is not a directory; choose another with --out",
                     options.out_dir.string()));
+  const auto earlier = run_outputs_in(options.out_dir);
+  if (!options.restart && !options.force && !earlier.empty()) {
+    std::string names;
+    for (const auto& n : earlier) names += (names.empty() ? "" : ", ") + n;
+    throw InputError(fmt::format(
+        "output directory {} holds an earlier run ({}): choose another with --out, or add --force to "
+        "replace it",
+        options.out_dir.string(), names));
+  }
 }
 
 bool execute_run(const Scene& scene, const RunOptions& options, Comm comm) {
@@ -84,37 +183,44 @@ bool execute_run(const Scene& scene, const RunOptions& options, Comm comm) {
   const RunnerInfo* info = find_runner(scene.kind());
   if (!info || !info->make)
     throw Error(fmt::format("no runner registered for scene kind '{}'", scene.kind()));
-  // Rank 0 creates the directory; every rank learns whether it could.
-  std::string failure;
-  if (comm.rank() == 0) {
-    std::error_code ec;
-    std::filesystem::create_directories(options.out_dir, ec);
-    if (ec)
-      failure = fmt::format("cannot create output directory {}: {}", options.out_dir.string(), ec.message());
-    else
-      write_file_atomically(options.out_dir / "scene.toml", scene.to_toml());
-  }
-  if (comm.any(!failure.empty()))
-    throw Error(failure.empty() ? std::string("rank 0 could not create the output directory") : failure);
 
   RunContext ctx(scene, options, comm);
   const StopSignals signals;
   ctx.log()("valveflow run: scene {} (kind {}), dim {}, {} ranks", scene.source(), scene.kind(), scene.dim(),
             comm.size());
   if (options.restart) ctx.log()("restarting from {}", options.restart->string());
+  Summary& s = ctx.summary();
+  s.set_string("scene", scene.kind());
+  // A run that ends early says why in its summary, with the last checkpoint it wrote.
+  const auto ended = [&](const char* status, const std::exception& e) {
+    s.set_wall_s(comm.max(ctx.wall_s()));
+    s.set_string("status", status);
+    s.set_string("error", e.what());
+    if (!ctx.last_checkpoint().empty()) s.set_string("last_checkpoint", ctx.last_checkpoint().string());
+    if (comm.rank() == 0) write_file_atomically(options.out_dir / "summary.json", s.json(false));
+  };
   try {
     info->make()->run(scene, ctx);
+  } catch (const InputError& e) {
+    // Before the outputs were opened nothing was written, and nothing is.
+    if (ctx.outputs_open()) {
+      ctx.log()("run refused: {}", e.what());
+      ended("refused", e);
+    }
+    throw;
   } catch (const std::exception& e) {
+    ctx.open_outputs();
     ctx.log()("run failed: {}", e.what());
+    ended("failed", e);
     throw;
   }
-  Summary& s = ctx.summary();
+  ctx.open_outputs();
   s.set_wall_s(comm.max(ctx.wall_s()));
   // The last time-series values of every instrument the runner did not set itself.
   for (const auto& [name, v] : ctx.timeseries().last_instruments())
     if (!s.has_instrument(name)) s.set_instrument(name, v);
-  s.set_string("scene", scene.kind());
   s.set_string("status", ctx.interrupted() ? "interrupted" : "finished");
+  if (!ctx.last_checkpoint().empty()) s.set_string("last_checkpoint", ctx.last_checkpoint().string());
   const std::string json = s.json();  // on every rank, so a missing field fails them all alike
   if (comm.rank() == 0) write_file_atomically(options.out_dir / "summary.json", json);
   ctx.log()("run {} after {:.3f} s", ctx.interrupted() ? "interrupted" : "finished", ctx.wall_s());

@@ -18,6 +18,7 @@ template <int D>
 std::filesystem::path write_run_checkpoint(RunContext& ctx, const std::string& kind,
                                            const Geometry<D>& level0, std::int64_t step, double t, double dt,
                                            const CheckpointContents<D>& add) {
+  ctx.open_outputs();
   if (ctx.is_root()) std::filesystem::create_directories(ctx.checkpoint_dir());
   ctx.comm().barrier();
   const std::filesystem::path path = checkpoint_path(ctx, step);
@@ -30,6 +31,7 @@ std::filesystem::path write_run_checkpoint(RunContext& ctx, const std::string& k
   add(w, meta);
   w.set_meta(meta);
   w.commit();
+  ctx.set_last_checkpoint(path);
   return path;
 }
 

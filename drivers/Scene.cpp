@@ -468,6 +468,12 @@ std::map<std::string, double> Scene::constants() const {
   return c;
 }
 
+std::filesystem::path Scene::get_file(const std::string& key) const {
+  std::filesystem::path file = get_string(key);
+  if (!file.empty() && file.is_relative()) file = std::filesystem::path(source_).parent_path() / file;
+  return file;
+}
+
 std::string Scene::to_toml() const {
   std::string out = fmt::format("# Resolved scene from {}: every key, defaults marked.\n", source_);
   std::vector<std::string> tables;
@@ -481,8 +487,12 @@ std::string Scene::to_toml() const {
       const auto it = values_.find(k.name);
       if (it == values_.end() || k.table() != t) continue;
       const std::string leaf = t.empty() ? k.name : k.name.substr(t.size() + 1);
-      out += fmt::format("{} = {}{}\n", leaf, format_value(it->second.value),
-                         it->second.where.empty() ? "  # default" : "");
+      const bool rel_file =
+          k.file && !get_string(k.name).empty() && std::filesystem::path(get_string(k.name)).is_relative();
+      const Value v = rel_file
+                          ? Value(std::filesystem::absolute(get_file(k.name)).lexically_normal().string())
+                          : it->second.value;
+      out += fmt::format("{} = {}{}\n", leaf, format_value(v), it->second.where.empty() ? "  # default" : "");
     }
   }
   if (const auto c = constants(); !c.empty()) {

@@ -56,8 +56,12 @@ class Scene {
   // (drivers/Expression.h); Scene::where("constants.NAME") locates each.
   std::map<std::string, double> constants() const;
 
+  // The file a path key (KeyDecl::file) names: a relative path is taken from the scene file's folder.
+  std::filesystem::path get_file(const std::string& key) const;
+
   // The resolved scene as TOML: every key of the common tables and of this scene's kind, then the
-  // [constants] table.
+  // [constants] table. Path keys are written as absolute paths, so that the file reads the same
+  // files from the run directory.
   std::string to_toml() const;
 
  private:

@@ -74,6 +74,11 @@ KeyDecl KeyDecl::axis() const {
   k.per_axis = true;
   return k;
 }
+KeyDecl KeyDecl::file_path() const {
+  KeyDecl k = *this;
+  k.file = true;
+  return k;
+}
 
 namespace {
 KeyDecl make(std::string name, KeyType t, std::optional<Value> def, std::string unit, std::string doc) {

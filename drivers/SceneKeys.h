@@ -47,6 +47,7 @@ struct KeyDecl {
   std::vector<std::string> choices;  // allowed values, compared with the formatted value
   bool per_axis = false;             // an array with one entry per axis: length dim, default cut to dim
   std::string kind;                  // "" for every scene, else the scene kind that owns the key
+  bool file = false;                 // a file path, relative to the scene file's folder
 
   std::string table() const;  // "grid" for grid.n, "" for top-level keys
 
@@ -54,6 +55,7 @@ struct KeyDecl {
   KeyDecl in(Range r) const;
   KeyDecl one_of(std::vector<std::string> c) const;
   KeyDecl axis() const;
+  KeyDecl file_path() const;
 };
 
 // Constructors of declarations, one per type. A default of nullopt makes the key required.

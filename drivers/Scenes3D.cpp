@@ -16,6 +16,7 @@
 #include "amr/Composite.h"
 #include "amr/PointSampler.h"
 #include "drivers/BoundaryKeys.h"
+#include "drivers/FluidOutputs.h"
 #include "drivers/FluidScene.h"
 #include "drivers/Runners.h"
 
@@ -82,9 +83,8 @@ class EthierSteinmanRunner : public SceneRunner {
     double L = 0;
     for (int k = 0; k < 3; ++k) L = std::max({L, std::abs(S.geom.prob_lo[k]), std::abs(S.geom.prob_hi[k])});
     const double U = 2 * std::abs(es.a) * std::exp(std::abs(es.a) * L);
-    const double t_end = scene.get_double("time.end");
     const double dt0 = fluid_time_step(scene, S.finest_dx, U);
-    const double dt = t_end / std::ceil(t_end / dt0 - 1e-9);
+    double dt = dt0;  // advance_fluid refits it to end at time.end
     std::int64_t step = 0;
     double t = 0;
     auto finish = [&](auto& ins) {
@@ -157,7 +157,7 @@ class PoiseuillePipeRunner : public SceneRunner {
     // Velocity scale for the time step: the duct's peak, 0.0737 G a²/μ for a square of side a, bounded
     // by the plane-channel peak G c²/8μ of the narrower side.
     const double U = std::max(1e-12, std::abs(duct.G) * std::pow(std::min(duct.b, duct.c), 2) / (8 * mu));
-    const double dt = fluid_time_step(scene, S.finest_dx, U);
+    double dt = fluid_time_step(scene, S.finest_dx, U);
     std::int64_t step = 0;
     double t = 0, change = 0, q_mid = 0, q_in = 0, q_out = 0;
     const double tol = scene.get_double("pipe.steady_tol");
@@ -203,7 +203,7 @@ void run_lid_cavity_3d(const Scene& scene, RunContext& ctx) {
   VelocityBoundary<3> bc = scene_boundary<3>(scene, g);
   const FluidProperties props{rho, rho * side / Re};
   const auto zero = [](const std::array<double, 3>&, int) { return 0.0; };
-  const double dt = fluid_time_step(scene, S.finest_dx, 1.0);
+  double dt = fluid_time_step(scene, S.finest_dx, 1.0);
   std::int64_t step = 0;
   double t = 0, change = 0;
   const double tol = scene.get_double("cavity.steady_tol");
@@ -273,7 +273,8 @@ std::unique_ptr<SceneRunner> make_runner() {
 RunnerInfo ethier_steinman_runner() {
   RunnerInfo r;
   r.name = "ethier_steinman";
-  r.validate = validate_fluid_levels;
+  r.validate = validate_fluid_scene;
+  r.probe_fields = fluid_probe_fields();
   r.doc =
       "The exact unsteady 3D flow of Ethier & Steinman (1994) (NUMERICS §2.1, pressure with the minus sign), "
       "ν = fluid.mu/fluid.rho, on the domain (normally [−1,1]³) with its time-dependent velocity prescribed "
@@ -290,7 +291,8 @@ RunnerInfo ethier_steinman_runner() {
 RunnerInfo poiseuille_pipe_runner() {
   RunnerInfo r;
   r.name = "poiseuille_pipe";
-  r.validate = validate_fluid_levels;
+  r.validate = validate_fluid_scene;
+  r.probe_fields = fluid_probe_fields();
   r.doc =
       "Steady 3D flow along x driven by the boundary.* pressure regions on the x faces, walls elsewhere, "
       "started from rest and run until max|Δu|/Δt < `pipe.steady_tol` or time.end. With whole-face "

@@ -44,16 +44,22 @@ void Summary::set_instrument(const std::string& name, double v) { upsert(instrum
 void Summary::set_number(const std::string& key, double v) { upsert(extras_, key, number(v)); }
 void Summary::set_string(const std::string& key, std::string v) { upsert(extras_, key, string(v)); }
 
-std::string Summary::json() const {
-  const auto need = [](const auto& field, const char* name) {
-    if (!field) throw Error(fmt::format("Summary: the scene's runner did not set '{}'", name));
-    return *field;
-  };
+std::string Summary::json(bool complete) const {
   std::string j = "{\n";
-  j += fmt::format("  \"dim\": {},\n  \"levels\": {},\n  \"cells\": {},\n  \"steps\": {},\n",
-                   need(dim_, "dim"), need(levels_, "levels"), need(cells_, "cells"), need(steps_, "steps"));
-  j += fmt::format("  \"t_end\": {},\n  \"wall_s\": {},\n", number(need(t_end_, "t_end")),
-                   number(need(wall_s_, "wall_s")));
+  // A required field: an Error when it was never set, unless the run did not complete (then it is
+  // left out).
+  const auto put = [&](const auto& field, const char* name, auto&& text) {
+    if (!field && complete) throw Error(fmt::format("Summary: the scene's runner did not set '{}'", name));
+    if (field) j += fmt::format("  \"{}\": {},\n", name, text(*field));
+  };
+  const auto plain = [](auto v) { return fmt::format("{}", v); };
+  const auto num = [](double v) { return number(v); };
+  put(dim_, "dim", plain);
+  put(levels_, "levels", plain);
+  put(cells_, "cells", plain);
+  put(steps_, "steps", plain);
+  put(t_end_, "t_end", num);
+  put(wall_s_, "wall_s", num);
   if (!errors_.empty()) {
     j += "  \"errors\": {";
     for (std::size_t i = 0; i < errors_.size(); ++i) {
@@ -70,8 +76,10 @@ std::string Summary::json() const {
         fmt::format("{}{}: {}", i ? ", " : "", string(instruments_[i].first), number(instruments_[i].second));
   j += "},\n";
   for (const auto& [k, v] : extras_) j += fmt::format("  {}: {},\n", string(k), v);
-  j += fmt::format("  \"state_digest\": {}\n}}\n", string(need(state_digest_, "state_digest")));
-  return j;
+  put(state_digest_, "state_digest", [](const std::string& d) { return string(d); });
+  // No trailing comma before the closing brace.
+  if (j.size() >= 2 && j[j.size() - 2] == ',') j.erase(j.size() - 2, 1);
+  return j + "}\n";
 }
 
 void Summary::write(const std::filesystem::path& file) const { write_file_atomically(file, json()); }

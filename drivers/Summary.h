@@ -40,8 +40,9 @@ class Summary {
       if (n == name) return true;
     return false;
   }
-  // The JSON text; throws valveflow::Error when a required field was never set.
-  std::string json() const;
+  // The JSON text; throws valveflow::Error when a required field was never set, unless !complete
+  // (the summary of a run that failed or was refused midway: what was set, nothing else).
+  std::string json(bool complete = true) const;
   // Writes json() to `file` through `file`.tmp and a rename.
   void write(const std::filesystem::path& file) const;
 

@@ -5,6 +5,7 @@
 // time series records its kinetic energy and dissipation.
 #include <cmath>
 
+#include "drivers/FluidOutputs.h"
 #include "drivers/FluidScene.h"
 #include "drivers/PeriodicFlow.h"
 #include "drivers/Runners.h"
@@ -75,7 +76,8 @@ class TaylorGreenRunner : public SceneRunner {
 RunnerInfo taylor_green_runner() {
   RunnerInfo r;
   r.name = "taylor_green";
-  r.validate = validate_fluid_levels;
+  r.validate = validate_fluid_scene;
+  r.probe_fields = fluid_probe_fields();
   r.doc =
       "The Taylor–Green vortex in a periodic box, on a uniform grid or (amr.levels > 1) on refine boxes or "
       "vorticity tags. 2D: the exact decaying vortex of wavenumber "

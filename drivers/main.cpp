@@ -1,6 +1,6 @@
 // valveflow: the command-line entry point (docs/cli.md).
 //   valveflow info | keys | check SCENE.toml [--set k=v]... | run SCENE.toml [--set k=v]... [--out DIR]
-//                                                                [--restart CHECKPOINT]
+//                                                                [--restart CHECKPOINT] [--force]
 //             | study SCENE.toml --vary k=v1,v2... [--vary ...] [--set k=v]... [--out DIR] [--jobs N]
 //                                                                [--ranks R]
 // Exit codes: 0 success, 2 bad input (nothing written), 1 failed run. Only rank 0 prints.
@@ -70,6 +70,8 @@ int main(int argc, char** argv) {
   add_set_option(run, sets);
   run->add_option("--out", out_dir, "output directory (sets output.dir)");
   run->add_option("--restart", restart, "checkpoint to continue from");
+  bool force = false;
+  run->add_flag("--force", force, "replace the outputs of an earlier run in the output directory");
   vd::StudyOptions study_options;
   auto* study =
       app.add_subcommand("study", "run a scene once per value of --vary keys; tabulate errors and orders");
@@ -118,6 +120,7 @@ int main(int argc, char** argv) {
     vd::RunOptions options;
     options.out_dir = vd::output_dir(scene);
     if (!restart.empty()) options.restart = restart;
+    options.force = force;
     const bool finished = vd::execute_run(scene, options, comm);
     if (root)
       std::fprintf(stderr,

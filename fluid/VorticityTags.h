@@ -17,4 +17,14 @@ template <int D>
 void tag_vorticity(const amr::LevelData<D>& u, const amr::Geometry<D>& g, double threshold,
                    std::vector<amr::IntVect<D>>& tags);
 
+// The vorticity ω = ∇×u by the same differences, into w on u's layout: in 2D one component,
+// ω = ∂v/∂x − ∂u/∂y; in 3D four, (ω_x, ω_y, ω_z, |ω|). For pictures and probes (second order
+// inside a patch, first order in its edge cells).
+template <int D>
+constexpr int vorticity_components() {
+  return D == 2 ? 1 : 4;
+}
+template <int D>
+void vorticity(const amr::LevelData<D>& u, const amr::Geometry<D>& g, amr::LevelData<D>& w);
+
 }  // namespace valveflow::fluid

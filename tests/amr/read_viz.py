@@ -1,6 +1,6 @@
 # Opens visualization files through ParaView's readers (run with pvpython) and prints, per file, one
 # line "name key=value ...": cells, points, blanked cells (AMR: covered coarse cells), levels,
-# timesteps and the range of one array; .xmf files are read by both of ParaView's XDMF readers
+# timesteps (and their times) and the range of one array; .xmf files are read by both of ParaView's XDMF readers
 # (the second line is "name@xdmf2 ..."). tests/amr/test_viz_paraview.cpp checks those numbers.
 #   pvpython read_viz.py FILE:ARRAY [FILE:ARRAY ...]
 import os
@@ -52,6 +52,8 @@ def describe(path, array, xdmf2=False):
             lo, hi = min(lo, r[0]), max(hi, r[1])
     levels = data.GetNumberOfLevels() if data.IsA("vtkOverlappingAMR") else 0
     out = "cells=%d points=%d blanked=%d levels=%d timesteps=%d" % (cells, points, blanked, levels, len(times))
+    if times:
+        out += " times=" + ",".join("%.17g" % t for t in times)
     if found:
         out += " range=%.17g,%.17g" % (lo, hi)
     return out

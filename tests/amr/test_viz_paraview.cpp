@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "amr/Hdf5.h"
@@ -62,7 +63,7 @@ double u_exact(const std::array<double, D>& x) {
 }
 
 template <int D>
-void write_amr(const std::string& path) {
+void write_amr(const std::string& path, std::optional<double> time = std::nullopt) {
   const auto levels = amr_levels<D>();
   std::vector<LevelData<D>> u, vel;
   for (const auto& lev : levels) {
@@ -71,7 +72,7 @@ void write_amr(const std::string& path) {
     u.back().set(lev.geom, [](const std::array<double, D>& x, int) { return u_exact<D>(x); });
     vel.back().set(lev.geom, [](const std::array<double, D>& x, int c) { return c + x[0]; });
   }
-  write_vtkhdf_amr<D>(path, levels, {{"u", {&u[0], &u[1]}}, {"vel", {&vel[0], &vel[1]}}});
+  write_vtkhdf_amr<D>(path, levels, {{"u", {&u[0], &u[1]}}, {"vel", {&vel[0], &vel[1]}}}, time);
 }
 
 // A uniform grid of nx x ny (x nz) cells with u = i + 10 j + 100 k + offset (cell indices).
@@ -117,7 +118,13 @@ struct Written {
   std::string uni2 = (dir / "uniform2d.xmf").string(), uni3 = (dir / "uniform3d.xmf").string();
   std::string step0 = (dir / "step_0000.xmf").string(), step1 = (dir / "step_0001.xmf").string();
   std::string series = (dir / "series.xmf").string(), fibers = (dir / "fibers.xmf").string();
+  // Two AMR files with their times, listed by a .series index.
+  std::string amr_t0 = (dir / "amr_t0.hdf").string(), amr_t1 = (dir / "amr_t1.hdf").string();
+  std::string amr_series = (dir / "amr.hdf.series").string();
   Written() {
+    write_amr<2>(amr_t0, 0.0);
+    write_amr<2>(amr_t1, 0.5);
+    write_file_series(amr_series, {{0.0, amr_t0}, {0.5, amr_t1}});
     write_amr<2>(amr2);
     write_amr<3>(amr3);
     write_uniform<2>(uni2, 0.0, 0.0);
@@ -159,11 +166,14 @@ TEST(VizOutput, VtkHdfAmrFileHasTheOverlappingAmrLayout) {
                   (std::vector<hsize_t>{static_cast<hsize_t>(cells0)}))
             << path << " " << a;
     }
-    // Covered coarse cells (8^2 or 4^3 of them) carry VTK's REFINEDCELL flag, 8; the finest level has none.
+    // Covered coarse cells (8^2 or 4^3 of them) carry VTK's REFINEDCELL flag, 8; the finest level has
+    // the array too (ParaView's reader reports an error for a level without it), all zeros.
     const auto ghost = h5::read_vector<int>(h5::open_group(root, "Level0/CellData"), "vtkGhostType");
     EXPECT_EQ(std::count(ghost.begin(), ghost.end(), 8), 64) << path;
     EXPECT_EQ(std::count(ghost.begin(), ghost.end(), 0), cells0 - 64) << path;
-    EXPECT_FALSE(h5::exists(h5::open_group(root, "Level1/CellData"), "vtkGhostType"));
+    const auto fine = h5::read_vector<int>(h5::open_group(root, "Level1/CellData"), "vtkGhostType");
+    EXPECT_EQ(fine.size(), static_cast<std::size_t>(cells0)) << path;
+    EXPECT_EQ(std::count(fine.begin(), fine.end(), 0), cells0) << path;
     // The first value of level 0 is u at the centre of cell 0.
     const double h0 = 1.0 / n;
     const auto u0 = h5::read_vector<double>(h5::open_group(root, "Level0/CellData"), "u");
@@ -206,10 +216,15 @@ TEST(VizOutput, ParaViewOpensEveryFile) {
   Written w;
   const fs::path out = w.dir / "pvpython.out";
   const std::string cmd = "pvpython " + std::string(VALVEFLOW_SOURCE_DIR) + "/tests/amr/read_viz.py " +
-                          w.amr2 + ":u " + w.amr3 + ":u " + w.uni2 + ":u " + w.uni3 + ":u " + w.series +
-                          ":u " + w.fibers + ":tension > " + out.string() + " 2> " +
+                          w.amr2 + ":u " + w.amr3 + ":u " + w.amr_series + ":u " + w.uni2 + ":u " + w.uni3 +
+                          ":u " + w.series + ":u " + w.fibers + ":tension > " + out.string() + " 2> " +
                           (w.dir / "pvpython.err").string();
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  // No reader reported an error (ParaView prints them in red, "ERR|", and goes on).
+  {
+    std::ifstream err(w.dir / "pvpython.err");
+    for (std::string line; std::getline(err, line);) EXPECT_EQ(line.find("ERR|"), std::string::npos) << line;
+  }
   // name -> key -> value
   std::map<std::string, std::map<std::string, std::string>> got;
   std::ifstream in(out);
@@ -233,7 +248,9 @@ TEST(VizOutput, ParaViewOpensEveryFile) {
   // 2D: 256 + 256 cells, the 8x8 covered coarse cells blanked; 3D: 512 + 512 cells, 4^3 blanked.
   expect("amr2d.hdf", "levels", "2");
   expect("amr2d.hdf", "cells", "512");
-  expect("amr2d.hdf", "blanked", "64");
+  // ParaView recomputes the blanking (vtkAMRUtilities::BlankCells), which it cannot do for a layer
+  // one cell thick: none in 2D, though the file flags the 64 covered cells (checked above).
+  expect("amr2d.hdf", "blanked", "0");
   expect("amr2d.hdf", "points", std::to_string(2 * 9 * 17 * 2 + 17 * 17 * 2));  // one cell layer in z
   range("amr2d.hdf", 1.5 / 16, 3 * 15.5 / 16);
   expect("amr3d.hdf", "levels", "2");
@@ -241,6 +258,11 @@ TEST(VizOutput, ParaViewOpensEveryFile) {
   expect("amr3d.hdf", "blanked", "64");
   expect("amr3d.hdf", "points", std::to_string(2 * 5 * 9 * 9 + 9 * 9 * 9));
   range("amr3d.hdf", 6 * 0.5 / 8, 6 * 7.5 / 8);
+  // The series: both files as time steps, read at the last, with all levels.
+  expect("amr.hdf.series", "timesteps", "2");
+  expect("amr.hdf.series", "times", "0,0.5");
+  expect("amr.hdf.series", "levels", "2");
+  expect("amr.hdf.series", "cells", "512");
   expect("uniform2d.xmf", "cells", "48");
   expect("uniform2d.xmf", "points", "63");
   range("uniform2d.xmf", 0, 57);
@@ -257,7 +279,9 @@ TEST(VizOutput, ParaViewOpensEveryFile) {
   for (const char* f : {"uniform2d.xmf", "uniform3d.xmf", "fibers.xmf"}) {
     auto old = got[std::string(f) + "@xdmf2"];
     EXPECT_EQ(old["timesteps"], "1") << f;
+    EXPECT_EQ(old["times"], "0") << f;
     old["timesteps"] = got[f]["timesteps"];
+    old.erase("times");
     EXPECT_EQ(old, got[f]) << f;
   }
   EXPECT_EQ(got["series.xmf@xdmf2"], got["series.xmf"]);

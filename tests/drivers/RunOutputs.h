@@ -49,6 +49,13 @@ inline double json_number(const std::string& json, const std::string& key) {
   return std::stod(m[1]);
 }
 
+// The string after "key": in a summary.json text (JSON escapes left as they are); "" when absent.
+inline std::string json_string(const std::string& json, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex("\"" + key + "\": \"((?:[^\"\\\\]|\\\\.)*)\""))) return "";
+  return m[1];
+}
+
 // errors.<field>.<norm> of a summary.json text; NaN when absent.
 inline double json_error(const std::string& json, const std::string& field, const std::string& norm) {
   std::smatch m;

@@ -97,6 +97,20 @@ TEST(BoundaryKeys, SineAndTableWaveformsScaleTheInflow) {
   EXPECT_NEAR(b3.pressure(0, 1, {2.0, 0.5, 0.5}, 1.0), 5.0, 1e-14);
 }
 
+TEST(BoundaryKeys, TheResolvedSceneNamesTheWaveformTableByItsAbsolutePath) {
+  // A run writes DIR/scene.toml; run again from DIR (another folder), it must read the same table.
+  testing::TempDir dir;
+  dir.write("w.csv", "t,value\n0, 0\n1.0, 1\n");
+  const std::string table = kDiscIn + "waveform = \"table\"\ntable = \"w.csv\"\n" + kDiscOut;
+  const Scene first = Scene::parse(box3(table), (dir.path() / "a.toml").string());
+  const std::string resolved = first.to_toml();
+  EXPECT_TRUE(has(resolved, "table = \"" + (dir.path() / "w.csv").string() + "\"")) << resolved;
+  const Scene again = Scene::parse(resolved, (dir.path() / "run" / "scene.toml").string());
+  EXPECT_EQ(again.get_file("boundary.x_lo.table"), dir.path() / "w.csv");
+  const auto b = scene_boundary<3>(again, scene_geometry<3>(again));
+  EXPECT_NEAR(b.velocity(0, 0, {0.0, 0.5, 0.5}, 0, 0.5), 2.0 * 0.5, 1e-14);
+}
+
 TEST(BoundaryKeys, RegionOutsideItsFaceIsAnErrorNamingKeyAndLine) {
   const std::string bad =
       "[boundary.x_lo]\nkind = \"velocity\"\nregion = \"disc\"\ncenter = [0.9, 0.5]\nradius = 0.3\nspeed = "

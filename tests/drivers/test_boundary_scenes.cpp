@@ -136,6 +136,7 @@ TEST(CflViolation, StopEndsTheRunWithAnInputErrorNamingTimeDtBeforeAnyNan) {
   EXPECT_NE(text.find("time.cfl"), std::string::npos) << text;
   EXPECT_EQ(text.find("nan"), std::string::npos) << text;
   EXPECT_EQ(slurp(dir.path() / "a" / "timeseries.csv").find("nan"), std::string::npos);
+  EXPECT_NE(slurp(dir.path() / "a" / "summary.json").find("\"status\": \"refused\""), std::string::npos);
 }
 
 TEST(CflViolation, ReduceLowersDtToTimeCflOverMaxUAndCountsIt) {

@@ -26,16 +26,13 @@ const std::string mpi =
     "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
     "mpiexec --oversubscribe -n 2 ";
 
+using valveflow::driver::testing::json_string;
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-std::string json_string(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"" + key + "\": \"([^\"]*)\""))) return "";
-  return m[1];
 }
 double json_number(const std::string& json, const std::string& key) {
   std::smatch m;

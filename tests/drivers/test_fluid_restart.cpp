@@ -26,12 +26,6 @@ namespace {
 
 const std::string scenes = VALVEFLOW_SOURCE_DIR "/drivers/scenes/";
 
-std::string json_string(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"" + key + "\": \"([^\"]*)\""))) return "";
-  return m[1];
-}
-
 std::string cmd(const std::string& scene, const std::string& sets, const fs::path& out) {
   return valveflow_exe + " run " + scenes + scene + ".toml " + sets +
          " --set output.progress_interval=0 --out " + out.string();

@@ -1,0 +1,43 @@
+// The viz/ folder of a run: one file per output step, DIR/viz/NAME_<step, 8 digits>.hdf, and
+// DIR/viz/NAME.hdf.series, the index of those files with their times that ParaView opens as one time
+// series. The index is rebuilt from DIR/viz/index.csv (step, t, file), which a restart continues
+// (RunContext::open_outputs has removed the rows and files after the restart's step).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "drivers/Run.h"
+
+namespace valveflow::driver {
+
+class VizSeries {
+ public:
+  // Opens the run's outputs and creates DIR/viz (rank 0), reading index.csv when restarting.
+  VizSeries(RunContext& ctx, std::string name);
+
+  // The file of `step` (to be written by the caller, collectively).
+  std::filesystem::path file(std::int64_t step) const;
+  // Lists the file of `step` at time t: appends to index.csv and rewrites the series (rank 0).
+  void add(std::int64_t step, double t);
+  // The step of the last file listed (−1 before the first).
+  std::int64_t last_step() const { return last_step_; }
+
+ private:
+  struct Entry {
+    std::int64_t step;
+    double t;
+    std::string file;
+  };
+  void write_series() const;
+
+  bool root_;
+  std::filesystem::path dir_;
+  std::string name_;
+  std::vector<Entry> entries_;
+  std::int64_t last_step_ = -1;
+};
+
+}  // namespace valveflow::driver
