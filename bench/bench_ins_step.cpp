@@ -1,11 +1,11 @@
-// Time per cell per step of the Navier–Stokes step on one level, through INSLevelIntegrator and
-// through INSHierarchyIntegrator on a hierarchy of one level, on the periodic Taylor–Green vortex of
+// Time per cell per step of the Navier–Stokes step on one level (INSHierarchyIntegrator on a
+// hierarchy of one level), on the periodic Taylor–Green vortex of
 // the taylor_green scenes (side 2π, unit amplitude, ν = 0.01, Δt = 0.5 h): the whole step and its
 // stages, and the solver iterations of each solve. Prints Markdown tables.
 //
-//   bench_ins_step                  every case: 2D 128², 256²; 3D 32³, 64³; xsPPM7, PPM, centred
-//   bench_ins_step D n [scheme] [steps] [integrator]   one size (scheme: xsppm7, ppm, centered; default
-//                                   all; integrator: level, hierarchy or both, the default)
+//   bench_ins_step                  every case: 2D 128², 256²; 3D 32³, 64³; xsPPM7, PPM, centred, none
+//   bench_ins_step D n [scheme] [steps]   one size (scheme: xsppm7, ppm, centered, none; default
+//                                   all)
 //
 // The first step finds the initial pressure and sets up the solvers; it is not timed. Each of the
 // following `steps` steps (default 5) is timed alone and the table shows the median step (by wall
@@ -26,7 +26,6 @@
 #include "amr/Comm.h"
 #include "fluid/Hypre.h"
 #include "fluid/INSHierarchyIntegrator.h"
-#include "fluid/INSLevelIntegrator.h"
 
 using namespace valveflow;
 using namespace valveflow::amr;
@@ -40,7 +39,8 @@ struct Scheme {
 };
 const Scheme kSchemes[] = {{"xsppm7", AdvectionScheme::godunov_xsppm7},
                            {"ppm", AdvectionScheme::godunov_ppm},
-                           {"centered", AdvectionScheme::centered}};
+                           {"centered", AdvectionScheme::centered},
+                           {"none", AdvectionScheme::none}};  // Stokes flow: no advection work
 
 struct Row {
   double wall = 0;
@@ -81,7 +81,6 @@ double tg_velocity(const std::array<double, D>& x, int c) {
   }
 }
 
-StepStats level_stats(const StepStats& s) { return s; }
 StepStats level_stats(const HierarchyStepStats& s) {
   StepStats r;
   r.mac_iterations = s.mac_iterations;
@@ -115,16 +114,11 @@ Row time_steps(Ins& ins, double dt, int steps, const Comm& comm) {
 }
 
 template <int D>
-Row run(int n, AdvectionScheme scheme, int steps, const Comm& comm, bool hierarchy) {
+Row run(int n, AdvectionScheme scheme, int steps, const Comm& comm) {
   const Level<D> level = tg_level<D>(n, comm);
   INSOptions o;
   o.scheme = scheme;
   const double dt = 0.5 * level.geom.dx(0);
-  if (!hierarchy) {
-    INSLevelIntegrator<D> ins(level, FluidProperties{1.0, 0.01}, o);
-    ins.initialize(tg_velocity<D>);
-    return time_steps(ins, dt, steps, comm);
-  }
   HierarchyParams<D> p;
   Hierarchy<D> h(level.geom, p, comm);
   h.set_level(0, level.layout.boxes());
@@ -135,36 +129,35 @@ Row run(int n, AdvectionScheme scheme, int steps, const Comm& comm, bool hierarc
 
 void header() {
   std::printf(
-      "| case | integrator | cells | scheme | total µs/cell | CPU µs/cell | advection | MAC proj. | "
+      "| case | cells | scheme | total µs/cell | CPU µs/cell | advection | MAC proj. | "
       "Helmholtz | "
       "projection | pressure | "
       "other | ghost fill (in stages) | its MAC / Helmholtz / proj. / pres. |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 }
 
 template <int D>
-void print(int n, const char* integrator, const char* scheme, const Row& r, const Comm& comm) {
+void print(int n, const char* scheme, const Row& r, const Comm& comm) {
   const double cells = std::pow(static_cast<double>(n), D);
   const double k = 1e6 / cells;
   const StepStats& s = r.st;
   const double staged = s.advection_s + s.mac_s + s.helmholtz_s + s.projection_s + s.pressure_s;
   if (comm.rank() != 0) return;
   std::printf(
-      "| %dD %d^%d | %s | %.0f | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %d / %d "
+      "| %dD %d^%d | %.0f | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %d / %d "
       "/ %d "
       "/ %d |\n",
-      D, n, D, integrator, cells, scheme, r.wall * k, r.cpu * k, s.advection_s * k, s.mac_s * k,
-      s.helmholtz_s * k, s.projection_s * k, s.pressure_s * k, (r.wall - staged) * k, s.ghost_s * k,
-      s.mac_iterations, s.helmholtz_iterations, s.projection_iterations, s.pressure_iterations);
+      D, n, D, cells, scheme, r.wall * k, r.cpu * k, s.advection_s * k, s.mac_s * k, s.helmholtz_s * k,
+      s.projection_s * k, s.pressure_s * k, (r.wall - staged) * k, s.ghost_s * k, s.mac_iterations,
+      s.helmholtz_iterations, s.projection_iterations, s.pressure_iterations);
   std::fflush(stdout);
 }
 
 template <int D>
-void run_and_print(int n, const char* only, int steps, const Comm& comm, const std::string& which) {
+void run_and_print(int n, const char* only, int steps, const Comm& comm) {
   for (const Scheme& sc : kSchemes) {
     if (only && std::strcmp(only, sc.name) != 0) continue;
-    if (which != "hierarchy") print<D>(n, "level", sc.name, run<D>(n, sc.scheme, steps, comm, false), comm);
-    if (which != "level") print<D>(n, "hierarchy", sc.name, run<D>(n, sc.scheme, steps, comm, true), comm);
+    print<D>(n, sc.name, run<D>(n, sc.scheme, steps, comm), comm);
   }
 }
 
@@ -181,14 +174,13 @@ int main(int argc, char** argv) {
     const int dim = std::atoi(argv[1]), n = std::atoi(argv[2]);
     const char* only = argc >= 4 && std::strcmp(argv[3], "all") != 0 ? argv[3] : nullptr;
     const int steps = argc >= 5 ? std::atoi(argv[4]) : 5;
-    const std::string which = argc >= 6 ? argv[5] : "both";
     if (dim == 2)
-      run_and_print<2>(n, only, steps, comm, which);
+      run_and_print<2>(n, only, steps, comm);
     else
-      run_and_print<3>(n, only, steps, comm, which);
+      run_and_print<3>(n, only, steps, comm);
     return 0;
   }
-  for (int n : {128, 256}) run_and_print<2>(n, nullptr, 5, comm, "both");
-  for (int n : {32, 64}) run_and_print<3>(n, nullptr, 5, comm, "both");
+  for (int n : {128, 256}) run_and_print<2>(n, nullptr, 5, comm);
+  for (int n : {32, 64}) run_and_print<3>(n, nullptr, 5, comm);
   return 0;
 }

@@ -6,6 +6,7 @@
 // t^{n+½} at the cell centres of every level.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "drivers/Expression.h"
 #include "drivers/FluidOutputs.h"
 #include "drivers/FluidScene.h"
+#include "drivers/Ghia.h"
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
@@ -48,6 +50,21 @@ class FormulaForce : public ForceSource<D> {
  private:
   VectorExpression<D> f_;
 };
+
+// The modules of flow.diagnostics; without the key, "errors" when an exact solution is given.
+const std::vector<std::string> kDiagnostics = {"errors", "flux", "ghia", "kinetic_energy", "divergence"};
+std::vector<std::string> diagnostics(const Scene& scene) {
+  if (scene.is_set("flow.diagnostics")) return scene.get_strings("flow.diagnostics");
+  if (!scene.get_strings("flow.exact_u").empty()) return {"errors"};
+  return {};
+}
+
+// The cavity's Reynolds number for "ghia": ρ U L / μ with U = flow.speed and L the side.
+double reynolds(const Scene& scene) {
+  const auto lo = scene.get_doubles("domain.lo"), hi = scene.get_doubles("domain.hi");
+  return scene.get_double("fluid.rho") * scene.get_double("flow.speed") * (hi[0] - lo[0]) /
+         scene.get_double("fluid.mu");
+}
 
 template <int D>
 void run_fluid(const Scene& scene, RunContext& ctx) {
@@ -94,7 +111,11 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   std::int64_t step = 0;
   double t = 0;
   const double change = advance_fluid<D>(scene, ctx, *ins, dt, scene.get_double("flow.steady_tol"), step, t);
-  if (ue) {
+  const std::vector<std::string> modules = diagnostics(scene);
+  const auto wants = [&](const char* m) {
+    return std::find(modules.begin(), modules.end(), m) != modules.end();
+  };
+  if (wants("errors")) {
     // p is p^{n+½}: compared at t − Δt/2 (both means removed); without flow.exact_p only u.
     const double tp = t - 0.5 * dt;
     const auto u_exact = [&](const std::array<double, D>& x, int c) { return (*ue)(x, c, t); };
@@ -107,6 +128,14 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
       ctx.summary().set_error("u", {e.u.L1, e.u.L2, e.u.max});
     }
   }
+  if (wants("flux"))
+    // The volume flux through every non-periodic side, along +axis (fluid/BoundaryFlux.h).
+    for (int a = 0; a < D; ++a)
+      for (int side = 0; side < 2 && !S.geom.periodic[a]; ++side)
+        ctx.summary().set_instrument("flux_" + face_name(a, side), ins->boundary_flux(a, side));
+  if constexpr (D == 2)
+    if (wants("ghia")) ghia_comparison(ctx, *ins, reynolds(scene));
+  if (wants("kinetic_energy")) ctx.summary().set_instrument("kinetic_energy", kinetic_energy<D>(*ins));
   if (scene.get_double("flow.steady_tol") > 0)
     ctx.summary().set_instrument("steady", change < scene.get_double("flow.steady_tol") ? 1.0 : 0.0);
 }
@@ -144,6 +173,35 @@ void validate_fluid(const Scene& scene) {
   if (!scene.get_string("flow.exact_p").empty() && scene.get_strings("flow.exact_u").empty())
     throw InputError(fmt::format("{}: flow.exact_p needs flow.exact_u (the errors are of u and p)",
                                  scene.where("flow.exact_p")));
+  for (const std::string& m : diagnostics(scene)) {
+    const std::string where = scene.where("flow.diagnostics");
+    if (std::find(kDiagnostics.begin(), kDiagnostics.end(), m) == kDiagnostics.end()) {
+      const std::string near = suggest(m, kDiagnostics);
+      throw InputError(fmt::format("{}: flow.diagnostics names '{}', which is no diagnostic{}; they are: {}",
+                                   where, m, near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
+                                   fmt::join(kDiagnostics, ", ")));
+    }
+    if (m == "errors" && scene.get_strings("flow.exact_u").empty())
+      throw InputError(fmt::format(
+          "{}: flow.diagnostics asks for \"errors\", which need the exact solution flow.exact_u", where));
+    if (m == "ghia") {
+      const auto lo = scene.get_doubles("domain.lo"), hi = scene.get_doubles("domain.hi");
+      const auto per = scene.get_bools("domain.periodic");
+      const bool walled = std::none_of(per.begin(), per.end(), [](auto p) { return p != 0; });
+      if (scene.dim() != 2 || !walled ||
+          std::abs((hi[0] - lo[0]) - (hi[1] - lo[1])) > 1e-12 * (hi[0] - lo[0]))
+        throw InputError(fmt::format(
+            "{}: \"ghia\" compares a 2D square cavity (no periodic axis) with Ghia et al.'s tables; this "
+            "domain is not one",
+            where));
+      const double Re = reynolds(scene);
+      if (ghia_column(Re) < 0)
+        throw InputError(fmt::format(
+            "{}: \"ghia\" needs Reynolds number ρ·flow.speed·side/μ = 100, 400 or 1000 (the tables of Ghia "
+            "et al.); this scene has {:.6g}",
+            where, Re));
+    }
+  }
   if (scene.get_bool("flow.exact_boundary")) {
     for (int a = 0; a < scene.dim(); ++a)
       for (int s = 0; s < 2; ++s) {
@@ -186,6 +244,11 @@ RunnerInfo fluid_runner() {
           "flow.speed", 0.0, "cm/s",
           "velocity scale of the time step from time.cfl; 0: max|flow.u| at t = 0 over the level-0 cells")
           .in(Range::at_least(0)),
+      strings_key("flow.diagnostics", {},
+                  "what summary.json reports: errors (against flow.exact_u, flow.exact_p), flux (through "
+                  "every non-periodic side: flux_x_lo, ...), ghia (2D square lid cavity at Re 100, 400 or "
+                  "1000: ghia_max_dev_u, ...), kinetic_energy, divergence (max_div_u, always reported); "
+                  "empty: errors when flow.exact_u is given"),
       double_key("flow.steady_tol", 0.0, "cm/s^2",
                  "stop when max|Δu|/Δt falls below this (0: run to time.end)")
           .in(Range::at_least(0)),

@@ -159,27 +159,33 @@ double RunContext::wall_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-void check_run_options(const RunOptions& options) {
-  if (options.restart && !std::filesystem::exists(*options.restart))
-    throw InputError(fmt::format("--restart {}: no such checkpoint (checkpoints are under DIR/checkpoints/)",
-                                 options.restart->string()));
-  if (std::filesystem::exists(options.out_dir) && !std::filesystem::is_directory(options.out_dir))
-    throw InputError(
-        fmt::format("output directory {} exists and is not a directory; choose another with --out",
-                    options.out_dir.string()));
-  const auto earlier = run_outputs_in(options.out_dir);
-  if (!options.restart && !options.force && !earlier.empty()) {
-    std::string names;
-    for (const auto& n : earlier) names += (names.empty() ? "" : ", ") + n;
-    throw InputError(fmt::format(
-        "output directory {} holds an earlier run ({}): choose another with --out, or add --force to "
-        "replace it",
-        options.out_dir.string(), names));
+void check_run_options(const RunOptions& options, Comm comm) {
+  // Rank 0 looks at the file system and decides for every rank: another rank looking for itself
+  // might see the outputs rank 0 has begun to write.
+  std::string refusal;
+  if (comm.rank() == 0) {
+    if (options.restart && !std::filesystem::exists(*options.restart)) {
+      refusal = fmt::format("--restart {}: no such checkpoint (checkpoints are under DIR/checkpoints/)",
+                            options.restart->string());
+    } else if (std::filesystem::exists(options.out_dir) && !std::filesystem::is_directory(options.out_dir)) {
+      refusal = fmt::format("output directory {} exists and is not a directory; choose another with --out",
+                            options.out_dir.string());
+    } else if (const auto earlier = run_outputs_in(options.out_dir);
+               !options.restart && !options.force && !earlier.empty()) {
+      std::string names;
+      for (const auto& n : earlier) names += (names.empty() ? "" : ", ") + n;
+      refusal = fmt::format(
+          "output directory {} holds an earlier run ({}): choose another with --out, or add --force to "
+          "replace it",
+          options.out_dir.string(), names);
+    }
   }
+  if (comm.any(!refusal.empty()))
+    throw InputError(refusal.empty() ? std::string("the run options were refused on rank 0") : refusal);
 }
 
 bool execute_run(const Scene& scene, const RunOptions& options, Comm comm) {
-  check_run_options(options);
+  check_run_options(options, comm);
   const RunnerInfo* info = find_runner(scene.kind());
   if (!info || !info->make)
     throw Error(fmt::format("no runner registered for scene kind '{}'", scene.kind()));

@@ -121,8 +121,8 @@ class RunContext {
 };
 
 // Checks the options: the restart exists, DIR is not a file, and DIR holds no earlier run unless this
-// is a restart or options.force. InputError otherwise (nothing written).
-void check_run_options(const RunOptions& options);
+// is a restart or options.force. InputError otherwise (nothing written). Collective: rank 0 decides.
+void check_run_options(const RunOptions& options, Comm comm = Comm());
 // Runs the scene. Returns false when the run was interrupted (SIGINT/SIGTERM) and stopped early after a
 // checkpoint. A run that fails (an Error) writes summary.json with "status": "failed", the error and
 // its last checkpoint, then rethrows; an InputError before the outputs were opened writes nothing.

@@ -330,7 +330,7 @@ template <int D>
 void INSHierarchyIntegrator<D>::step(double t, double dt) {
   stats_ = HierarchyStepStats{};
   {
-    // The advective Courant limit of INSLevelIntegrator::step on every level, before the state is
+    // The advective Courant limit on every level, before the state is
     // touched: one Δt serves all levels, so the finest spacing carrying a fast flow decides.
     const double cfl = courant_number(dt);
     if (!std::isfinite(cfl))
@@ -391,7 +391,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
   const int nl = h_.num_levels();
   // The divergences the projections remove are O(h²) small (for a Taylor–Green vortex, zero to
   // round-off): their solves also stop at a residual of rel_tol times the natural size of a
-  // divergence, |u|/h per cell (ρ/Δt times that for (2.53) and (2.55)), as in INSLevelIntegrator.
+  // divergence, |u|/h per cell (ρ/Δt times that for (2.53) and (2.55)).
   div_tol_ = options_.solver.rel_tol * divergence_scale();
   step_time_ = t;
   BoundaryState<D>& bs = *bs_;
@@ -433,7 +433,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
         stats_.helmholtz_iterations +=
             predictor_helmholtz(c, dt).solve(F(q_pred_), F(rhs_), th, c, c).iterations;
     }
-    // The pressure gradient and the force stay explicit, as in INSLevelIntegrator.
+    // The pressure gradient and the force stay explicit.
     for (int l = 0; l < nl; ++l) {
       axpby(1.0, fields_(q_pred_, l), 0, -0.5 * dt / rho, fields_(grad_, l), 0, fields_(q_pred_, l), 0, D);
       if (fringe)

@@ -1,36 +1,43 @@
-// INSHierarchyIntegrator<D>: the incompressible Navier–Stokes step of the paper §2.5 on every level
-// of a locally refined hierarchy at once (§2.6: one Δt for all levels, no subcycling), with the
-// Martin–Colella composite operators of CompositeOperators.h (NUMERICS §8.2):
-//   N^{n+½}   per level, ghosts by amr::fill_ghosts (quadratic CF interpolation); the advective face
-//             velocities are predicted per level, refluxed (coarse faces under a finer level take
-//             the fine average) and made divergence-free by ONE composite MAC projection; the face
-//             states are refluxed the same way, so a coarse cell at the interface sees the fine
-//             side's face data;
-//   u*        Crank–Nicolson (2.52), each component one composite Helmholtz solve (α = ρ/Δt, β = μ/2);
-//   u^{n+1} = P̃ u* (2.53), (2.48), one composite Poisson solve, G and D· composite;
-//   p^{n+½}   from (2.54)–(2.56), the same solves;
-// then covered cells of u and p take the average of the finer level. On one level the step is the
-// step of INSLevelIntegrator (the same kernels), up to the solvers' tolerance.
+// INSHierarchyIntegrator<D>: the incompressible Navier–Stokes step of the paper §2.5, cell-centred u
+// and p, on every level of a locally refined hierarchy at once (§2.6: one Δt for all levels, no
+// subcycling), or on one level (a uniform grid) — the one Navier–Stokes integrator of valveflow:
+//   N^{n+½}   explicit Godunov advection (§2.6; xsPPM7, PPM, centred or none), per level with ghosts
+//             by amr::fill_ghosts (quadratic coarse–fine interpolation); the advective face
+//             velocities are predicted to t^{n+½} per level, refluxed (coarse faces under a finer
+//             level take the fine average) and made discretely divergence-free by ONE composite MAC
+//             projection; the face states are refluxed the same way;
+//   u*        Crank–Nicolson with the lagged pressure gradient (2.52), each component one composite
+//             Helmholtz solve (α = ρ/Δt, β = μ/2);
+//   u^{n+1} = P̃ u*, the approximate projection of Lai (2.53), (2.48): one composite Poisson solve,
+//             G and D· composite (Martin–Colella, CompositeOperators.h, NUMERICS §8.2);
+//   ũ*        the same momentum solve without any pressure gradient (2.54);
+//   p^{n+½}   from L φ̃ = (ρ/Δt) D·ũ* and p = (I − (Δt/ρ)(μ/2) L) φ̃ (2.55), (2.56) — (2.55) is
+//             written in the paper without the factor ρ/Δt, which makes φ̃ a pressure; (2.56) needs
+//             it;
+// then covered cells of u and p take the average of the finer level. A one-level hierarchy solves
+// with CellPoisson (PFMG) and skips the composite machinery.
 //
 // The integrator is the data side of the hierarchy's regrid hooks: its fields live in a FieldSet
 // (new fine velocity cells by conservative quadratic refinement), and regrid() re-projects the
 // velocity once the new levels are made (DESIGN.md fluid/: "after a
 // regrid the interpolated velocity is projected again").
 //
-// Physical boundaries come from a VelocityBoundary through the BoundaryState shared with
-// INSLevelIntegrator, applied on every level with that level's geometry (a fine level may touch a
-// side or not): velocity ghosts beyond the sides (wide, for the Godunov stencils), the scalar
-// conditions in every composite solve (Helmholtz per component, φ and p Dirichlet on traction faces),
-// the Brown–Cortez–Minion correction on each level's boundary faces, and boundary face values of the
-// advective velocity and the advected states; with options.fringe_width > 0 the fringe force
-// (2.58)–(2.61) in the cells of every level within that many of its own cells of a prescribed-velocity
-// side, in the predictor and in the momentum solves as in INSLevelIntegrator.
+// Physical boundaries (VelocityBoundary.h, NUMERICS §9) come through BoundaryState, applied on every
+// level with that level's geometry (a fine level may touch a side or not): velocity ghosts beyond the
+// sides from the Dirichlet/traction data (wide, for the Godunov stencils); the scalar conditions in
+// every composite solve (Helmholtz per component; φ Neumann on velocity faces and Dirichlet on
+// traction faces: the increment p_b^{n+½} − p_b^{n−½} for (2.53), p_b^{n+½} for (2.55),
+// Yang–Prosperetti with ∂u_n/∂n = 0 on a zero-tangential-velocity face); the Brown–Cortez–Minion
+// correction u*·τ = u_b·τ + (Δt/ρ) ∂φ/∂τ from the lagged φ on each level's boundary faces; boundary
+// face values of the advective velocity and the advected states; with options.fringe_width > 0 the
+// fringe force (2.58)–(2.61) in the cells of every level within that many of its own cells of a
+// prescribed-velocity side, in the predictor and in the momentum solves.
 //
-// Time-step checks as in INSLevelIntegrator: the advective Courant number of every level on its own
-// finest spacing is checked before the step (InputError naming time.dt/time.cfl, state untouched), and
-// above INSOptions::implicit_predictor_above (νΔt/h² on the finest level) the predictor's viscous
-// term is a backward-Euler half step, one composite Helmholtz solve (2ρ/Δt − μL^comp) w = (2ρ/Δt) u
-// per component.
+// Time-step checks: the advective Courant number of every level on its own finest spacing is checked
+// before the step (InputError naming time.dt/time.cfl, state untouched), and above
+// INSOptions::implicit_predictor_above (νΔt/h² on the finest level) the predictor's viscous term is a
+// backward-Euler half step, one composite Helmholtz solve (2ρ/Δt − μL^comp) w = (2ρ/Δt) u per
+// component.
 //
 // Other layers join the step through the extension points of StepExtensions.h (force sources, step
 // observers, regrid and checkpoint participants) and boundary models on regions
@@ -48,11 +55,14 @@
 #include "amr/FieldSet.h"
 #include "amr/Hierarchy.h"
 #include "fluid/Advection.h"
+#include "fluid/BoundaryFlux.h"
 #include "fluid/BoundaryState.h"
+#include "fluid/CellPoisson.h"
 #include "fluid/CompositePoisson.h"
 #include "fluid/FaceField.h"
-#include "fluid/INSLevelIntegrator.h"
+#include "fluid/INSOptions.h"
 #include "fluid/StepExtensions.h"
+#include "fluid/VelocityBoundary.h"
 
 namespace valveflow::fluid {
 
@@ -83,7 +93,8 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   ~INSHierarchyIntegrator() override;
 
   // u^0 (and p^0 when given) on every existing level, and on levels made later from scratch. With
-  // no p0 the first step finds the initial pressure iteratively (§2.5), as INSLevelIntegrator does.
+  // no p0 the first step finds the initial pressure iteratively (§2.5): it is repeated
+  // INSOptions::initial_pressure_iterations times with the last p^{½} as p^{−½}.
   void initialize(const VectorFunction& u0, const ScalarFunction& p0 = {});
   void set_tagger(Tagger t) { tagger_ = std::move(t); }
 
@@ -180,7 +191,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   int u_, p_, q_pred_, u_star_, u_tilde_, rhs_, N_, N_now_, N_prev_, grad_, lap_, div_, phi_, u0_;
   std::vector<FaceField<D>> u_adv_;  // per level
   // Godunov: the normal states of q_pred per level and patch, traced once and upwinded twice (by the
-  // predicted, then by the projected advective velocity), as INSLevelIntegrator does.
+  // predicted, then by the projected advective velocity).
   std::vector<std::vector<NormalStates<D>>> normal_;
   VectorFunction u_init_;
   ScalarFunction p_init_;
@@ -190,7 +201,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   HierarchyStepStats stats_;
   std::unique_ptr<CompositePoisson<D>> poisson_;
   std::array<std::unique_ptr<CompositePoisson<D>>, D> helmholtz_;  // per component (one when periodic)
-  // Physical boundaries (shared with INSLevelIntegrator); lagged φ of (2.53) and (2.55) for the
+  // Physical boundaries; lagged φ of (2.53) and (2.55) for the
   // tangential correction.
   std::unique_ptr<BoundaryState<D>> bs_;
   int phi_inc_ = -1, phi_full_ = -1;

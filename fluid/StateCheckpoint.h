@@ -1,6 +1,5 @@
-// Reading the integrators' checkpointed state (INSLevelIntegrator::restore,
-// INSHierarchyIntegrator::restore): the checks that the file holds what the integrator wrote, with
-// InputErrors that name the file.
+// Reading the integrator's checkpointed state (INSHierarchyIntegrator::restore): the checks that
+// the file holds what the integrator wrote, with InputErrors that name the file.
 #pragma once
 
 #include <string>

@@ -1,6 +1,8 @@
 // The `fluid` scene kind, a flow composed of formulas: the Taylor–Green scenes written as formulas give
 // the errors of their C++ kinds (periodic, and with the exact velocity on the walls); a forced flow
-// whose force is a formula converges at second order; bad formulas are input errors that name the key.
+// whose force is a formula converges at second order; the lid cavity composed of a velocity region and
+// the "ghia" diagnostic is the lid_cavity kind's run to the last bit; the "flux" diagnostic measures
+// the Poiseuille flux; bad formulas and diagnostics are input errors that name the key.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -42,6 +44,12 @@ TEST(FluidKind, DirichletTaylorGreenAsFormulasGivesTheErrorsOfItsKind) {
               run_summary("fluid_taylor_green_dirichlet_2d", "--set grid.n=32", dir / "b"));
 }
 
+TEST(FluidKind, EthierSteinmanAsFormulasGivesTheErrorsOfItsKind) {
+  TempDir dir;
+  same_errors(run_summary("ethier_steinman_3d", "--set grid.n=8", dir / "a"),
+              run_summary("fluid_ethier_steinman_3d", "--set grid.n=8", dir / "b"));
+}
+
 TEST(FluidKind, AForceGivenAsAFormulaConvergesAtSecondOrder) {
   TempDir dir;
   const std::string a = run_summary("fluid_forced_vortex_2d", "--set grid.n=64", dir / "a"),
@@ -71,7 +79,13 @@ TEST(FluidKind, BadFormulasAreInputErrorsNamingTheKeyAndNothingIsWritten) {
        {Case{"\"flow.u=['sin(x', '0']\"", "flow.u[0]"}, Case{"\"flow.force=['0', 'nuu*x']\"", "did you mean"},
         Case{"\"flow.exact_u=['x', 'z']\"", "flow.exact_u[1]"},
         Case{"flow.exact_boundary=true --set flow.exact_u=[]", "flow.exact_boundary"},
-        Case{"\"flow.u=['0', '0', '0']\"", "flow.u"}}) {
+        Case{"\"flow.u=['0', '0', '0']\"", "flow.u"},
+        Case{"\"flow.diagnostics=['erors']\"", "did you mean 'errors'"},
+        Case{"\"flow.diagnostics=['errors']\" --set flow.exact_u=[] --set flow.exact_p=''",
+             "need the exact solution"},
+        Case{"\"flow.diagnostics=['ghia']\"", "square cavity"},
+        Case{"\"flow.diagnostics=['ghia']\" --set domain.periodic=[false,false] --set flow.speed=2.5",
+             "Reynolds number"}}) {
     const auto out = dir / "out";
     std::string err;
     for (const char* verb : {"check", "run"}) {
@@ -83,4 +97,40 @@ TEST(FluidKind, BadFormulasAreInputErrorsNamingTheKeyAndNothingIsWritten) {
     }
     EXPECT_FALSE(std::filesystem::exists(out)) << k.set;
   }
+}
+
+TEST(FluidKind, LidCavityComposedOfModulesIsTheLidCavityKindsRunToTheBit) {
+  TempDir dir;
+  const std::string sets = "--set grid.n=32 --set time.end=2";
+  const std::string a = run_summary("lid_cavity_2d", sets, dir / "a"),
+                    b = run_summary("fluid_lid_cavity_2d", sets, dir / "b");
+  EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
+  for (const char* k : {"ghia_max_dev_u", "ghia_max_dev_v", "ghia_rms_dev_u", "ghia_rms_dev_v"}) {
+    EXPECT_GT(json_number(b, k), 0) << k;
+    EXPECT_EQ(json_number(a, k), json_number(b, k)) << k;
+  }
+  EXPECT_EQ(slurp(dir / "a" / "probe_u_vertical.csv"), slurp(dir / "b" / "probe_u_vertical.csv"));
+  EXPECT_GT(json_number(b, "kinetic_energy"), 0);
+}
+
+TEST(FluidKind, TheFluxDiagnosticMeasuresThePoiseuilleFlux) {
+  // The channel of poiseuille_channel_2d (pressure drop 2 over length 2, height 1, μ = 1, traction at
+  // x = 0 and x = 2), composed: its steady flux is G H³/12μ = 1/12 through both ends, 0 through the walls.
+  TempDir dir;
+  const auto scene = dir.write(
+      "channel.toml",
+      "scene = \"fluid\"\ndim = 2\n[domain]\nlo = [0.0, 0.0]\nhi = [2.0, 1.0]\nperiodic = [false, false]\n"
+      "[grid]\nn = 32\n[time]\nend = 3.0\ndt = 0.01\n[fluid]\nmu = 1.0\nadvection = \"none\"\n"
+      "[flow]\nspeed = 0.25\nsteady_tol = 1e-5\ndiagnostics = [\"flux\"]\n"
+      "[boundary.x_lo]\nkind = \"pressure\"\npressure = 2.0\n[boundary.x_hi]\nkind = \"pressure\"\n"
+      "pressure = 0.0\n");
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene.string() + " --out " + (dir / "out").string()), 0);
+  const std::string s = slurp(dir / "out" / "summary.json");
+  const double Q = 1.0 / 12;
+  // 16 cells across: the flux of the discrete parabola is within 1% of Q (second order, measured in
+  // test_boundary_scenes.cpp), the same through both ends to the steady residual.
+  EXPECT_NEAR(json_number(s, "flux_x_lo"), Q, 0.01 * Q);
+  EXPECT_NEAR(json_number(s, "flux_x_hi"), json_number(s, "flux_x_lo"), 1e-6 * Q);
+  EXPECT_NEAR(json_number(s, "flux_y_lo"), 0, 1e-12);
+  EXPECT_NEAR(json_number(s, "flux_y_hi"), 0, 1e-12);
 }

@@ -1,13 +1,13 @@
 // The exact 2D Taylor–Green vortex on a periodic level (ν = 0.01, unit square) and a run of
-// INSLevelIntegrator to a given time at CFL 0.5, with its errors: the measure of test_taylor_green.cpp
-// and test_taylor_green_long.cpp.
+// INSHierarchyIntegrator (one level) to a given time at CFL 0.5, with its errors: the measure of
+// test_taylor_green.cpp and test_taylor_green_long.cpp.
 #pragma once
 
 #include <cmath>
 
 #include "fluid/FlowErrors.h"
-#include "fluid/INSLevelIntegrator.h"
 #include "fluid_levels.h"
+#include "one_level_ins.h"
 #include "taylor_green_exact.h"
 
 namespace valveflow::fluid::testing::tg_level {
@@ -21,7 +21,7 @@ inline Errors run(int n, AdvectionScheme scheme, double t_end) {
   INSOptions opts;
   opts.scheme = scheme;
   opts.solver.rel_tol = 1e-10;
-  INSLevelIntegrator<2> ins(L, props, opts);
+  valveflow::fluid::testing::OneLevelINS<2> ins(L, props, opts);
   ins.initialize([](const auto& x, int c) { return tg_u(x, c, 0.0); });
   const double h = 1.0 / n;
   const int steps = static_cast<int>(std::ceil(t_end / (0.5 * h)));

@@ -9,8 +9,8 @@
 
 #include "amr/Error.h"
 #include "fluid/FlowErrors.h"
-#include "fluid/INSLevelIntegrator.h"
 #include "hypre_env.h"
+#include "one_level_ins.h"
 #include "taylor_green_walls.h"
 
 using namespace valveflow;
@@ -35,7 +35,7 @@ double inflow_deviation(int fringe, int w, int steps) {
   const VelocityBoundary<2> bc = fringe_channel_boundary(L.geom);
   INSOptions opts;
   opts.fringe_width = fringe;
-  INSLevelIntegrator<2> ins(L, FluidProperties{1.0, 0.01}, opts, bc);
+  valveflow::fluid::testing::OneLevelINS<2> ins(L, FluidProperties{1.0, 0.01}, opts, bc);
   ins.initialize([](const std::array<double, 2>&, int) { return 0.0; });
   const double dt = 0.5 / 16;
   for (int s = 0; s < steps; ++s) ins.step(s * dt, dt);
@@ -60,7 +60,7 @@ std::array<double, 2> taylor_green_errors(int n, int fringe) {
   const VelocityBoundary<2> bc = tg_walls_boundary(L.geom);
   INSOptions opts;
   opts.fringe_width = fringe;
-  INSLevelIntegrator<2> ins(L, FluidProperties{1.0, nu}, opts, bc);
+  valveflow::fluid::testing::OneLevelINS<2> ins(L, FluidProperties{1.0, nu}, opts, bc);
   ins.initialize([](const auto& x, int c) { return u_exact(x, c, 0.0); });
   const double t_end = 0.125, h = 1.0 / n;
   const int steps = static_cast<int>(std::ceil(t_end / (0.5 * h)));

@@ -9,7 +9,6 @@
 #include <cstdio>
 
 #include "amr/Error.h"
-#include "fluid/INSLevelIntegrator.h"
 #include "hypre_env.h"
 #include "ins_boundary_setup.h"
 

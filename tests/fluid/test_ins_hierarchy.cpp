@@ -1,12 +1,11 @@
 // The Navier–Stokes step on a locally refined hierarchy (INSHierarchyIntegrator) against the exact 2D
-// Taylor–Green vortex: on one level it is the step of INSLevelIntegrator to solver tolerance; on 2 and
-// 3 levels (ratios 4 and 2) the composite errors converge as the whole hierarchy is refined; a
-// regrid followed by the re-projection.
+// Taylor–Green vortex: on one level it keeps the errors recorded when the retired one-level integrator agreed
+// with it; on 2 and 3 levels (ratios 4 and 2) the composite errors converge as the whole hierarchy is
+// refined; a regrid followed by the re-projection.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
-#include "fluid/INSLevelIntegrator.h"
 #include "hypre_env.h"
 #include "ins_hierarchy_setup.h"
 
@@ -70,34 +69,28 @@ void expect_second_order(const Config<2>& c) {
 
 }  // namespace
 
-TEST(INSHierarchy, OneLevelAgreesWithTheLevelIntegrator) {
-  for (AdvectionScheme scheme : {AdvectionScheme::centered, AdvectionScheme::godunov_xsppm7}) {
+// The one-level step's errors on the periodic vortex (32², t = 0.1, CFL 0.5), recorded when the
+// retired one-level integrator (a separate implementation of the same step) agreed with this one to
+// 1e-8 in u and 1e-7 in p: a change of the step that moves them by more than the solvers' tolerance
+// fails here, beside the convergence tests that catch a change of order.
+TEST(INSHierarchy, OneLevelStepKeepsItsRecordedErrors) {
+  struct Recorded {
+    AdvectionScheme scheme;
+    double u2, p2, div;
+  };
+  for (const Recorded& rec :
+       {Recorded{AdvectionScheme::centered, 1.566495506702e-04, 6.003570411704e-03, 5.590008e-04},
+        Recorded{AdvectionScheme::godunov_xsppm7, 2.528382114092e-04, 3.967288267315e-03, 3.510753e-03}}) {
     Config<2> c;
     c.n0 = 32;
-    TGRun r = tg_setup(c, 1, scheme, 0.1);
-    INSLevelIntegrator<2> lev(r.h->level(0), FluidProperties{1.0, tg_nu}, tg_options(scheme));
-    lev.initialize([](const auto& x, int comp) { return tg_u(x, comp, 0.0); });
-    for (int s = 0; s < r.steps; ++s) {
-      r.ins->step(s * r.dt, r.dt);
-      lev.step(s * r.dt, r.dt);
-    }
-    const LevelData<2>& u = r.ins->fields()(r.ins->velocity_field(), 0);
-    const LevelData<2>& p = r.ins->fields()(r.ins->pressure_field(), 0);
-    const double pm = p.sum(0) / (32 * 32), plm = lev.pressure().sum(0) / (32 * 32);
-    double du = 0, dp = 0, umax = 0;
-    for (int li = 0; li < u.num_local(); ++li)
-      for_each_cell(u.patch(li).box(), [&](const IntVect<2>& i) {
-        for (int comp = 0; comp < 2; ++comp) {
-          du = std::max(du, std::abs(u.patch(li)(i, comp) - lev.velocity().patch(li)(i, comp)));
-          umax = std::max(umax, std::abs(u.patch(li)(i, comp)));
-        }
-        dp = std::max(dp, std::abs((p.patch(li)(i) - pm) - (lev.pressure().patch(li)(i) - plm)));
-      });
-    std::printf("scheme %d: %d steps, max|du| %.2e max|dp| %.2e\n", static_cast<int>(scheme), r.steps, du,
-                dp);
-    EXPECT_GT(umax, 0.5);
-    EXPECT_LT(du, 1e-8);
-    EXPECT_LT(dp, 1e-7);
+    TGRun r = tg_setup(c, 1, rec.scheme, 0.1);
+    for (int s = 0; s < r.steps; ++s) r.ins->step(s * r.dt, r.dt);
+    const TGErrors e = tg_errors(*r.ins, 0.1, r.dt);
+    std::printf("scheme %d: %d steps, u L2 %.12e p L2 %.12e max|D.u| %.6e\n", static_cast<int>(rec.scheme),
+                r.steps, e.u.L2, e.p.L2, e.div);
+    EXPECT_NEAR(e.u.L2, rec.u2, 1e-6 * rec.u2);
+    EXPECT_NEAR(e.p.L2, rec.p2, 1e-6 * rec.p2);
+    EXPECT_NEAR(e.div, rec.div, 1e-3 * rec.div + 1e-12);
   }
 }
 

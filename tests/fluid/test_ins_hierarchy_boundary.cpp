@@ -1,13 +1,12 @@
 // The Navier–Stokes step on hierarchies with physical boundaries (INSHierarchyIntegrator with a
-// VelocityBoundary): on one level it is INSLevelIntegrator's step to solver tolerance (walls, an
-// inflow region, a traction side); the exact Taylor–Green vortex with its velocity on every side of
-// [0,1]² converges at second order on 2 levels, with the fine box at a corner (touching two walls)
-// and in the interior, ratio 2 and 4.
+// VelocityBoundary): on one level it keeps the numbers recorded when it agreed with the retired
+// one-level integrator (walls, an inflow region, a traction side); the exact Taylor–Green vortex with its
+// velocity on every side of [0,1]² converges at second order on 2 levels, with the fine box at a corner
+// (touching two walls) and in the interior, ratio 2 and 4.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
-#include "fluid/INSLevelIntegrator.h"
 #include "hypre_env.h"
 #include "ins_boundary_setup.h"
 
@@ -29,22 +28,18 @@ Config<2> two_levels(int R, bool at_wall) {
   return c;
 }
 
-// The uniform grid of n cells with the level integrator: the reference the AMR errors are set against.
+// The uniform grid of n cells: the reference the AMR errors are set against.
 TGDErrors uniform_errors(int n, double t_end) {
   Config<2> c;
   c.n0 = n;
   auto h = make_hierarchy(c, 1);
-  INSLevelIntegrator<2> ins(h->level(0), FluidProperties{1.0, tg_walls_nu}, tgd_options(),
-                            tg_walls_boundary(h->geometry(0)));
+  INSHierarchyIntegrator<2> ins(*h, FluidProperties{1.0, tg_walls_nu}, tgd_options(),
+                                tg_walls_boundary(h->geometry(0)));
   ins.initialize([](const auto& x, int comp) { return tg_walls_u(x, comp, 0.0); });
   const int steps = static_cast<int>(std::ceil(t_end / (0.5 / n) - 1e-9));
   const double dt = t_end / steps;
   for (int s = 0; s < steps; ++s) ins.step(s * dt, dt);
-  INSHierarchyIntegrator<2> wrap(*h, FluidProperties{1.0, tg_walls_nu}, tgd_options(),
-                                 tg_walls_boundary(h->geometry(0)));
-  wrap.fields()(wrap.velocity_field(), 0).copy_from(ins.velocity(), 0, 0, 2);
-  wrap.fields()(wrap.pressure_field(), 0).copy_from(ins.pressure(), 0, 0, 1);
-  TGDErrors e = tgd_errors(wrap, t_end, dt);
+  TGDErrors e = tgd_errors(ins, t_end, dt);
   e.div = ins.max_divergence();
   return e;
 }
@@ -72,41 +67,36 @@ void expect_second_order(const Config<2>& c, double t_end) {
 
 }  // namespace
 
-TEST(INSHierarchyBoundary, OneLevelAgreesWithTheLevelIntegratorWithWallsInflowAndTraction) {
+// Walls, an inflow region and a traction side on 32², 8 steps: max|u|, max|p| and the sums of |u| and
+// |p| over the cells, recorded when the retired one-level integrator agreed with this step to 1e-7
+// (u) and 1e-6 (p) of their maxima.
+TEST(INSHierarchyBoundary, OneLevelStepWithWallsInflowAndTractionKeepsItsRecordedState) {
   Config<2> c;
   c.n0 = 32;
   auto h = make_hierarchy(c, 1);
   const double dt = 0.25 / 32;
   INSHierarchyIntegrator<2> H(*h, FluidProperties{1.0, 0.02}, tgd_options(), mixed_boundary(h->geometry(0)));
-  INSLevelIntegrator<2> L(h->level(0), FluidProperties{1.0, 0.02}, tgd_options(),
-                          mixed_boundary(h->geometry(0)));
-  const auto u0 = [](const std::array<double, 2>& x, int comp) {
-    return comp == 0 ? 4 * x[1] * (1 - x[1]) * 0.5 : 0.0;
-  };
-  H.initialize(u0);
-  L.initialize(u0);
-  for (int s = 0; s < 8; ++s) {
-    H.step(s * dt, dt);
-    L.step(s * dt, dt);
-  }
+  H.initialize(
+      [](const std::array<double, 2>& x, int comp) { return comp == 0 ? 4 * x[1] * (1 - x[1]) * 0.5 : 0.0; });
+  for (int s = 0; s < 8; ++s) H.step(s * dt, dt);
   const LevelData<2>& u = H.fields()(H.velocity_field(), 0);
   const LevelData<2>& p = H.fields()(H.pressure_field(), 0);
-  double du = 0, dp = 0, umax = 0, pmax = 0;
+  double umax = 0, pmax = 0, usum = 0, psum = 0;
   for (int li = 0; li < u.num_local(); ++li)
     for_each_cell(u.patch(li).box(), [&](const IntVect<2>& i) {
       for (int k = 0; k < 2; ++k) {
-        du = std::max(du, std::abs(u.patch(li)(i, k) - L.velocity().patch(li)(i, k)));
         umax = std::max(umax, std::abs(u.patch(li)(i, k)));
+        usum += std::abs(u.patch(li)(i, k));
       }
-      dp = std::max(dp, std::abs(p.patch(li)(i) - L.pressure().patch(li)(i)));
       pmax = std::max(pmax, std::abs(p.patch(li)(i)));
+      psum += std::abs(p.patch(li)(i));
     });
-  std::printf("max|u| %.3e max|p| %.3e  |du| %.3e |dp| %.3e  div %.3e %.3e\n", umax, pmax, du, dp,
-              H.max_divergence(), L.max_divergence());
-  EXPECT_GT(umax, 0.3);
-  EXPECT_GT(pmax, 1e-3);
-  EXPECT_LT(du, 1e-7 * umax);
-  EXPECT_LT(dp, 1e-6 * pmax);
+  std::printf("max|u| %.12e max|p| %.12e  sum|u| %.12e sum|p| %.12e  div %.3e\n", umax, pmax, usum, psum,
+              H.max_divergence());
+  EXPECT_NEAR(umax, 9.932253605005e-01, 1e-7 * umax);
+  EXPECT_NEAR(pmax, 2.533934243078e-01, 1e-6 * pmax);
+  EXPECT_NEAR(usum, 3.748438184830e+02, 1e-7 * usum);
+  EXPECT_NEAR(psum, 3.471544512600e+01, 1e-6 * psum);
 }
 
 TEST(INSHierarchyBoundary, TaylorGreenDirichletSecondOrderFineBoxAtTheWallsRatio2) {
@@ -161,7 +151,7 @@ TEST(INSHierarchyBoundary, PoiseuilleChannelOnTwoLevelsHasSecondOrderFlux) {
 }
 
 TEST(INSHierarchyBoundary, AGivenInitialPressureIsAlsoTheFirstLaggedPhiOnEveryLevel) {
-  // As for INSLevelIntegrator (test_taylor_green_dirichlet.cpp): initialize(u0, p0) makes p0 the
+  // As on one level (test_taylor_green_dirichlet.cpp): initialize(u0, p0) makes p0 the
   // first lagged φ̃ of the tangential correction on every level, covered cells averaged like p.
   // Two levels (fine box at the walls x, y = 0), one step from the exact state. Measured at scale 2:
   // p^{½} L1 8.75e-3 with φ̃ = p0, 1.09e-2 with φ̃ = 0, 8.92e-3 from the iterated start.

@@ -1,4 +1,4 @@
-// The time-step checks of INSHierarchyIntegrator, as INSLevelIntegrator has them: the advective
+// The time-step checks of INSHierarchyIntegrator: the advective
 // Courant number on each level's own spacing, the refusal of a Δt past max_cfl before the state is
 // touched, and the implicit viscous term of the predictor above INSOptions::implicit_predictor_above.
 #include <gtest/gtest.h>

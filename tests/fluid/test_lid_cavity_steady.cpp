@@ -8,8 +8,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "fluid/INSLevelIntegrator.h"
 #include "hypre_env.h"
+#include "one_level_ins.h"
 
 using namespace valveflow;
 using namespace valveflow::amr;
@@ -35,7 +35,7 @@ Settling settle(AdvectionScheme scheme, double Re, int n, double cfl, double tol
   INSOptions opts;
   opts.scheme = scheme;
   opts.solver.rel_tol = 1e-10;
-  INSLevelIntegrator<2> ins(L, FluidProperties{1.0, 1.0 / Re}, opts, bc);
+  valveflow::fluid::testing::OneLevelINS<2> ins(L, FluidProperties{1.0, 1.0 / Re}, opts, bc);
   ins.initialize([](const auto&, int) { return 0.0; });
   const double dt = cfl / n;  // lid speed 1, h = 1/n
   LevelData<2> prev(L.layout, L.owners, 2, 0, L.comm);

@@ -8,8 +8,8 @@
 #include <cstdio>
 
 #include "amr/Error.h"
-#include "fluid/INSLevelIntegrator.h"
 #include "hypre_env.h"
+#include "one_level_ins.h"
 
 using namespace valveflow;
 using namespace valveflow::amr;
@@ -40,7 +40,7 @@ Result run(int ny, AdvectionScheme scheme) {
   }
   INSOptions opts;
   opts.scheme = scheme;
-  INSLevelIntegrator<2> ins(L, FluidProperties{1.0, mu}, opts, bc);
+  valveflow::fluid::testing::OneLevelINS<2> ins(L, FluidProperties{1.0, mu}, opts, bc);
   ins.initialize([](const auto&, int) { return 0.0; });
   // Δt ∝ h: Crank–Nicolson damps the stiffest modes of the impulsive start by (1 − νΔt/h²)/(1 + νΔt/h²) per
   // step only, so a fixed Δt would leave them ringing on the finer grids.

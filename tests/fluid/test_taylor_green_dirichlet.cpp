@@ -9,8 +9,8 @@
 
 #include "amr/Error.h"
 #include "fluid/FlowErrors.h"
-#include "fluid/INSLevelIntegrator.h"
 #include "hypre_env.h"
+#include "one_level_ins.h"
 #include "taylor_green_walls.h"
 
 using namespace valveflow;
@@ -46,7 +46,7 @@ Errors run(int n, double t_end, std::array<double, 2> lo = {0, 0}, bool exact_p0
   const Level<2> L = square(n, lo);
   INSOptions opts;
   opts.solver.rel_tol = 1e-10;
-  INSLevelIntegrator<2> ins(L, FluidProperties{1.0, nu}, opts, tg_walls_boundary(L.geom));
+  valveflow::fluid::testing::OneLevelINS<2> ins(L, FluidProperties{1.0, nu}, opts, tg_walls_boundary(L.geom));
   const double h = 1.0 / n;
   const int steps = t_end > 0 ? static_cast<int>(std::ceil(t_end / (0.5 * h))) : 1;
   const double dt = t_end > 0 ? t_end / steps : 0.5 * h;

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "amr/Error.h"
-#include "fluid/INSLevelIntegrator.h"
 #include "hypre_env.h"
+#include "one_level_ins.h"
 
 using namespace valveflow;
 using namespace valveflow::amr;
@@ -75,7 +75,7 @@ TEST(VelocityBoundary, RejectsARegionOutsideItsSideAndANetFluxThroughAClosedBox)
   EXPECT_NO_THROW(closed.validate());
 }
 
-TEST(INSLevelIntegratorStability, ReportsADtPastTheCflLimitBeforeAnyNaN) {
+TEST(OneLevelStability, ReportsADtPastTheCflLimitBeforeAnyNaN) {
   Level<2> L;
   L.geom = box16();
   L.layout = Layout<2>(BoxList<2>{L.geom.domain});
@@ -85,7 +85,7 @@ TEST(INSLevelIntegratorStability, ReportsADtPastTheCflLimitBeforeAnyNaN) {
   top.velocity = [](const std::array<double, 2>&, int c, double) { return c == 0 ? 1.0 : 0.0; };
   top.key = "lid";
   lid.add(1, 1, top);
-  INSLevelIntegrator<2> ins(L, FluidProperties{1.0, 0.01}, INSOptions{}, lid);
+  valveflow::fluid::testing::OneLevelINS<2> ins(L, FluidProperties{1.0, 0.01}, INSOptions{}, lid);
   ins.initialize([](const std::array<double, 2>& x, int c) { return c == 0 ? x[1] : 0.0; });
   EXPECT_NO_THROW(ins.step(0.0, 0.01));
   try {
@@ -95,6 +95,8 @@ TEST(INSLevelIntegratorStability, ReportsADtPastTheCflLimitBeforeAnyNaN) {
     EXPECT_NE(std::string(e.what()).find("time.dt"), std::string::npos) << e.what();
   }
   for (int c = 0; c < 2; ++c) EXPECT_TRUE(std::isfinite(ins.velocity().max_abs(c)));
-  EXPECT_THROW((INSLevelIntegrator<2>(L, FluidProperties{0.0, 0.01}, INSOptions{}, lid)), InputError);
-  EXPECT_THROW((INSLevelIntegrator<2>(L, FluidProperties{1.0, -1.0}, INSOptions{}, lid)), InputError);
+  EXPECT_THROW((valveflow::fluid::testing::OneLevelINS<2>(L, FluidProperties{0.0, 0.01}, INSOptions{}, lid)),
+               InputError);
+  EXPECT_THROW((valveflow::fluid::testing::OneLevelINS<2>(L, FluidProperties{1.0, -1.0}, INSOptions{}, lid)),
+               InputError);
 }
