@@ -92,6 +92,20 @@ const Level<D>& Hierarchy<D>::set_level(int l, const BoxList<D>& boxes,
 }
 
 template <int D>
+const Level<D>& Hierarchy<D>::set_level_owned(int l, const BoxList<D>& boxes, const Owners& owners) {
+  if (owners.size() != boxes.size())
+    throw Error("Hierarchy::set_level_owned: " + std::to_string(owners.size()) + " owners for " +
+                std::to_string(boxes.size()) + " boxes");
+  for (int o : owners)
+    if (o < 0 || o >= comm_.size())
+      throw Error("Hierarchy::set_level_owned: owner " + std::to_string(o) + " is not a rank of " +
+                  std::to_string(comm_.size()));
+  set_level(l, boxes);
+  levels_[l].owners = owners;
+  return levels_[l];
+}
+
+template <int D>
 void Hierarchy<D>::truncate(int finest) {
   while (finest_level() > finest) levels_.pop_back();
 }
@@ -137,13 +151,22 @@ std::vector<IntVect<D>> gather_tags(const std::vector<IntVect<D>>& mine, Comm co
 template <int D>
 BoxList<D> Hierarchy<D>::boxes_from_tags(HierarchyHooks<D>& hooks, int l, const BoxList<D>* finer_new,
                                          double time) const {
-  if (l + 1 < static_cast<int>(params_.fixed_boxes.size()) && !params_.fixed_boxes[l + 1].empty())
-    return params_.fixed_boxes[l + 1];
+  const bool fixed =
+      l + 1 < static_cast<int>(params_.fixed_boxes.size()) && !params_.fixed_boxes[l + 1].empty();
   const Geometry<D>& g = geoms_[l];
   const int r = params_.ratios[l];
   std::vector<IntVect<D>> mine;
   hooks.tag_cells(l, mine, time);
   std::vector<IntVect<D>> tags = gather_tags(mine, comm_);
+  if (fixed) {
+    // Exactly the fixed boxes, unless the hooks tag cells too: then the boxes' cells are tags as well,
+    // and the level covers both.
+    if (tags.empty()) return params_.fixed_boxes[l + 1];
+    for (const Box<D>& b : params_.fixed_boxes[l + 1])
+      for_each_cell(b.coarsen(r), [&](const IntVect<D>& c) { tags.push_back(c); });
+    std::sort(tags.begin(), tags.end());
+    tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+  }
   // Tag buffer: grow each tag by tag_buffer cells.
   if (params_.tag_buffer > 0 && !tags.empty()) {
     std::vector<IntVect<D>> grown;

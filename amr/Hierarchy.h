@@ -36,7 +36,8 @@ struct HierarchyParams {
   int nesting_buffer = 2;   // level l+1 keeps this many level-l cells inside level l
   int tag_buffer = 1;       // tags are grown by this many cells before clustering
   // fixed_boxes[l] (level-l index space, l >= 1): when non-empty, level l is exactly these boxes
-  // (level-by-level refinement studies). Checked by the constructor.
+  // (level-by-level refinement studies), or, when the hooks tag cells of level l−1 too, these boxes
+  // and the tagged cells, clustered together. Checked by the constructor.
   std::vector<BoxList<D>> fixed_boxes;
 };
 
@@ -81,6 +82,9 @@ class Hierarchy {
   // Installs level l with given boxes (restart, tests); owners are balanced for this communicator.
   // Returns the new level; does not call hooks.
   const Level<D>& set_level(int l, const BoxList<D>& boxes, const std::vector<double>& extra_work = {});
+  // Level l on these boxes with these owners (one per box, each a rank of the communicator): a restart
+  // on the rank count that wrote the checkpoint keeps the owners its run had. Error when they do not fit.
+  const Level<D>& set_level_owned(int l, const BoxList<D>& boxes, const Owners& owners);
   // Removes levels above l (no hooks).
   void truncate(int finest);
 

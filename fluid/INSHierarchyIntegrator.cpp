@@ -760,6 +760,10 @@ void INSHierarchyIntegrator<D>::save(amr::CheckpointWriter<D>& out, amr::Checkpo
   const bool centered = options_.scheme == AdvectionScheme::centered;
   for (int l = 0; l < h_.num_levels(); ++l) {
     out.add_level(l, h_.level(l));
+    // The owners of the boxes (balanced with the regrid participants' extra work when the level was
+    // made): a restart on as many ranks keeps them, so that the next regrid sees the same levels.
+    const auto& own = h_.level(l).owners;
+    meta.arrays["ins.owners." + std::to_string(l)] = std::vector<double>(own.begin(), own.end());
     out.add_field("u", l, fields_(u_, l));
     out.add_field("p", l, fields_(p_, l));
     // φ is never reset between solves: the last one's solution is the next one's initial guess.
@@ -773,6 +777,7 @@ void INSHierarchyIntegrator<D>::save(amr::CheckpointWriter<D>& out, amr::Checkpo
   meta.scalars["ins.have_pressure"] = have_pressure_ ? 1.0 : 0.0;
   meta.scalars["ins.have_previous_N"] = centered && have_previous_N_ ? 1.0 : 0.0;
   meta.scalars["ins.time"] = time_;  // the time of u (boundary ghosts of max_divergence)
+  meta.scalars["ins.ranks"] = h_.comm().size();
   for (const ModelRegion& m : models_) meta.arrays[m.name] = m.region->model->state();
   for (const auto& p : checkpoint_participants_) {
     meta.scalars["participant." + p->name() + ".version"] = p->version();
@@ -805,15 +810,18 @@ void INSHierarchyIntegrator<D>::restore(const amr::CheckpointReader<D>& in) {
                        " (amr.ratio)");
   // Levels on fixed refine boxes must be the checkpoint's: a run on other boxes would go on silently
   // on the checkpoint's levels, which its scene does not describe. Compared as sets of cells (the
-  // nesting clip may cut the requested boxes into other pieces).
+  // nesting clip may cut the requested boxes into other pieces). With tags beside the boxes (a tagger
+  // or a regrid participant) the level holds the boxes and the tagged cells: it must cover the boxes.
   const auto& fixed = h_.params().fixed_boxes;
+  const bool tagged = static_cast<bool>(tagger_) || !regrid_participants_.empty();
   for (int l = 1; l < static_cast<int>(fixed.size()); ++l) {
     if (fixed[l].empty()) continue;
     bool same = l < nl;
     if (same) {
       const amr::BoxList<D> have = in.level_boxes(l);
       for (const auto& b : fixed[l]) same = same && amr::covers(have, b);
-      for (const auto& b : have) same = same && amr::covers(fixed[l], b);
+      if (!tagged)
+        for (const auto& b : have) same = same && amr::covers(fixed[l], b);
     }
     if (!same)
       throw InputError("checkpoint '" + in.path() + "' has " + std::to_string(nl) + " level(s)" +
@@ -822,12 +830,36 @@ void INSHierarchyIntegrator<D>::restore(const amr::CheckpointReader<D>& in) {
                        " on its amr.refine_boxes (amr.levels = " + std::to_string(h_.max_levels()) +
                        "): restart with the refinement the checkpoint was written with");
   }
+  // Everything the restore needs is checked before anything is changed, so that a refused checkpoint
+  // leaves the integrator as it was.
+  for (const ModelRegion& m : models_)
+    if (!in.meta().arrays.count(m.name))
+      throw InputError("checkpoint '" + in.path() + "' has no state of the boundary model of " +
+                       m.region->key + " (" + m.name + "): it was written by a run without that model");
+  for (const auto& p : checkpoint_participants_) {
+    const auto it = in.meta().scalars.find("participant." + p->name() + ".version");
+    if (it == in.meta().scalars.end())
+      throw InputError("checkpoint '" + in.path() + "' has no state of '" + p->name() +
+                       "': it was written by a run without it");
+    const int version = static_cast<int>(it->second);
+    if (version > p->version())
+      throw InputError("checkpoint '" + in.path() + "' holds version " + std::to_string(version) + " of '" +
+                       p->name() + "', this build reads up to version " + std::to_string(p->version()));
+  }
   for (int l = h_.finest_level(); l >= nl; --l) fields_.clear_level(l);
   h_.truncate(nl - 1);
   const bool centered = options_.scheme == AdvectionScheme::centered;
   const bool with_N = centered && in.has_field("N_prev", 0);
   for (int l = 0; l < nl; ++l) {
-    fields_.make_level(l, h_.set_level(l, in.level_boxes(l)));
+    // The owners of the run that wrote it on as many ranks; balanced anew on another rank count.
+    const auto own = in.meta().arrays.find("ins.owners." + std::to_string(l));
+    const auto ranks = in.meta().scalars.find("ins.ranks");
+    const amr::BoxList<D> boxes = in.level_boxes(l);
+    const bool same_ranks = ranks != in.meta().scalars.end() && ranks->second == h_.comm().size() &&
+                            own != in.meta().arrays.end() && own->second.size() == boxes.size();
+    fields_.make_level(
+        l, same_ranks ? h_.set_level_owned(l, boxes, amr::Owners(own->second.begin(), own->second.end()))
+                      : h_.set_level(l, boxes));
     in.read_field("u", l, fields_(u_, l));
     in.read_field("p", l, fields_(p_, l));
     in.read_field("phi", l, fields_(phi_, l));
@@ -839,24 +871,9 @@ void INSHierarchyIntegrator<D>::restore(const amr::CheckpointReader<D>& in) {
   have_pressure_ = meta_scalar(in, "ins.have_pressure") != 0;
   have_previous_N_ = with_N && meta_scalar(in, "ins.have_previous_N") != 0;
   time_ = meta_scalar(in, "ins.time");
-  for (const ModelRegion& m : models_) {
-    const auto it = in.meta().arrays.find(m.name);
-    if (it == in.meta().arrays.end())
-      throw InputError("checkpoint '" + in.path() + "' has no state of the boundary model of " +
-                       m.region->key + " (" + m.name + "): it was written by a run without that model");
-    m.region->model->set_state(it->second);
-  }
-  for (const auto& p : checkpoint_participants_) {
-    const auto it = in.meta().scalars.find("participant." + p->name() + ".version");
-    if (it == in.meta().scalars.end())
-      throw InputError("checkpoint '" + in.path() + "' has no state of '" + p->name() +
-                       "': it was written by a run without it");
-    const int version = static_cast<int>(it->second);
-    if (version > p->version())
-      throw InputError("checkpoint '" + in.path() + "' holds version " + std::to_string(version) + " of '" +
-                       p->name() + "', this build reads up to version " + std::to_string(p->version()));
-    p->restore(in, version);
-  }
+  for (const ModelRegion& m : models_) m.region->model->set_state(in.meta().arrays.at(m.name));
+  for (const auto& p : checkpoint_participants_)
+    p->restore(in, static_cast<int>(in.meta().scalars.at("participant." + p->name() + ".version")));
   levels_changed(time_);
 }
 

@@ -1,6 +1,7 @@
 // A level that a fluid scene asks for is made or is an error, never dropped in silence, and
 // `valveflow check` says so as `run` does: amr.levels > 1 without refine regions or vorticity tags,
-// and more levels than the refine regions name, exit with code 2 naming amr.levels.
+// and more levels than the refine regions name, exit with code 2 naming amr.levels; vorticity tags
+// beside a fixed refine box refine as well.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -56,4 +57,29 @@ TEST(SceneLevels, ARegionForTheFinestLevelMakesTheCoarserOnesToo) {
         << sets;
     EXPECT_EQ(json_number(slurp(dir / "out" / "summary.json"), "levels"), 3) << sets;
   }
+}
+
+TEST(SceneLevels, VorticityTagsBesideAFixedBoxRefineToo) {
+  // taylor_green_2d_amr refines [¼, ¾]² (32² fine cells on 32² coarse ones: 2048 cells in all). With
+  // tags where |ω| > 5 (most of the vortex: max|ω| = 4π) and regrids every 4 steps, level 1 covers the
+  // box and the tagged cells, so it has more cells; and a restart continues on those levels.
+  TempDir dir;
+  const std::string run = valveflow_exe + " run " + scenes + "taylor_green_2d_amr.toml --set grid.n=32 ";
+  ASSERT_EQ(run_quiet(run + "--out " + (dir / "box").string()), 0);
+  ASSERT_EQ(run_quiet(run +
+                      "--set amr.tag_vorticity=5 --set amr.regrid_interval=4 "
+                      "--set output.checkpoint_interval=8 --out " +
+                      (dir / "tags").string()),
+            0);
+  const double box = json_number(slurp(dir / "box" / "summary.json"), "cells");
+  const std::string tags = slurp(dir / "tags" / "summary.json");
+  EXPECT_EQ(box, 2048.0);
+  EXPECT_GT(json_number(tags, "cells"), 1.5 * box);
+  EXPECT_EQ(json_number(tags, "levels"), 2.0);
+  ASSERT_EQ(run_quiet(run + "--set amr.tag_vorticity=5 --set amr.regrid_interval=4 --restart " +
+                      (dir / "tags" / "checkpoints" / "chk_00000016.h5").string() + " --out " +
+                      (dir / "again").string()),
+            0);
+  EXPECT_EQ(json_string(slurp(dir / "again" / "summary.json"), "state_digest"),
+            json_string(tags, "state_digest"));
 }

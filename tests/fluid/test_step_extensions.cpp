@@ -318,6 +318,8 @@ TEST(StepExtensions, ACheckpointParticipantSurvivesARestartBitForBit) {
   // A checkpoint of a newer version than the participant reads, and one without the participant.
   std::unique_ptr<Hierarchy<2>> hv, hn;
   auto [old_build, acc_old] = make(hv, 1);
+  old_build->step(0.0, dt);
+  const std::uint64_t before = old_build->state_digest();
   CheckpointReader<2> in(path, Comm());
   try {
     old_build->restore(in);
@@ -325,6 +327,10 @@ TEST(StepExtensions, ACheckpointParticipantSurvivesARestartBitForBit) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("version 2 of 'acc'"), std::string::npos) << e.what();
   }
+  // The refusal came before anything was changed: the integrator is as it was, and steps on.
+  EXPECT_EQ(old_build->state_digest(), before);
+  EXPECT_EQ(hv->num_levels(), 3);
+  old_build->step(dt, dt);
   hn = make_hierarchy(periodic(c), 2);
   INSHierarchyIntegrator<2> plain(*hn, FluidProperties{1.0, tg_nu},
                                   tg_options(AdvectionScheme::godunov_xsppm7));
