@@ -64,6 +64,7 @@ target_compile_definitions(valveflow_hdf5 INTERFACE ${HDF5_C_DEFINITIONS} ${HDF5
 # Layers, each a library that links only the layers below it (drivers -> models -> ib -> fluid -> amr).
 add_subdirectory(amr)
 add_subdirectory(fluid)
+add_subdirectory(ib)
 add_subdirectory(drivers)
 
 enable_testing()
