@@ -1,0 +1,215 @@
+// The immersed boundary coupling of the paper §2.5 as a plug-in of the one Navier–Stokes integrator
+// (fluid/StepExtensions.h): a step observer before the step, a force source, a step observer after it.
+//   before the step from t^n:  U^n = J(X^n) u^n,  X^(n+1) = X^n + Δt U^n                       (2.49)
+//                              F^n = F(X^n),  F^(n+1) = F(X^(n+1))
+//   the force of the step:     f^{n+½} = ½ (S(X^n) F^n + S(X^(n+1)) F^(n+1))             (2.50), (2.51)
+//   (the fluid step (2.52)–(2.56) with that force)
+//   after it:                  X^{n+1} = X^n + (Δt/2)(U^n + J(X^(n+1)) u^{n+1})                (2.57)
+// J interpolates and S spreads with the same weights (ib/Transfer.h), on the finest level that holds
+// each node's kernel support. The Lagrangian data are replicated: every rank has every node, and
+// every rank computes the same positions (the interpolated velocities are summed over the ranks).
+// A node that leaves a non-periodic domain, or a non-finite position, stops the run (StepVerdict).
+//
+// It is also a regrid participant: level l tags the cells under the level-(l+1) kernel support of
+// every node grown by `buffer` cells of level l+1, so that the finest level holds every node's support
+// with that margin (combined with any other tags); needs_regrid() says when a node has moved more than
+// half the buffer since the levels last changed. And a checkpoint participant ("ib.<structure name>",
+// version 1): the positions, bit for bit, in the checkpoint and in state_digest.
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "amr/Checkpoint.h"
+#include "amr/Digest.h"
+#include "fluid/INSHierarchyIntegrator.h"
+#include "fluid/StepExtensions.h"
+#include "ib/Structure.h"
+#include "ib/Transfer.h"
+
+namespace valveflow::ib {
+
+template <int D, class K = Peskin4>
+class IBMethod : public fluid::ForceSource<D>,
+                 public fluid::StepObserver<D>,
+                 public fluid::RegridParticipant<D>,
+                 public fluid::CheckpointParticipant<D> {
+ public:
+  explicit IBMethod(Structure<D> s, int buffer = 2) : s_(std::move(s)), buffer_(buffer) {
+    s_.check();
+    if (buffer < 0) throw InputError("structure '" + s_.name + "': the regrid buffer must be ≥ 0 cells");
+    X_regrid_ = s_.X;
+  }
+
+  // Registers the method with the integrator: observer, force source, regrid and checkpoint
+  // participant.
+  static std::shared_ptr<IBMethod> attach(fluid::INSHierarchyIntegrator<D>& ins, Structure<D> s,
+                                          int buffer = 2) {
+    auto m = std::make_shared<IBMethod>(std::move(s), buffer);
+    ins.add_step_observer(m);
+    ins.add_force_source(m);
+    ins.add_regrid_participant(m);
+    ins.add_checkpoint_participant(m);
+    return m;
+  }
+
+  // ---- regrid participant
+  void tag_cells(const amr::Hierarchy<D>& h, int l, std::vector<amr::IntVect<D>>& tags, double) override {
+    if (l + 1 >= h.max_levels()) return;
+    const amr::Geometry<D>& fine = h.geometry(l + 1);
+    const int r = h.params().ratios[l];
+    const amr::Level<D>& level = h.level(l);
+    const amr::BoxSearch<D> search(level.layout.boxes());
+    std::vector<int> near;
+    for (const Vec<D>& X : s_.X) {
+      amr::Box<D> b;  // the level-(l+1) support grown by the buffer, in level-l cells
+      for (int d = 0; d < D; ++d) {
+        double x = X[d];
+        if (fine.periodic[d]) {
+          const double L = fine.prob_hi[d] - fine.prob_lo[d];
+          x = fine.prob_lo[d] + std::fmod(std::fmod(x - fine.prob_lo[d], L) + L, L);
+        }
+        const int c = fine.domain.lo[d] + static_cast<int>(std::floor((x - fine.prob_lo[d]) / fine.dx(d)));
+        b.lo[d] = c - K::support / 2 - buffer_;
+        b.hi[d] = c + K::support / 2 + buffer_;
+      }
+      b = b.coarsen(r);
+      // Periodic images inside the domain; cells of this rank's boxes only (the tags are gathered).
+      amr::IntVect<D> lo = amr::IntVect<D>::constant(0), hi = amr::IntVect<D>::constant(0);
+      for (int d = 0; d < D; ++d)
+        if (level.geom.periodic[d]) lo[d] = -1, hi[d] = 1;
+      amr::for_each_cell(amr::Box<D>(lo, hi), [&](const amr::IntVect<D>& m) {
+        amr::IntVect<D> shift;
+        for (int d = 0; d < D; ++d) shift[d] = m[d] * level.geom.domain.size(d);
+        const amr::Box<D> piece = b.shift(shift) & level.geom.domain;
+        if (piece.empty()) return;
+        near.clear();
+        search.intersecting(piece, near);
+        for (int k : near)
+          if (level.owns(k))
+            amr::for_each_cell(piece & level.layout[k], [&](const amr::IntVect<D>& i) { tags.push_back(i); });
+      });
+    }
+  }
+  void levels_changed(const amr::Hierarchy<D>&, double) override {
+    // After a restore the levels are the checkpoint's, made when the checkpoint's X_regrid was current.
+    if (restored_) {
+      restored_ = false;
+      return;
+    }
+    X_regrid_ = s_.X;
+  }
+  // True when a node has moved more than half the buffer (in cells of the finest level) since the
+  // levels last changed: the next regrid is due before it can leave the finest level.
+  bool needs_regrid(const amr::Hierarchy<D>& h) const {
+    const amr::Geometry<D>& g = h.geometry(h.max_levels() - 1);
+    for (std::size_t q = 0; q < s_.X.size(); ++q)
+      for (int d = 0; d < D; ++d)
+        if (std::abs(s_.X[q][d] - X_regrid_[q][d]) > 0.5 * buffer_ * g.dx(d)) return true;
+    return false;
+  }
+
+  // ---- checkpoint participant
+  std::string name() const override { return "ib." + s_.name; }
+  int version() const override { return 1; }
+  void save(amr::CheckpointWriter<D>&, amr::CheckpointMeta& meta) const override {
+    meta.arrays[name() + ".X"] = flat(s_.X);
+    meta.arrays[name() + ".X_regrid"] = flat(X_regrid_);
+  }
+  void restore(const amr::CheckpointReader<D>& in, int) override {
+    const auto& a = in.meta().arrays;
+    const auto x = a.find(name() + ".X"), xr = a.find(name() + ".X_regrid");
+    if (x == a.end() || xr == a.end() || x->second.size() != s_.X.size() * D ||
+        xr->second.size() != s_.X.size() * D)
+      throw InputError("checkpoint '" + in.path() + "' holds no positions of the " +
+                       std::to_string(s_.X.size()) + " nodes of structure '" + s_.name + "'");
+    unflat(x->second, s_.X);
+    unflat(xr->second, X_regrid_);
+    restored_ = true;
+  }
+  void digest(amr::Digest& d) const override { d.add(flat(s_.X)); }
+
+  const Structure<D>& structure() const { return s_; }
+  const std::vector<Vec<D>>& positions() const { return s_.X; }
+
+  fluid::StepVerdict before_step(fluid::INSHierarchyIntegrator<D>& ins, double t, double dt) override {
+    transfer_ = std::make_unique<Transfer<D, K>>(ins.hierarchy());
+    if (const std::string bad = outside(ins.hierarchy(), s_.X); !bad.empty())
+      return fluid::StepVerdict::halt(fmt_step(t, bad));
+    Un_ = transfer_->interpolate(s_.X, velocity(ins));
+    Xp_ = s_.X;
+    for (std::size_t q = 0; q < Xp_.size(); ++q)
+      for (int c = 0; c < D; ++c) Xp_[q][c] += dt * Un_[q][c];
+    if (const std::string bad = outside(ins.hierarchy(), Xp_); !bad.empty())
+      return fluid::StepVerdict::halt(fmt_step(t, "the predicted " + bad));
+    Fn_ = s_.forces(s_.X);
+    Fp_ = s_.forces(Xp_);
+    return fluid::StepVerdict::go();
+  }
+
+  void add_force(const amr::Hierarchy<D>&, const fluid::LevelFields<D>& f, double, double) override {
+    // ½ S(X^n) F^n + ½ S(X^(n+1)) F^(n+1).
+    std::vector<Vec<D>> half(Fn_.size());
+    for (std::size_t q = 0; q < half.size(); ++q)
+      for (int c = 0; c < D; ++c) half[q][c] = 0.5 * Fn_[q][c];
+    transfer_->spread(s_.X, half, f);
+    for (std::size_t q = 0; q < half.size(); ++q)
+      for (int c = 0; c < D; ++c) half[q][c] = 0.5 * Fp_[q][c];
+    transfer_->spread(Xp_, half, f);
+  }
+
+  fluid::StepVerdict after_step(fluid::INSHierarchyIntegrator<D>& ins, double t, double dt) override {
+    const std::vector<Vec<D>> Up = transfer_->interpolate(Xp_, velocity(ins));
+    for (std::size_t q = 0; q < s_.X.size(); ++q)
+      for (int c = 0; c < D; ++c) s_.X[q][c] += 0.5 * dt * (Un_[q][c] + Up[q][c]);
+    if (const std::string bad = outside(ins.hierarchy(), s_.X); !bad.empty())
+      return fluid::StepVerdict::halt(fmt_step(t + dt, bad));
+    return fluid::StepVerdict::go();
+  }
+
+ private:
+  static std::vector<const amr::LevelData<D>*> velocity(const fluid::INSHierarchyIntegrator<D>& ins) {
+    std::vector<const amr::LevelData<D>*> u;
+    for (int l = 0; l < ins.hierarchy().num_levels(); ++l)
+      u.push_back(&ins.fields()(ins.velocity_field(), l));
+    return u;
+  }
+  // "" when every node is finite and inside the non-periodic extent, else what is wrong.
+  std::string outside(const amr::Hierarchy<D>& h, const std::vector<Vec<D>>& Y) const {
+    const amr::Geometry<D>& g = h.geometry(0);
+    for (std::size_t q = 0; q < Y.size(); ++q)
+      for (int c = 0; c < D; ++c) {
+        if (!std::isfinite(Y[q][c]))
+          return "position of node " + std::to_string(q) + " of structure '" + s_.name + "' is not finite";
+        if (!g.periodic[c] && (Y[q][c] < g.prob_lo[c] || Y[q][c] > g.prob_hi[c]))
+          return "node " + std::to_string(q) + " of structure '" + s_.name + "' left the domain";
+      }
+    return "";
+  }
+  std::string fmt_step(double t, const std::string& what) const {
+    return "immersed boundary at t = " + std::to_string(t) + ": " + what;
+  }
+
+  static std::vector<double> flat(const std::vector<Vec<D>>& X) {
+    std::vector<double> v;
+    v.reserve(X.size() * D);
+    for (const auto& p : X) v.insert(v.end(), p.begin(), p.end());
+    return v;
+  }
+  static void unflat(const std::vector<double>& v, std::vector<Vec<D>>& X) {
+    for (std::size_t q = 0; q < X.size(); ++q)
+      for (int d = 0; d < D; ++d) X[q][d] = v[q * D + d];
+  }
+
+  Structure<D> s_;
+  int buffer_;
+  std::vector<Vec<D>> X_regrid_;  // the positions when the levels last changed
+  bool restored_ = false;
+  std::unique_ptr<Transfer<D, K>> transfer_;
+  std::vector<Vec<D>> Un_, Xp_, Fn_, Fp_;
+};
+
+}  // namespace valveflow::ib
