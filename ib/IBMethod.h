@@ -5,6 +5,7 @@
 //   the force of the step:     f^{n+½} = ½ (S(X^n) F^n + S(X^(n+1)) F^(n+1))             (2.50), (2.51)
 //   (the fluid step (2.52)–(2.56) with that force)
 //   after it:                  X^{n+1} = X^n + (Δt/2)(U^n + J(X^(n+1)) u^{n+1})                (2.57)
+// Anchored nodes (Structure::anchors) stay where they are and neither spread nor interpolate.
 // J interpolates and S spreads with the same weights (ib/Transfer.h), on the finest level that holds
 // each node's kernel support. The Lagrangian data are replicated: every rank has every node, and
 // every rank computes the same positions (the interpolated velocities are summed over the ranks).
@@ -40,6 +41,8 @@ class IBMethod : public fluid::ForceSource<D>,
  public:
   explicit IBMethod(Structure<D> s, int buffer = 2) : s_(std::move(s)), buffer_(buffer) {
     s_.check();
+    anchored_.assign(s_.X.size(), false);
+    for (int a : s_.anchors) anchored_[a] = true;
     if (buffer < 0) throw InputError("structure '" + s_.name + "': the regrid buffer must be ≥ 0 cells");
     X_regrid_ = s_.X;
   }
@@ -140,6 +143,7 @@ class IBMethod : public fluid::ForceSource<D>,
     if (const std::string bad = outside(ins.hierarchy(), s_.X); !bad.empty())
       return fluid::StepVerdict::halt(fmt_step(t, bad));
     Un_ = transfer_->interpolate(s_.X, velocity(ins));
+    pin(Un_);
     Xp_ = s_.X;
     for (std::size_t q = 0; q < Xp_.size(); ++q)
       for (int c = 0; c < D; ++c) Xp_[q][c] += dt * Un_[q][c];
@@ -155,14 +159,17 @@ class IBMethod : public fluid::ForceSource<D>,
     std::vector<Vec<D>> half(Fn_.size());
     for (std::size_t q = 0; q < half.size(); ++q)
       for (int c = 0; c < D; ++c) half[q][c] = 0.5 * Fn_[q][c];
+    pin(half);
     transfer_->spread(s_.X, half, f);
     for (std::size_t q = 0; q < half.size(); ++q)
       for (int c = 0; c < D; ++c) half[q][c] = 0.5 * Fp_[q][c];
+    pin(half);
     transfer_->spread(Xp_, half, f);
   }
 
   fluid::StepVerdict after_step(fluid::INSHierarchyIntegrator<D>& ins, double t, double dt) override {
-    const std::vector<Vec<D>> Up = transfer_->interpolate(Xp_, velocity(ins));
+    std::vector<Vec<D>> Up = transfer_->interpolate(Xp_, velocity(ins));
+    pin(Up);
     for (std::size_t q = 0; q < s_.X.size(); ++q)
       for (int c = 0; c < D; ++c) s_.X[q][c] += 0.5 * dt * (Un_[q][c] + Up[q][c]);
     if (const std::string bad = outside(ins.hierarchy(), s_.X); !bad.empty())
@@ -193,6 +200,11 @@ class IBMethod : public fluid::ForceSource<D>,
     return "immersed boundary at t = " + std::to_string(t) + ": " + what;
   }
 
+  // Anchored nodes neither move nor spread: their entries are zero.
+  void pin(std::vector<Vec<D>>& v) const {
+    for (std::size_t q = 0; q < v.size(); ++q)
+      if (anchored_[q]) v[q] = Vec<D>{};
+  }
   static std::vector<double> flat(const std::vector<Vec<D>>& X) {
     std::vector<double> v;
     v.reserve(X.size() * D);
@@ -205,6 +217,7 @@ class IBMethod : public fluid::ForceSource<D>,
   }
 
   Structure<D> s_;
+  std::vector<bool> anchored_;
   int buffer_;
   std::vector<Vec<D>> X_regrid_;  // the positions when the levels last changed
   bool restored_ = false;

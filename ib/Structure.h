@@ -2,7 +2,9 @@
 // force density times the node's Lagrangian volume Δq Δr Δs, what spreading (2.12) takes):
 //   springs  between nodes a and b, tension T = k(|d| − L₀) along d = X_b − X_a (L₀ = 0: a
 //            zero-rest-length spring, T = k|d|);
-//   targets  a node tied to a position X₀ by F = k (X₀ − X).
+//   targets  a node tied to a position X₀ by F = k (X₀ − X);
+//   anchors  nodes that stay where they are and neither spread nor interpolate (boundary anchor
+//            points: the forces on them go into the wall they are attached to).
 // Positions are not wrapped into a periodic domain (a structure across a periodic side keeps its
 // shape); the transfer operators wrap.
 #pragma once
@@ -38,6 +40,7 @@ struct Structure {
   std::vector<Vec<D>> X;
   std::vector<Spring> springs;
   std::vector<Target<D>> targets;
+  std::vector<int> anchors;
 
   int size() const { return static_cast<int>(X.size()); }
 

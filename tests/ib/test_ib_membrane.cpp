@@ -194,3 +194,20 @@ TEST(IBMembrane, TheFinestLevelFollowsTheStructureAndARestartIsBitForBit) {
   EXPECT_EQ(c->state_digest(), a->state_digest());
   std::filesystem::remove(path);
 }
+
+TEST(IBMembrane, AnAnchoredNodeStaysWhereItIs) {
+  // A membrane in the uniform flow u = (1, 0), node 0 anchored: it stays put, the others are carried.
+  HierarchyParams<2> p;
+  Hierarchy<2> h(Geometry<2>(Box<2>({0, 0}, {31, 31}), {0, 0}, {1, 1}, {true, true}), p);
+  INSOptions o;
+  INSHierarchyIntegrator<2> ins(h, FluidProperties{1.0, 0.1}, o);
+  ins.initialize([](const std::array<double, 2>&, int c) { return c == 0 ? 1.0 : 0.0; });
+  ins.init_from_scratch(0.0);
+  Structure<2> s = ellipse("m", {0.5, 0.5}, 0.2, 0.2, 80, 0.01);
+  s.anchors = {0};
+  const Vec<2> x0 = s.X[0], x40 = s.X[40];
+  auto ib = IBMethod<2>::attach(ins, s);
+  for (int k = 0; k < 10; ++k) ins.step(k * 2e-3, 2e-3);
+  EXPECT_EQ(ib->positions()[0], x0);
+  EXPECT_GT(ib->positions()[40][0] - x40[0], 0.01);  // carried about 0.02 in x
+}

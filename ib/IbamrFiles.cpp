@@ -1,0 +1,175 @@
+#include "ib/IbamrFiles.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "amr/Error.h"
+
+namespace valveflow::ib {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The data lines of a file (comments and blank lines dropped), with their line numbers; the first is
+// the count.
+struct Lines {
+  fs::path file;
+  std::vector<std::pair<int, std::vector<std::string>>> rows;  // line number, fields
+
+  [[noreturn]] void fail(int line, const std::string& what) const {
+    throw InputError(fmt::format("{}:{}: {}", file.string(), line, what));
+  }
+};
+
+Lines read_lines(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(fmt::format("{}: cannot read the structure file", file.string()));
+  Lines out{file, {}};
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const auto cut = line.find_first_of("!#%");
+    if (cut != std::string::npos) line.erase(cut);
+    std::istringstream s(line);
+    std::vector<std::string> f;
+    for (std::string w; s >> w;) f.push_back(w);
+    if (!f.empty()) out.rows.emplace_back(n, std::move(f));
+  }
+  return out;
+}
+
+double number(const Lines& L, int line, const std::string& w, const char* what) {
+  char* end = nullptr;
+  const double v = std::strtod(w.c_str(), &end);
+  if (w.empty() || *end != '\0' || !std::isfinite(v))
+    L.fail(line, fmt::format("{} '{}' is not a number", what, w));
+  return v;
+}
+
+int index(const Lines& L, int line, const std::string& w, int n, const char* what) {
+  char* end = nullptr;
+  const long v = std::strtol(w.c_str(), &end, 10);
+  if (w.empty() || *end != '\0') L.fail(line, fmt::format("{} '{}' is not a whole number", what, w));
+  if (v < 0 || v >= n)
+    L.fail(line, fmt::format("{} {} is out of range: the structure has nodes 0 to {} (indices are 0-based)",
+                             what, v, n - 1));
+  return static_cast<int>(v);
+}
+
+// The entries after the count line: exactly `count` of them. Returns the count.
+int entries(const Lines& L) {
+  if (L.rows.empty()) L.fail(1, "the file is empty: the first line must hold the number of entries");
+  const auto& [line, f] = L.rows.front();
+  char* end = nullptr;
+  const long n = std::strtol(f[0].c_str(), &end, 10);
+  if (f.size() != 1 || *end != '\0' || n < 0)
+    L.fail(line, "the first line must hold the number of entries alone, a whole number ≥ 0");
+  const auto have = static_cast<long>(L.rows.size()) - 1;
+  if (have != n)
+    L.fail(have < n ? L.rows.back().first : L.rows[static_cast<std::size_t>(n) + 1].first,
+           fmt::format("the first line says {} entries, the file has {}", n, have));
+  return static_cast<int>(n);
+}
+
+void need(const Lines& L, int line, const std::vector<std::string>& f, std::size_t lo, std::size_t hi,
+          const char* form) {
+  if (f.size() < lo || f.size() > hi)
+    L.fail(line, fmt::format("expected {}, found {} field(s)", form, f.size()));
+}
+
+}  // namespace
+
+template <int D>
+Structure<D> read_ibamr_structure(const fs::path& base, const std::string& name) {
+  Structure<D> s;
+  s.name = name;
+  const auto with = [&](const char* ext) { return fs::path(base.string() + ext); };
+  {
+    const Lines L = read_lines(with(".vertex"));
+    const int n = entries(L);
+    for (int k = 1; k <= n; ++k) {
+      const auto& [line, f] = L.rows[k];
+      need(L, line, f, D, D, D == 2 ? "2 coordinates x y" : "3 coordinates x y z");
+      Vec<D> x{};
+      for (int d = 0; d < D; ++d) x[d] = number(L, line, f[d], "coordinate");
+      s.X.push_back(x);
+    }
+  }
+  const int n = s.size();
+  if (fs::exists(with(".spring"))) {
+    const Lines L = read_lines(with(".spring"));
+    const int m = entries(L);
+    std::set<std::pair<int, int>> seen;
+    for (int k = 1; k <= m; ++k) {
+      const auto& [line, f] = L.rows[k];
+      need(L, line, f, 4, 64, "a b stiffness rest_length [law [parameters]]");
+      Spring sp;
+      sp.a = index(L, line, f[0], n, "node");
+      sp.b = index(L, line, f[1], n, "node");
+      sp.k = number(L, line, f[2], "stiffness");
+      sp.rest = number(L, line, f[3], "rest length");
+      if (sp.a == sp.b) L.fail(line, fmt::format("the spring joins node {} to itself", sp.a));
+      if (!(sp.k > 0)) L.fail(line, fmt::format("the stiffness must be positive, found {}", sp.k));
+      if (sp.rest < 0) L.fail(line, fmt::format("the rest length must be ≥ 0, found {}", sp.rest));
+      if (f.size() > 4 && number(L, line, f[4], "law index") != 0)
+        L.fail(line, fmt::format("spring law {} is not supported (law 0, the linear spring, is)", f[4]));
+      if (!seen.insert(std::minmax(sp.a, sp.b)).second)
+        L.fail(line, fmt::format("the spring between nodes {} and {} is listed twice", sp.a, sp.b));
+      s.springs.push_back(sp);
+    }
+  }
+  std::set<int> pinned;
+  if (fs::exists(with(".target"))) {
+    const Lines L = read_lines(with(".target"));
+    const int m = entries(L);
+    for (int k = 1; k <= m; ++k) {
+      const auto& [line, f] = L.rows[k];
+      need(L, line, f, 2, 3, "node stiffness [damping]");
+      Target<D> t;
+      t.node = index(L, line, f[0], n, "node");
+      t.k = number(L, line, f[1], "stiffness");
+      if (!(t.k > 0)) L.fail(line, fmt::format("the stiffness must be positive, found {}", t.k));
+      if (f.size() == 3 && number(L, line, f[2], "damping") != 0)
+        L.fail(line, "target damping is not supported yet; give 0 or leave it out");
+      if (!pinned.insert(t.node).second) L.fail(line, fmt::format("node {} is a target twice", t.node));
+      t.X0 = s.X[t.node];
+      s.targets.push_back(t);
+    }
+  }
+  if (fs::exists(with(".anchor"))) {
+    const Lines L = read_lines(with(".anchor"));
+    const int m = entries(L);
+    std::set<int> anchored;
+    for (int k = 1; k <= m; ++k) {
+      const auto& [line, f] = L.rows[k];
+      need(L, line, f, 1, 1, "one node index");
+      const int a = index(L, line, f[0], n, "node");
+      if (!anchored.insert(a).second) L.fail(line, fmt::format("node {} is anchored twice", a));
+      s.anchors.push_back(a);
+    }
+  }
+  return s;
+}
+
+template <int D>
+void check_inside(const Structure<D>& s, const amr::Geometry<D>& g) {
+  for (int q = 0; q < s.size(); ++q)
+    for (int d = 0; d < D; ++d)
+      if (!g.periodic[d] && (s.X[q][d] < g.prob_lo[d] || s.X[q][d] > g.prob_hi[d]))
+        throw InputError(fmt::format("structure '{}': node {} at {} = {} is outside the domain [{}, {}]",
+                                     s.name, q, "xyz"[d], s.X[q][d], g.prob_lo[d], g.prob_hi[d]));
+}
+
+template Structure<2> read_ibamr_structure<2>(const fs::path&, const std::string&);
+template Structure<3> read_ibamr_structure<3>(const fs::path&, const std::string&);
+template void check_inside<2>(const Structure<2>&, const amr::Geometry<2>&);
+template void check_inside<3>(const Structure<3>&, const amr::Geometry<3>&);
+
+}  // namespace valveflow::ib

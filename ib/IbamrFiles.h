@@ -1,0 +1,31 @@
+// Structures from IBAMR's input files (IBStandardInitializer's formats), BASE.vertex and, when present,
+// BASE.spring, BASE.target, BASE.anchor:
+//   .vertex  N, then N lines "x y [z]" (D numbers);
+//   .spring  M, then M lines "a b k L₀ [law [parameters…]]": nodes a, b (0-based), stiffness k > 0,
+//            rest length L₀ ≥ 0; the law index must be 0 (IBAMR's default, the linear spring
+//            T = k(|d| − L₀)) — other laws are refused until they exist;
+//   .target  M, then M lines "node k [damping]": a target point at the node's position in the file,
+//            stiffness k > 0 (damping must be 0 if given, not yet supported);
+//   .anchor  M, then M lines "node": the node stays where it is and neither spreads nor interpolates.
+// Everything after `!`, `#` or `%` on a line is a comment; blank lines are skipped. Each error is an
+// InputError naming the file and the line: a missing or wrong count, a non-number, a missing field, an
+// index out of range, a spring joining a node to itself or listed twice, a non-positive stiffness, a
+// node named twice as a target or anchor, more or fewer lines than the count.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "amr/Geometry.h"
+#include "ib/Structure.h"
+
+namespace valveflow::ib {
+
+template <int D>
+Structure<D> read_ibamr_structure(const std::filesystem::path& base, const std::string& name);
+
+// InputError naming the structure and node when a node lies outside a non-periodic side of g.
+template <int D>
+void check_inside(const Structure<D>& s, const amr::Geometry<D>& g);
+
+}  // namespace valveflow::ib

@@ -1,0 +1,108 @@
+// IBAMR's structure files (ib/IbamrFiles.h): a circle in regression_data/ibamr reads into the nodes,
+// springs and target it holds (and, as a membrane, holds the Laplace pressure jump like the circle
+// built in C++); every kind of bad input is an InputError naming the file and the line.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "amr/Error.h"
+#include "ib/IbamrFiles.h"
+#include "tests/drivers/TempDir.h"
+
+using namespace valveflow;
+using namespace valveflow::ib;
+
+namespace {
+const std::string kCircle = VALVEFLOW_SOURCE_DIR "/regression_data/ibamr/circle64";
+
+std::string error_of(const valveflow::driver::testing::TempDir& dir, const std::string& vertex,
+                     const std::string& spring = "", const std::string& target = "",
+                     const std::string& anchor = "") {
+  const auto base = dir.path() / "s";
+  std::ofstream(base.string() + ".vertex") << vertex;
+  for (const auto& [ext, text] : {std::pair{".spring", spring}, {".target", target}, {".anchor", anchor}}) {
+    const std::string f = base.string() + ext;
+    std::filesystem::remove(f);
+    if (!text.empty()) std::ofstream(f) << text;
+  }
+  try {
+    read_ibamr_structure<2>(base, "s");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST(IbamrFiles, ReadsTheCircleWithItsSpringsAndTarget) {
+  const Structure<2> s = read_ibamr_structure<2>(kCircle, "circle");
+  ASSERT_EQ(s.size(), 64);
+  ASSERT_EQ(s.springs.size(), 64u);
+  ASSERT_EQ(s.targets.size(), 1u);
+  EXPECT_NEAR(s.X[0][0], 0.75, 1e-15);
+  EXPECT_NEAR(s.X[16][1], 0.75, 1e-15);
+  EXPECT_EQ(s.springs[63].a, 63);
+  EXPECT_EQ(s.springs[63].b, 0);
+  EXPECT_NEAR(s.springs[0].k, 64 / (2 * M_PI * 0.25), 1e-12);
+  EXPECT_EQ(s.targets[0].node, 0);
+  EXPECT_EQ(s.targets[0].k, 100.0);
+  EXPECT_EQ(s.targets[0].X0, s.X[0]);
+  // The same structure as the C++ builder makes, spring for spring.
+  const Structure<2> b = ellipse("b", {0.5, 0.5}, 0.25, 0.25, 64, 1.0);
+  for (int q = 0; q < 64; ++q) {
+    EXPECT_NEAR(s.X[q][0], b.X[q][0], 1e-15);
+    EXPECT_NEAR(s.X[q][1], b.X[q][1], 1e-15);
+    EXPECT_NEAR(s.springs[q].k, b.springs[q].k, 1e-12);
+  }
+  EXPECT_NO_THROW(check_inside(s, amr::Geometry<2>(amr::Box<2>({0, 0}, {15, 15}), {0, 0}, {1, 1})));
+  EXPECT_THROW(check_inside(s, amr::Geometry<2>(amr::Box<2>({0, 0}, {15, 15}), {0, 0}, {0.7, 1})),
+               InputError);
+}
+
+TEST(IbamrFiles, BadInputNamesTheFileAndLine) {
+  valveflow::driver::testing::TempDir dir;
+  const std::string v3 = "3\n0 0\n0.5 0.5 # c\n1 1\n";
+  struct Case {
+    std::string vertex, spring, target, anchor, expect;
+  };
+  for (const Case& c : {
+           Case{"", "", "", "", "s.vertex:1: the file is empty"},
+           Case{"3\n0 0\n1 1\n", "", "", "", "s.vertex:3: the first line says 3 entries, the file has 2"},
+           Case{"2\n0 0\n1 1\n2 2\n", "", "", "",
+                "s.vertex:4: the first line says 2 entries, the file has 3"},
+           Case{"2\n0 0\n1 x\n", "", "", "", "s.vertex:3: coordinate 'x' is not a number"},
+           Case{"2\n0 0\n1\n", "", "", "", "s.vertex:3: expected 2 coordinates"},
+           Case{"two\n0 0\n", "", "", "", "s.vertex:1: the first line must hold the number"},
+           Case{v3, "1\n0 3 1.0 0.0\n", "", "",
+                "s.spring:2: node 3 is out of range: the structure has nodes 0 to 2"},
+           Case{v3, "1\n0 -1 1.0 0.0\n", "", "", "s.spring:2: node -1 is out of range"},
+           Case{v3, "1\n1 1 1.0 0.0\n", "", "", "s.spring:2: the spring joins node 1 to itself"},
+           Case{v3, "2\n0 1 1.0 0.0\n1 0 2.0 0.0\n", "", "",
+                "s.spring:3: the spring between nodes 1 and 0 is listed twice"},
+           Case{v3, "1\n0 1 0.0 0.0\n", "", "", "s.spring:2: the stiffness must be positive"},
+           Case{v3, "1\n0 1 -2 0.0\n", "", "", "s.spring:2: the stiffness must be positive"},
+           Case{v3, "1\n0 1 1.0 -1\n", "", "", "s.spring:2: the rest length must be ≥ 0"},
+           Case{v3, "1\n0 1 1.0 0.0 3\n", "", "", "s.spring:2: spring law 3 is not supported"},
+           Case{v3, "1\n0 1 1.0\n", "", "", "s.spring:2: expected a b stiffness rest_length"},
+           Case{v3, "1\n0.5 1 1.0 0.0\n", "", "", "s.spring:2: node '0.5' is not a whole number"},
+           Case{v3, "", "2\n0 1.0\n0 2.0\n", "", "s.target:3: node 0 is a target twice"},
+           Case{v3, "", "1\n0 -1.0\n", "", "s.target:2: the stiffness must be positive"},
+           Case{v3, "", "1\n0 1.0 0.5\n", "", "s.target:2: target damping is not supported yet"},
+           Case{v3, "", "", "1\n5\n", "s.anchor:2: node 5 is out of range"},
+           Case{v3, "", "", "2\n1\n1\n", "s.anchor:3: node 1 is anchored twice"},
+       }) {
+    const std::string e = error_of(dir, c.vertex, c.spring, c.target, c.anchor);
+    EXPECT_NE(e.find(c.expect), std::string::npos) << "expected: " << c.expect << "\n got: " << e;
+  }
+  EXPECT_NE(error_of(dir, "1 ! one\n% only comments and blank lines around\n\n0.5 0.5\n").find("no error"),
+            std::string::npos);
+  try {
+    read_ibamr_structure<2>(dir.path() / "missing", "m");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.vertex: cannot read"), std::string::npos) << e.what();
+  }
+}
