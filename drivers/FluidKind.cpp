@@ -20,6 +20,7 @@
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
+#include "drivers/StructureModule.h"
 #include "fluid/FlowErrors.h"
 #include "fluid/StepExtensions.h"
 
@@ -110,7 +111,11 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   double dt = dt0;  // advance_fluid refits it to end at time.end
   std::int64_t step = 0;
   double t = 0;
-  const double change = advance_fluid<D>(scene, ctx, *ins, dt, scene.get_double("flow.steady_tol"), step, t);
+  // The immersed structure joins before the levels are made (its tags make them, its state restarts).
+  const FluidExtras extras =
+      has_structure(scene) ? attach_structure<D>(scene, ctx, *ins, S.finest_dx) : FluidExtras{};
+  const double change =
+      advance_fluid<D>(scene, ctx, *ins, dt, scene.get_double("flow.steady_tol"), step, t, extras);
   const std::vector<std::string> modules = diagnostics(scene);
   const auto wants = [&](const char* m) {
     return std::find(modules.begin(), modules.end(), m) != modules.end();
@@ -153,6 +158,7 @@ class FluidRunner : public SceneRunner {
 // Every formula parses, with the scene's constants, before any step (`valveflow check` too).
 void validate_fluid(const Scene& scene) {
   validate_fluid_scene(scene);
+  validate_structure(scene);
   auto check = [&](auto dim) {
     constexpr int D = decltype(dim)::value;
     vector_expression<D>(scene, "flow.u");
@@ -253,6 +259,7 @@ RunnerInfo fluid_runner() {
                  "stop when max|Δu|/Δt falls below this (0: run to time.end)")
           .in(Range::at_least(0)),
   };
+  for (KeyDecl& k : structure_keys()) r.keys.push_back(std::move(k));
   r.validate = validate_fluid;
   r.probe_fields = fluid_probe_fields();
   r.boundary_keys = true;

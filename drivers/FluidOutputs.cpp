@@ -14,8 +14,12 @@ const std::vector<std::string>& fluid_probe_fields() {
 }
 
 template <int D>
-FluidOutputs<D>::FluidOutputs(const Scene& scene, RunContext& ctx)
-    : ctx_(ctx), viz_every_(scene.get_int("output.viz_interval")), probes_(scene, ctx) {
+FluidOutputs<D>::FluidOutputs(const Scene& scene, RunContext& ctx,
+                              std::function<void(std::int64_t, double)> on_viz)
+    : ctx_(ctx),
+      on_viz_(std::move(on_viz)),
+      viz_every_(scene.get_int("output.viz_interval")),
+      probes_(scene, ctx) {
   if (viz_every_ > 0) series_.emplace(ctx, "fluid");
 }
 
@@ -59,6 +63,7 @@ void FluidOutputs<D>::viz(const INSHierarchyIntegrator<D>& ins, std::int64_t ste
                        VizField<D>("level", ln)},
                       t);
   series_->add(step, t);
+  on_viz_(step, t);
 }
 
 template <int D>

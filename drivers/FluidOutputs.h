@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,7 +30,10 @@ const std::vector<std::string>& fluid_probe_fields();
 template <int D>
 class FluidOutputs {
  public:
-  FluidOutputs(const Scene& scene, RunContext& ctx);
+  // on_viz is called with each picture written (step, t).
+  FluidOutputs(
+      const Scene& scene, RunContext& ctx,
+      std::function<void(std::int64_t, double)> on_viz = [](std::int64_t, double) {});
 
   // Step 0 of a run from scratch.
   void initial(const fluid::INSHierarchyIntegrator<D>& ins, std::int64_t step, double t);
@@ -45,6 +49,7 @@ class FluidOutputs {
   std::vector<amr::LevelData<D>> vorticity(const fluid::INSHierarchyIntegrator<D>& ins) const;
 
   RunContext& ctx_;
+  std::function<void(std::int64_t, double)> on_viz_;
   std::int64_t viz_every_;
   std::optional<VizSeries> series_;
   Probes<D> probes_;

@@ -146,7 +146,7 @@ void FluidRun<D, Ins>::run(const Hooks& hooks) {
     if (variable_) return t_ < t_end_ - 1e-12 * std::max(dt_, std::abs(t_end_));
     return true;
   };
-  FluidOutputs<D> outputs(scene_, ctx_);
+  FluidOutputs<D> outputs(scene_, ctx_, hooks.viz);
   if (!restarted_) outputs.initial(ins_, step_, t_);
   std::int64_t written = -1;
   while ((max_steps <= 0 || step_ < max_steps) && planned() && hooks.more()) {

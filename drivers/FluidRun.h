@@ -25,6 +25,8 @@ class FluidRun {
     std::function<bool()> more = [] { return true; };   // another step? (time.max_steps is checked too)
     std::function<void()> before = [] {};               // ahead of each step (a regrid, say)
     std::function<bool()> after = [] { return true; };  // after each step; false ends the run (steady)
+    // With each fluid picture (output.viz_interval): pictures of the scene's own, e.g. a structure.
+    std::function<void(std::int64_t step, double t)> viz = [](std::int64_t, double) {};
   };
 
   // With time_from_step, t = t₀ + (step − step₀) Δt, so that the end time carries no accumulated

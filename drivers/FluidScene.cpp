@@ -52,7 +52,8 @@ FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx, const std::s
   s.finest_dx = gf.dx(0);
   for (int d = 1; d < D; ++d) s.finest_dx = std::min(s.finest_dx, gf.dx(d));
   s.tag_vorticity = scene.get_double("amr.tag_vorticity");
-  if (params.max_levels > 1 && params.fixed_boxes.empty() && !(s.tag_vorticity > 0))
+  const bool structure = scene.kind() == "fluid" && !scene.get_string("structure.kind").empty();
+  if (params.max_levels > 1 && params.fixed_boxes.empty() && !(s.tag_vorticity > 0) && !structure)
     throw InputError(scene.where("amr.levels") + ": " + kind +
                      " on more than one level needs amr.refine_boxes or amr.tag_vorticity > 0");
   return s;
@@ -78,7 +79,10 @@ void validate_fluid_levels(const Scene& scene) {
   const std::int64_t levels = scene.get_int("amr.levels");
   if (levels <= 1) return;
   const std::string own = scene.kind() + ".tag_vorticity";
-  const bool tags = scene.get_double("amr.tag_vorticity") > 0 || (find_key(own) && scene.get_double(own) > 0);
+  // Tags of the scene: vorticity, or an immersed structure (a fluid scene's structure.kind).
+  const bool structure = scene.kind() == "fluid" && !scene.get_string("structure.kind").empty();
+  const bool tags =
+      scene.get_double("amr.tag_vorticity") > 0 || (find_key(own) && scene.get_double(own) > 0) || structure;
   if (tags) return;
   int finest = 0;
   for (const RefineRegion& r : scene.refine_regions()) finest = std::max(finest, r.level);
@@ -164,7 +168,7 @@ double fluid_time_step(const Scene& scene, double h, double U) {
 
 template <int D>
 double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator<D>& ins, double& dt,
-                     double steady_tol, std::int64_t& step, double& t) {
+                     double steady_tol, std::int64_t& step, double& t, const FluidExtras& extras) {
   const Hierarchy<D>& h = ins.hierarchy();
   const int uf = ins.velocity_field();
   const double t_end = scene.get_double("time.end");
@@ -179,8 +183,17 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   else
     run.plan_fixed(t_end, dt);
   const std::int64_t regrid_every = scene.get_int("amr.regrid_interval");
-  TimeSeries& ts = ctx.open_timeseries(
-      {"step", "t", "dt"}, {"max_du_dt", "max_div_u", "kinetic_energy", "levels", "cells", "step_wall_s"});
+  std::vector<std::string> columns = {"max_du_dt", "max_div_u", "kinetic_energy",
+                                      "levels",    "cells",     "step_wall_s"};
+  columns.insert(columns.end(), extras.columns.begin(), extras.columns.end());
+  TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, columns);
+  const auto extra_values = [&] {
+    std::vector<double> v = extras.values ? extras.values() : std::vector<double>{};
+    if (v.size() != extras.columns.size())
+      throw Error(
+          fmt::format("advance_fluid: {} extra values for {} columns", v.size(), extras.columns.size()));
+    return v;
+  };
   std::vector<LevelData<D>> prev;
   double change = INFINITY;
   auto w0 = std::chrono::steady_clock::now();
@@ -188,7 +201,8 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   hooks.before = [&] {
     // As taylor_green: before the step whose number is a multiple of the interval, so a restart
     // regrids where the uninterrupted run did.
-    if (regrid_every > 0 && run.step() > 0 && run.step() % regrid_every == 0) ins.regrid(0, run.t());
+    const bool interval = regrid_every > 0 && run.step() > 0 && run.step() % regrid_every == 0;
+    if (interval || (extras.regrid_due && extras.regrid_due())) ins.regrid(0, run.t());
     run.set_dt(cfl.step_dt(ctx, ins, run.t(), run.dt()));
     prev.clear();
     for (int l = 0; l < h.num_levels(); ++l) {
@@ -210,12 +224,22 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
             c = std::max(c, std::abs(ins.fields()(uf, l).patch(li)(i, k) - prev[l].patch(li)(i, k)));
         });
     change = ctx.comm().max(c) / run.dt();
-    if (run.step() % ts_every == 0)
-      ts.row({static_cast<double>(run.step()), run.t(), run.dt(), change, ins.max_divergence(),
-              kinetic_energy(ins), static_cast<double>(h.num_levels()), static_cast<double>(h.num_cells()),
-              wall});
+    if (run.step() % ts_every == 0) {
+      std::vector<double> row = {static_cast<double>(run.step()),
+                                 run.t(),
+                                 run.dt(),
+                                 change,
+                                 ins.max_divergence(),
+                                 kinetic_energy(ins),
+                                 static_cast<double>(h.num_levels()),
+                                 static_cast<double>(h.num_cells()),
+                                 wall};
+      for (double v : extra_values()) row.push_back(v);
+      ts.row(row);
+    }
     return !(steady_tol > 0 && change < steady_tol);
   };
+  if (extras.viz) hooks.viz = extras.viz;
   run.run(hooks);
   step = run.step();
   t = run.t();
@@ -280,7 +304,7 @@ void set_run_summary(Summary& s, INSHierarchyIntegrator<D>& ins, std::int64_t st
       FluidSetup<D>&, const FluidProperties&, const INSOptions&, VelocityBoundary<D>,                      \
       const std::function<double(const std::array<double, D>&, int)>&);                                    \
   template double advance_fluid<D>(const Scene&, RunContext&, INSHierarchyIntegrator<D>&, double&, double, \
-                                   std::int64_t&, double&);                                                \
+                                   std::int64_t&, double&, const FluidExtras&);                            \
   template std::array<ErrorNorms, 2> exact_errors<D>(                                                      \
       RunContext&, INSHierarchyIntegrator<D>&,                                                             \
       const std::function<double(const std::array<double, D>&, int)>&,                                     \

@@ -65,6 +65,16 @@ fluid::INSOptions fluid_options(const Scene& scene);
 // time.cfl_violation = "reduce" (advance_fluid then lowers Δt against the actual max|u|).
 double fluid_time_step(const Scene& scene, double h, double U);
 
+// What a module of a scene adds to the stepping loop of advance_fluid: instruments appended to each
+// row of timeseries.csv (their last values go to summary.json), and a regrid it asks for before a
+// step (beside amr.regrid_interval), e.g. a structure that has moved.
+struct FluidExtras {
+  std::vector<std::string> columns;
+  std::function<std::vector<double>()> values;  // one per column
+  std::function<bool()> regrid_due;
+  std::function<void(std::int64_t step, double t)> viz;  // with each fluid picture
+};
+
 // Makes the levels (from scratch, or from --restart), then advances to time.end (or time.max_steps)
 // in steps of at most dt (FluidRun::plan_fixed; dt is the Δt of the last step on return),
 // or until max|Δu|/Δt < steady_tol when that is positive, writing timeseries.csv (kinetic energy,
@@ -73,7 +83,7 @@ double fluid_time_step(const Scene& scene, double h, double U);
 // writes checkpoints (FluidRun.h). Returns the last max|Δu|/Δt.
 template <int D>
 double advance_fluid(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins, double& dt,
-                     double steady_tol, std::int64_t& step, double& t);
+                     double steady_tol, std::int64_t& step, double& t, const FluidExtras& extras = {});
 
 // Σ ½ρ|u|² V over the uncovered cells of every level (on every rank).
 template <int D>

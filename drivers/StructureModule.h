@@ -1,0 +1,31 @@
+// The immersed structure of a `fluid` scene (keys structure.*, ib/): a membrane built from a few
+// numbers (structure.kind = "ellipse", 2D) or IBAMR's structure files (structure.kind =
+// "ibamr_files", structure.files = BASE for BASE.vertex, .spring, .target, .anchor), coupled to the
+// flow by ib::IBMethod with the kernel structure.kernel. The finest level follows it (regridded when
+// a node has moved half of structure.buffer finest cells), its positions are in the checkpoints, and
+// the time series gets NAME_centroid_x, _y (_z), NAME_energy and, for the ellipse, NAME_area; with
+// output.viz_interval, viz/NAME_<step>.xmf (nodes, springs as segments, nodal force) beside each fluid
+// picture and viz/NAME.xmf, their time series.
+#pragma once
+
+#include <vector>
+
+#include "drivers/FluidScene.h"
+#include "drivers/Scene.h"
+#include "drivers/SceneKeys.h"
+#include "fluid/INSHierarchyIntegrator.h"
+
+namespace valveflow::driver {
+
+std::vector<KeyDecl> structure_keys();
+// InputError naming the key: a structure of unknown kind, an ellipse in 3D, files that do not read,
+// nodes outside a walled side, a kernel without a boundary modification next to a wall.
+void validate_structure(const Scene& scene);
+bool has_structure(const Scene& scene);
+
+// Attaches the structure to ins (before its levels are made) and returns what it adds to the loop.
+template <int D>
+FluidExtras attach_structure(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins,
+                             double finest_dx);
+
+}  // namespace valveflow::driver

@@ -1,0 +1,109 @@
+// Fluid scenes with an immersed structure (drivers/StructureModule.h): the membrane relaxes keeping its
+// area, on one level and on two levels made by its own tags; a restart is bit for bit; a structure
+// from IBAMR's files runs; bad structure keys are input errors naming the key, in check and run.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "RunOutputs.h"
+#include "TempDir.h"
+
+namespace {
+using namespace valveflow::driver::testing;
+const std::string scenes = VALVEFLOW_SOURCE_DIR "/drivers/scenes/";
+const double kArea0 = 0.19631725;  // π · 0.35 · 0.178571, the polygon of 202 nodes slightly less
+
+std::string run(const std::string& scene, const std::string& sets, const std::filesystem::path& out) {
+  const int rc = run_quiet(valveflow_exe + " run " + scenes + scene +
+                           ".toml --set output.progress_interval=0 " + sets + " --out " + out.string());
+  EXPECT_EQ(rc, 0) << scene << " " << sets;
+  return slurp(out / "summary.json");
+}
+}  // namespace
+
+TEST(IBScenes, TheMembraneRelaxesKeepingItsAreaOnOneAndTwoLevels) {
+  TempDir dir;
+  const std::string one = run("membrane_ellipse_2d", "--set time.end=0.1", dir / "one");
+  const std::string two =
+      run("membrane_ellipse_2d", "--set time.end=0.1 --set grid.n=32 --set amr.levels=2", dir / "two");
+  for (const std::string* s : {&one, &two}) {
+    EXPECT_NEAR(json_number(*s, "membrane_area"), kArea0, 0.005 * kArea0) << *s;
+    EXPECT_NEAR(json_number(*s, "membrane_centroid_x"), 0.5, 1e-6);
+    EXPECT_NEAR(json_number(*s, "membrane_centroid_y"), 0.5, 1e-6);
+    EXPECT_LT(json_number(*s, "membrane_energy"), 0.9);  // 0.970 at the start
+  }
+  EXPECT_EQ(json_number(two, "levels"), 2.0);
+  EXPECT_LT(json_number(two, "cells"), 32 * 32 + 64 * 64);  // level 1 around the membrane only
+  // The same finest spacing: the two runs agree closely.
+  EXPECT_NEAR(json_number(two, "membrane_area"), json_number(one, "membrane_area"), 1e-4);
+}
+
+TEST(IBScenes, ARestartOfAMembraneIsBitForBit) {
+  TempDir dir;
+  const std::string sets =
+      "--set time.end=0.06 --set grid.n=32 --set amr.levels=2 --set output.checkpoint_interval=30";
+  const std::string whole = run("membrane_ellipse_2d", sets, dir / "a");
+  const std::string again =
+      run("membrane_ellipse_2d",
+          sets + " --restart " + (dir / "a" / "checkpoints" / "chk_00000030.h5").string(), dir / "b");
+  EXPECT_EQ(json_string(again, "state_digest"), json_string(whole, "state_digest"));
+  EXPECT_EQ(json_number(again, "membrane_area"), json_number(whole, "membrane_area"));
+}
+
+TEST(IBScenes, AStructureFromIbamrFilesHoldsItsPlace) {
+  TempDir dir;
+  const std::string s = run("ibamr_files_2d", "", dir / "a");
+  EXPECT_NEAR(json_number(s, "circle_centroid_x"), 0.5, 1e-4);
+  EXPECT_NEAR(json_number(s, "circle_centroid_y"), 0.5, 1e-4);
+  // The run's scene.toml names the files by their absolute path: it runs again from its directory.
+  EXPECT_EQ(run_quiet(valveflow_exe + " run " + (dir / "a" / "scene.toml").string() + " --out " +
+                      (dir / "b").string()),
+            0);
+}
+
+TEST(IBScenes, BadStructureKeysAreInputErrorsNamingTheKey) {
+  TempDir dir;
+  struct Case {
+    std::string set, expect;
+  };
+  for (const Case& c :
+       {Case{"structure.kind=sphere", "structure.kind"},
+        Case{"\"structure.semi_axes=[0.35]\"", "structure.semi_axes"},
+        Case{"\"domain.periodic=[false,false]\" --set \"structure.center=[0.2, 0.5]\"", "outside the domain"},
+        Case{"structure.kind=ibamr_files", "structure.files"},
+        Case{"structure.kind=ibamr_files --set structure.files=nothere", "nothere.vertex"}}) {
+    for (const char* verb : {"check", "run"}) {
+      std::string err;
+      const std::string out = std::string(verb) == "run" ? " --out " + (dir / "out").string() : "";
+      EXPECT_EQ(
+          run_err(valveflow_exe + " " + verb + " " + scenes + "membrane_ellipse_2d.toml --set " + c.set + out,
+                  dir / "e", err),
+          2)
+          << verb << " " << c.set << ": " << err;
+      EXPECT_NE(err.find(c.expect), std::string::npos) << verb << " " << c.set << ": " << err;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "out")) << c.set;
+  }
+}
+
+TEST(IBScenes, TheStructureIsDrawnBesideEachFluidPicture) {
+  TempDir dir;
+  run("membrane_ellipse_2d", "--set time.end=0.05 --set output.viz_interval=25", dir / "a");
+  const auto viz = dir / "a" / "viz";
+  for (const char* f : {"membrane_00000000.xmf", "membrane_00000025.xmf", "membrane_00000050.xmf",
+                        "membrane_00000050.h5", "fluid_00000050.hdf", "membrane.xmf"})
+    EXPECT_TRUE(std::filesystem::exists(viz / f)) << f;
+  const std::string series = slurp(viz / "membrane.xmf");
+  EXPECT_NE(series.find("membrane_00000025.xmf"), std::string::npos) << series;
+  if (std::system("command -v pvpython > /dev/null 2>&1") != 0) return;  // ParaView: where installed
+  ASSERT_EQ(std::system(("pvpython " VALVEFLOW_SOURCE_DIR "/tests/amr/read_viz.py " +
+                         (viz / "membrane.xmf").string() + ":force_x > " + (dir / "pv.out").string() +
+                         " 2> " + (dir / "pv.err").string())
+                            .c_str()),
+            0);
+  const std::string got = slurp(dir / "pv.out");
+  EXPECT_NE(got.find("cells=202 points=202"), std::string::npos) << got;  // 202 nodes, 202 springs
+  EXPECT_NE(got.find("timesteps=3"), std::string::npos) << got;
+  EXPECT_EQ(slurp(dir / "pv.err").find("ERR|"), std::string::npos) << slurp(dir / "pv.err");
+}
