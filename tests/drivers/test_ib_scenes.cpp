@@ -3,6 +3,7 @@
 // from IBAMR's files runs; bad structure keys are input errors naming the key, in check and run.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -106,4 +107,18 @@ TEST(IBScenes, TheStructureIsDrawnBesideEachFluidPicture) {
   EXPECT_NE(got.find("cells=202 points=202"), std::string::npos) << got;  // 202 nodes, 202 springs
   EXPECT_NE(got.find("timesteps=3"), std::string::npos) << got;
   EXPECT_EQ(slurp(dir / "pv.err").find("ERR|"), std::string::npos) << slurp(dir / "pv.err");
+}
+
+TEST(IBScenes, APressurizedCircleConvergesToRestAndItsPressureJump) {
+  // Measured (t = 0.05): p L1 0.144, 0.0698, 0.0364 on 32², 64², 128² (order 1.05, 0.94: the jump
+  // smeared by the delta function), p L2 order ½; u L1 3.5e-3, 1.6e-3, 8.2e-4.
+  TempDir dir;
+  const std::string a = run("pressurized_circle_2d", "--set grid.n=32", dir / "a"),
+                    b = run("pressurized_circle_2d", "--set grid.n=64", dir / "b");
+  const double op = std::log2(json_error(a, "p", "L1") / json_error(b, "p", "L1")),
+               ou = std::log2(json_error(a, "u", "L1") / json_error(b, "u", "L1"));
+  EXPECT_GE(op, 0.85);
+  EXPECT_GE(ou, 0.85);
+  EXPECT_LT(json_error(b, "p", "L1"), 0.075);
+  EXPECT_LT(json_error(b, "u", "max"), 0.015);
 }
