@@ -9,9 +9,11 @@
 // shape); the transfer operators wrap.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "amr/Error.h"
@@ -124,6 +126,46 @@ inline double enclosed_area(const std::vector<Vec<2>>& X) {
     a += p[0] * r[1] - r[0] * p[1];
   }
   return 0.5 * a;
+}
+
+}  // namespace valveflow::ib
+
+namespace valveflow::ib {
+
+// A closed ellipsoidal membrane of n nodes (3D): the Fibonacci points of the unit sphere scaled by
+// the semi-axes, each joined to its k nearest neighbours on the sphere by zero-rest-length springs of
+// stiffness T/h_s (h_s the mean spacing √(4π/n) on the sphere of the same mean radius). Like the
+// ellipse, it pulls itself towards the sphere of its volume.
+inline Structure<3> ellipsoid(const std::string& name, Vec<3> centre, Vec<3> semi, int n, double T,
+                              int k = 6) {
+  Structure<3> s;
+  s.name = name;
+  std::vector<Vec<3>> unit(n);
+  const double golden = M_PI * (3 - std::sqrt(5.0));
+  for (int q = 0; q < n; ++q) {
+    const double z = 1 - 2 * (q + 0.5) / n, r = std::sqrt(1 - z * z), th = golden * q;
+    unit[q] = {r * std::cos(th), r * std::sin(th), z};
+    s.X.push_back({centre[0] + semi[0] * unit[q][0], centre[1] + semi[1] * unit[q][1],
+                   centre[2] + semi[2] * unit[q][2]});
+  }
+  const double R = std::cbrt(semi[0] * semi[1] * semi[2]);
+  const double hs = R * std::sqrt(4 * M_PI / n);
+  std::vector<std::pair<int, int>> pairs;
+  for (int q = 0; q < n; ++q) {
+    std::vector<std::pair<double, int>> d;
+    for (int p = 0; p < n; ++p) {
+      if (p == q) continue;
+      double r2 = 0;
+      for (int c = 0; c < 3; ++c) r2 += (unit[p][c] - unit[q][c]) * (unit[p][c] - unit[q][c]);
+      d.push_back({r2, p});
+    }
+    std::partial_sort(d.begin(), d.begin() + k, d.end());
+    for (int j = 0; j < k; ++j) pairs.push_back(std::minmax(q, d[j].second));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  for (const auto& [a, b] : pairs) s.springs.push_back({a, b, T / hs, 0.0});
+  return s;
 }
 
 }  // namespace valveflow::ib

@@ -211,3 +211,40 @@ TEST(IBMembrane, AnAnchoredNodeStaysWhereItIs) {
   EXPECT_EQ(ib->positions()[0], x0);
   EXPECT_GT(ib->positions()[40][0] - x40[0], 0.01);  // carried about 0.02 in x
 }
+
+TEST(IBMembrane, AnEllipsoidInThreeDimensionsRelaxesTowardsASphere) {
+  // The 3D path of spreading, interpolation and the coupled step: an ellipsoid (0.3, 0.2, 0.2) of 1500
+  // nodes and zero-rest-length springs (T = 0.1) in a periodic 32³ box becomes round (x/y extent
+  // 1.50 → 0.98 in 100 steps, measured). Stokes flow, so that the fluid's momentum is exactly what
+  // the (balanced) forces give it, 1e-17: with advection it drifts to 4e-6, since the advective form
+  // of N does not conserve momentum (in the symmetric 2D ellipse symmetry keeps it at 0). The node
+  // centroid moves by 2e-5 as the irregular lattice of nodes redistributes itself.
+  HierarchyParams<3> p;
+  Hierarchy<3> h(Geometry<3>(Box<3>({0, 0, 0}, {31, 31, 31}), {0, 0, 0}, {1, 1, 1}, {true, true, true}), p);
+  INSOptions o;
+  o.scheme = AdvectionScheme::none;
+  INSHierarchyIntegrator<3> ins(h, FluidProperties{1.0, 0.1}, o);
+  ins.initialize([](const std::array<double, 3>&, int) { return 0.0; });
+  ins.init_from_scratch(0.0);
+  auto ib = IBMethod<3>::attach(ins, ellipsoid("shell", {0.5, 0.5, 0.5}, {0.3, 0.2, 0.2}, 1500, 0.1));
+  auto extent = [&](int d) {
+    double lo = 1e9, hi = -1e9;
+    for (const auto& X : ib->positions()) lo = std::min(lo, X[d]), hi = std::max(hi, X[d]);
+    return hi - lo;
+  };
+  const double a0 = extent(0) / extent(1);
+  for (int s = 0; s < 100; ++s) ins.step(s * 2e-3, 2e-3);
+  const double a1 = extent(0) / extent(1);
+  Vec<3> c{};
+  for (const auto& X : ib->positions())
+    for (int d = 0; d < 3; ++d) c[d] += X[d] / static_cast<double>(ib->positions().size());
+  double m = 0;
+  for (int d = 0; d < 3; ++d)
+    m = std::max(m, std::abs(composite_integral(h, ins.fields(), ins.velocity_field(), d)));
+  std::printf("ellipsoid: x/y extent %.3f -> %.3f, centroid (%.6f, %.6f, %.6f), |momentum| %.2e\n", a0, a1,
+              c[0], c[1], c[2], m);
+  EXPECT_NEAR(a0, 1.5, 0.01);
+  EXPECT_LT(a1, 0.9 * a0);
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(c[d], 0.5, 1e-4);
+  EXPECT_LT(m, 1e-12);
+}
