@@ -22,17 +22,22 @@ using namespace ib;
 std::vector<KeyDecl> structure_keys() {
   return {
       string_key("structure.kind", "",
-                 "an immersed structure: ellipse (2D membrane), ibamr_files; empty: none")
-          .one_of({"", "ellipse", "ibamr_files"}),
+                 "an immersed structure: ellipse (2D membrane), ellipsoid (3D membrane), ibamr_files; empty: "
+                 "none")
+          .one_of({"", "ellipse", "ellipsoid", "ibamr_files"}),
       string_key("structure.name", "membrane", "the structure's name (prefix of its time-series columns)"),
-      doubles_key("structure.center", {0.5, 0.5}, "cm", "ellipse: centre"),
-      doubles_key("structure.semi_axes", {0.25, 0.25}, "cm", "ellipse: semi-axes along x and y"),
+      doubles_key("structure.center", {0.5, 0.5, 0.5}, "cm", "ellipse, ellipsoid: centre").axis(),
+      doubles_key("structure.semi_axes", {0.25, 0.25, 0.25}, "cm",
+                  "ellipse, ellipsoid: semi-axes along x, y (z)")
+          .axis(),
       int_key("structure.nodes", 0, "-",
-              "ellipse: number of nodes; 0: spaced half a finest cell on the circle of the same area")
+              "ellipse, ellipsoid: number of nodes; 0: spaced half a finest cell on the circle (sphere) of "
+              "the same area (volume)")
           .in(Range::at_least(0)),
-      double_key("structure.tension", 1.0, "dyn/cm",
-                 "ellipse: membrane tension at the spacing of the circle of the same area (zero-rest-length "
-                 "springs)")
+      double_key(
+          "structure.tension", 1.0, "dyn/cm",
+          "ellipse, ellipsoid: membrane tension at the spacing of the circle (sphere) of the same area "
+          "(volume) (zero-rest-length springs; the ellipsoid's join each node to its 6 nearest)")
           .in(Range::above(0)),
       string_key("structure.files", "", "ibamr_files: BASE of BASE.vertex (.spring, .target, .anchor)")
           .file_path(),
@@ -51,9 +56,27 @@ namespace {
 template <int D>
 Structure<D> build(const Scene& scene, double finest_dx) {
   const std::string kind = scene.get_string("structure.kind"), name = scene.get_string("structure.name");
+  if (kind == "ellipsoid") {
+    if constexpr (D != 3) {
+      throw InputError(scene.where("structure.kind") +
+                       ": an ellipsoid membrane is 3D; this scene is 2D (ellipse)");
+    } else {
+      const auto c = scene.get_doubles("structure.center"), ab = scene.get_doubles("structure.semi_axes");
+      if (c.size() != 3 || ab.size() != 3 || !(ab[0] > 0) || !(ab[1] > 0) || !(ab[2] > 0))
+        throw InputError(scene.where("structure.semi_axes") +
+                         ": an ellipsoid needs 3 centre coordinates and 3 positive semi-axes");
+      const double R = std::cbrt(ab[0] * ab[1] * ab[2]);
+      int n = static_cast<int>(scene.get_int("structure.nodes"));
+      if (n == 0) n = static_cast<int>(std::ceil(4 * M_PI * R * R / (0.25 * finest_dx * finest_dx)));
+      if (n < 8) throw InputError(scene.where("structure.nodes") + ": an ellipsoid needs at least 8 nodes");
+      return ellipsoid(name, {c[0], c[1], c[2]}, {ab[0], ab[1], ab[2]}, n,
+                       scene.get_double("structure.tension"));
+    }
+  }
   if (kind == "ellipse") {
     if constexpr (D != 2) {
-      throw InputError(scene.where("structure.kind") + ": an ellipse membrane is 2D; this scene is 3D");
+      throw InputError(scene.where("structure.kind") +
+                       ": an ellipse membrane is 2D; this scene is 3D (ellipsoid)");
     } else {
       const auto c = scene.get_doubles("structure.center"), ab = scene.get_doubles("structure.semi_axes");
       if (c.size() != 2 || ab.size() != 2 || !(ab[0] > 0) || !(ab[1] > 0))

@@ -1,5 +1,5 @@
 // The immersed structure of a `fluid` scene (keys structure.*, ib/): a membrane built from a few
-// numbers (structure.kind = "ellipse", 2D) or IBAMR's structure files (structure.kind =
+// numbers (structure.kind = "ellipse" in 2D, "ellipsoid" in 3D) or IBAMR's structure files (structure.kind =
 // "ibamr_files", structure.files = BASE for BASE.vertex, .spring, .target, .anchor), coupled to the
 // flow by ib::IBMethod with the kernel structure.kernel. The finest level follows it (regridded when
 // a node has moved half of structure.buffer finest cells), its positions are in the checkpoints, and

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "RunOutputs.h"
+#include "StabilityRuns.h"
 #include "TempDir.h"
 
 namespace {
@@ -121,4 +122,15 @@ TEST(IBScenes, APressurizedCircleConvergesToRestAndItsPressureJump) {
   EXPECT_GE(ou, 0.85);
   EXPECT_LT(json_error(b, "p", "L1"), 0.075);
   EXPECT_LT(json_error(b, "u", "max"), 0.015);
+}
+
+TEST(IBScenes, AnEllipsoidalShellRelaxesIn3D) {
+  TempDir dir;
+  const std::string s = run("shell_3d", "--set time.end=0.04 --set grid.n=24", dir / "a");
+  for (const char* k : {"shell_centroid_x", "shell_centroid_y", "shell_centroid_z"})
+    EXPECT_NEAR(json_number(s, k), 0.5, 1e-4) << k;
+  const auto ts = read_timeseries(dir / "a" / "timeseries.csv");
+  ASSERT_GE(ts.at("shell_energy").size(), 2u);
+  EXPECT_LT(ts.at("shell_energy").back(), ts.at("shell_energy").front());  // it relaxes
+  EXPECT_EQ(json_number(s, "dim"), 3.0);
 }
