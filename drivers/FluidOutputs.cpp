@@ -1,5 +1,7 @@
 #include "drivers/FluidOutputs.h"
 
+#include <algorithm>
+
 #include "amr/VizOutput.h"
 #include "fluid/VorticityTags.h"
 
@@ -71,15 +73,20 @@ void FluidOutputs<D>::probe(const INSHierarchyIntegrator<D>& ins, double t) {
   const Hierarchy<D>& h = ins.hierarchy();
   std::vector<const Level<D>*> levels;
   for (int l = 0; l < h.num_levels(); ++l) levels.push_back(&h.level(l));
-  const std::vector<LevelData<D>> w = vorticity(ins);
+  // The vorticity is computed only when a probe samples it.
+  const auto& cols = probes_.columns();
+  const bool want_w = std::find(cols.begin(), cols.end(), "vorticity") != cols.end();
+  const std::vector<LevelData<D>> w = want_w ? vorticity(ins) : std::vector<LevelData<D>>{};
   std::vector<ProbeField<D>> fields;
   const char* names[3] = {"u", "v", "w"};
   for (int c = 0; c < D; ++c)
     fields.push_back(fieldset_field<D>(names[c], ins.fields(), ins.velocity_field(), c));
   fields.push_back(fieldset_field<D>("p", ins.fields(), ins.pressure_field(), 0));
-  ProbeField<D> wf{"vorticity", {}, fluid::vorticity_components<D>() - 1};
-  for (const auto& wl : w) wf.data.push_back(&wl);
-  fields.push_back(wf);
+  if (want_w) {
+    ProbeField<D> wf{"vorticity", {}, fluid::vorticity_components<D>() - 1};
+    for (const auto& wl : w) wf.data.push_back(&wl);
+    fields.push_back(wf);
+  }
   probes_.record(t, levels, fields);
 }
 

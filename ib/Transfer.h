@@ -59,33 +59,39 @@ class Transfer {
     return s;
   }
 
-  // The finest level whose boxes hold the whole support of X.
-  int level_of(const Point<D>& X) const {
+  // A node's level (the finest whose boxes hold its whole support; level 0 always does) and its
+  // support there.
+  struct Placement {
+    int level = 0;
+    Support support;
+  };
+  Placement place(const Point<D>& X) const {
     for (int l = h_.num_levels() - 1; l > 0; --l) {
-      const Support s = support(X, l);
+      Placement p{l, support(X, l)};
       bool inside = true;
-      for_each_piece(l, s.box, [&](const amr::Box<D>& piece, const amr::IntVect<D>&) {
+      for_each_piece(l, p.support.box, [&](const amr::Box<D>& piece, const amr::IntVect<D>&) {
         inside = inside && covered(l, piece);
       });
-      if (inside) return l;
+      if (inside) return p;
     }
-    return 0;
+    return {0, support(X, 0)};
   }
+  int level_of(const Point<D>& X) const { return place(X).level; }
 
   // f[l] (D components, valid cells of this rank's patches) += the spread nodal forces F.
   void spread(const std::vector<Point<D>>& X, const std::vector<Point<D>>& F,
               const std::vector<amr::LevelData<D>*>& f) const {
     for (std::size_t q = 0; q < X.size(); ++q) {
-      const int l = level_of(X[q]);
-      const amr::Geometry<D>& g = h_.geometry(l);
+      const Placement p = place(X[q]);
+      const amr::Geometry<D>& g = h_.geometry(p.level);
       double vol = 1;
       for (int d = 0; d < D; ++d) vol *= g.dx(d);
       visit(
-          l, X[q],
+          p,
           [&](amr::CellData<D>& c, const amr::IntVect<D>& i, double w) {
             for (int k = 0; k < D; ++k) c(i, k) += F[q][k] * w / vol;
           },
-          *f[l]);
+          *f[p.level]);
     }
   }
 
@@ -94,13 +100,13 @@ class Transfer {
                                     const std::vector<const amr::LevelData<D>*>& u) const {
     std::vector<double> sum(X.size() * D, 0.0);
     for (std::size_t q = 0; q < X.size(); ++q) {
-      const int l = level_of(X[q]);
+      const Placement p = place(X[q]);
       visit(
-          l, X[q],
+          p,
           [&](const amr::CellData<D>& c, const amr::IntVect<D>& i, double w) {
             for (int k = 0; k < D; ++k) sum[q * D + k] += c(i, k) * w;
           },
-          *u[l]);
+          *u[p.level]);
     }
     MPI_Allreduce(MPI_IN_PLACE, sum.data(), static_cast<int>(sum.size()), MPI_DOUBLE, MPI_SUM,
                   h_.comm().get());
@@ -135,11 +141,12 @@ class Transfer {
     return amr::covers(list, piece);
   }
 
-  // fn(patch, cell, w) for the cells of the support of X on level l in this rank's patches of q, w the
-  // product of the axis weights.
+  // fn(patch, cell, w) for the cells of a node's support on its level in this rank's patches of q, w
+  // the product of the axis weights.
   template <class Data, class Fn>
-  void visit(int l, const Point<D>& X, Fn&& fn, Data& q) const {
-    const Support s = support(X, l);
+  void visit(const Placement& p, Fn&& fn, Data& q) const {
+    const int l = p.level;
+    const Support& s = p.support;
     const amr::Level<D>& level = h_.level(l);
     std::vector<int> near;
     for_each_piece(l, s.box, [&](const amr::Box<D>& piece, const amr::IntVect<D>& shift) {

@@ -1,6 +1,7 @@
 // Helpers for the tests that run the valveflow executable and read what it wrote.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -66,6 +67,16 @@ inline double json_error(const std::string& json, const std::string& field, cons
 
 // Runs a shell command with its output discarded; returns std::system's status.
 inline int run_quiet(const std::string& cmd) { return std::system((cmd + " > /dev/null 2>&1").c_str()); }
+
+// Runs drivers/scenes/SCENE.toml with `sets` into out (progress quiet), expects exit code 0, and
+// returns out/summary.json.
+inline std::string run_scene_summary(const std::string& scene, const std::string& sets,
+                                     const std::filesystem::path& out) {
+  const int rc = run_quiet(valveflow_exe + " run " VALVEFLOW_SOURCE_DIR "/drivers/scenes/" + scene +
+                           ".toml --set output.progress_interval=0 " + sets + " --out " + out.string());
+  EXPECT_EQ(rc, 0) << scene << " " << sets;
+  return slurp(out / "summary.json");
+}
 
 // Exit status of a command, its stderr in `err` (through the file err_file).
 inline int run_err(const std::string& command, const std::filesystem::path& err_file, std::string& err) {

@@ -15,13 +15,6 @@ namespace {
 using namespace valveflow::driver::testing;
 const std::string scenes = VALVEFLOW_SOURCE_DIR "/drivers/scenes/";
 
-std::string run_summary(const std::string& scene, const std::string& sets, const std::filesystem::path& out) {
-  const int rc = run_quiet(valveflow_exe + " run " + scenes + scene +
-                           ".toml --set output.progress_interval=0 " + sets + " --out " + out.string());
-  EXPECT_EQ(rc, 0) << scene << " " << sets;
-  return slurp(out / "summary.json");
-}
-
 void same_errors(const std::string& a, const std::string& b) {
   for (const char* f : {"u", "p"})
     for (const char* n : {"L1", "L2", "max"}) {
@@ -34,26 +27,26 @@ void same_errors(const std::string& a, const std::string& b) {
 
 TEST(FluidKind, TaylorGreenAsFormulasGivesTheErrorsOfTheTaylorGreenKind) {
   TempDir dir;
-  same_errors(run_summary("taylor_green_2d", "--set grid.n=32", dir / "a"),
-              run_summary("fluid_taylor_green_2d", "--set grid.n=32", dir / "b"));
+  same_errors(run_scene_summary("taylor_green_2d", "--set grid.n=32", dir / "a"),
+              run_scene_summary("fluid_taylor_green_2d", "--set grid.n=32", dir / "b"));
 }
 
 TEST(FluidKind, DirichletTaylorGreenAsFormulasGivesTheErrorsOfItsKind) {
   TempDir dir;
-  same_errors(run_summary("taylor_green_dirichlet_2d", "--set grid.n=32", dir / "a"),
-              run_summary("fluid_taylor_green_dirichlet_2d", "--set grid.n=32", dir / "b"));
+  same_errors(run_scene_summary("taylor_green_dirichlet_2d", "--set grid.n=32", dir / "a"),
+              run_scene_summary("fluid_taylor_green_dirichlet_2d", "--set grid.n=32", dir / "b"));
 }
 
 TEST(FluidKind, EthierSteinmanAsFormulasGivesTheErrorsOfItsKind) {
   TempDir dir;
-  same_errors(run_summary("ethier_steinman_3d", "--set grid.n=8", dir / "a"),
-              run_summary("fluid_ethier_steinman_3d", "--set grid.n=8", dir / "b"));
+  same_errors(run_scene_summary("ethier_steinman_3d", "--set grid.n=8", dir / "a"),
+              run_scene_summary("fluid_ethier_steinman_3d", "--set grid.n=8", dir / "b"));
 }
 
 TEST(FluidKind, AForceGivenAsAFormulaConvergesAtSecondOrder) {
   TempDir dir;
-  const std::string a = run_summary("fluid_forced_vortex_2d", "--set grid.n=64", dir / "a"),
-                    b = run_summary("fluid_forced_vortex_2d", "--set grid.n=128", dir / "b");
+  const std::string a = run_scene_summary("fluid_forced_vortex_2d", "--set grid.n=64", dir / "a"),
+                    b = run_scene_summary("fluid_forced_vortex_2d", "--set grid.n=128", dir / "b");
   const double ou = std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")),
                op = std::log2(json_error(a, "p", "L2") / json_error(b, "p", "L2"));
   std::printf("forced vortex 64 -> 128: u L2 %.3e -> %.3e (order %.2f), p L2 %.3e -> %.3e (order %.2f)\n",
@@ -66,7 +59,7 @@ TEST(FluidKind, AForceGivenAsAFormulaConvergesAtSecondOrder) {
   EXPECT_GE(op, 1.8);
   // Without the force the flow is not the forced one.
   const std::string c =
-      run_summary("fluid_forced_vortex_2d", "--set grid.n=64 --set flow.force=[]", dir / "c");
+      run_scene_summary("fluid_forced_vortex_2d", "--set grid.n=64 --set flow.force=[]", dir / "c");
   EXPECT_GT(json_error(c, "u", "L2"), 10 * json_error(a, "u", "L2"));
 }
 
@@ -102,8 +95,8 @@ TEST(FluidKind, BadFormulasAreInputErrorsNamingTheKeyAndNothingIsWritten) {
 TEST(FluidKind, LidCavityComposedOfModulesIsTheLidCavityKindsRunToTheBit) {
   TempDir dir;
   const std::string sets = "--set grid.n=32 --set time.end=2";
-  const std::string a = run_summary("lid_cavity_2d", sets, dir / "a"),
-                    b = run_summary("fluid_lid_cavity_2d", sets, dir / "b");
+  const std::string a = run_scene_summary("lid_cavity_2d", sets, dir / "a"),
+                    b = run_scene_summary("fluid_lid_cavity_2d", sets, dir / "b");
   EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
   for (const char* k : {"ghia_max_dev_u", "ghia_max_dev_v", "ghia_rms_dev_u", "ghia_rms_dev_v"}) {
     EXPECT_GT(json_number(b, k), 0) << k;

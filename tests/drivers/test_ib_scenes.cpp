@@ -16,19 +16,13 @@ using namespace valveflow::driver::testing;
 const std::string scenes = VALVEFLOW_SOURCE_DIR "/drivers/scenes/";
 const double kArea0 = 0.19631725;  // π · 0.35 · 0.178571, the polygon of 202 nodes slightly less
 
-std::string run(const std::string& scene, const std::string& sets, const std::filesystem::path& out) {
-  const int rc = run_quiet(valveflow_exe + " run " + scenes + scene +
-                           ".toml --set output.progress_interval=0 " + sets + " --out " + out.string());
-  EXPECT_EQ(rc, 0) << scene << " " << sets;
-  return slurp(out / "summary.json");
-}
 }  // namespace
 
 TEST(IBScenes, TheMembraneRelaxesKeepingItsAreaOnOneAndTwoLevels) {
   TempDir dir;
-  const std::string one = run("membrane_ellipse_2d", "--set time.end=0.1", dir / "one");
-  const std::string two =
-      run("membrane_ellipse_2d", "--set time.end=0.1 --set grid.n=32 --set amr.levels=2", dir / "two");
+  const std::string one = run_scene_summary("membrane_ellipse_2d", "--set time.end=0.1", dir / "one");
+  const std::string two = run_scene_summary(
+      "membrane_ellipse_2d", "--set time.end=0.1 --set grid.n=32 --set amr.levels=2", dir / "two");
   for (const std::string* s : {&one, &two}) {
     EXPECT_NEAR(json_number(*s, "membrane_area"), kArea0, 0.005 * kArea0) << *s;
     EXPECT_NEAR(json_number(*s, "membrane_centroid_x"), 0.5, 1e-6);
@@ -45,17 +39,17 @@ TEST(IBScenes, ARestartOfAMembraneIsBitForBit) {
   TempDir dir;
   const std::string sets =
       "--set time.end=0.06 --set grid.n=32 --set amr.levels=2 --set output.checkpoint_interval=30";
-  const std::string whole = run("membrane_ellipse_2d", sets, dir / "a");
-  const std::string again =
-      run("membrane_ellipse_2d",
-          sets + " --restart " + (dir / "a" / "checkpoints" / "chk_00000030.h5").string(), dir / "b");
+  const std::string whole = run_scene_summary("membrane_ellipse_2d", sets, dir / "a");
+  const std::string again = run_scene_summary(
+      "membrane_ellipse_2d", sets + " --restart " + (dir / "a" / "checkpoints" / "chk_00000030.h5").string(),
+      dir / "b");
   EXPECT_EQ(json_string(again, "state_digest"), json_string(whole, "state_digest"));
   EXPECT_EQ(json_number(again, "membrane_area"), json_number(whole, "membrane_area"));
 }
 
 TEST(IBScenes, AStructureFromIbamrFilesHoldsItsPlace) {
   TempDir dir;
-  const std::string s = run("ibamr_files_2d", "", dir / "a");
+  const std::string s = run_scene_summary("ibamr_files_2d", "", dir / "a");
   EXPECT_NEAR(json_number(s, "circle_centroid_x"), 0.5, 1e-4);
   EXPECT_NEAR(json_number(s, "circle_centroid_y"), 0.5, 1e-4);
   // The run's scene.toml names the files by their absolute path: it runs again from its directory.
@@ -91,7 +85,7 @@ TEST(IBScenes, BadStructureKeysAreInputErrorsNamingTheKey) {
 
 TEST(IBScenes, TheStructureIsDrawnBesideEachFluidPicture) {
   TempDir dir;
-  run("membrane_ellipse_2d", "--set time.end=0.05 --set output.viz_interval=25", dir / "a");
+  run_scene_summary("membrane_ellipse_2d", "--set time.end=0.05 --set output.viz_interval=25", dir / "a");
   const auto viz = dir / "a" / "viz";
   for (const char* f : {"membrane_00000000.xmf", "membrane_00000025.xmf", "membrane_00000050.xmf",
                         "membrane_00000050.h5", "fluid_00000050.hdf", "membrane.xmf"})
@@ -114,8 +108,8 @@ TEST(IBScenes, APressurizedCircleConvergesToRestAndItsPressureJump) {
   // Measured (t = 0.05): p L1 0.144, 0.0698, 0.0364 on 32², 64², 128² (order 1.05, 0.94: the jump
   // smeared by the delta function), p L2 order ½; u L1 3.5e-3, 1.6e-3, 8.2e-4.
   TempDir dir;
-  const std::string a = run("pressurized_circle_2d", "--set grid.n=32", dir / "a"),
-                    b = run("pressurized_circle_2d", "--set grid.n=64", dir / "b");
+  const std::string a = run_scene_summary("pressurized_circle_2d", "--set grid.n=32", dir / "a"),
+                    b = run_scene_summary("pressurized_circle_2d", "--set grid.n=64", dir / "b");
   const double op = std::log2(json_error(a, "p", "L1") / json_error(b, "p", "L1")),
                ou = std::log2(json_error(a, "u", "L1") / json_error(b, "u", "L1"));
   EXPECT_GE(op, 0.85);
@@ -126,7 +120,7 @@ TEST(IBScenes, APressurizedCircleConvergesToRestAndItsPressureJump) {
 
 TEST(IBScenes, AnEllipsoidalShellRelaxesIn3D) {
   TempDir dir;
-  const std::string s = run("shell_3d", "--set time.end=0.04 --set grid.n=24", dir / "a");
+  const std::string s = run_scene_summary("shell_3d", "--set time.end=0.04 --set grid.n=24", dir / "a");
   for (const char* k : {"shell_centroid_x", "shell_centroid_y", "shell_centroid_z"})
     EXPECT_NEAR(json_number(s, k), 0.5, 1e-4) << k;
   const auto ts = read_timeseries(dir / "a" / "timeseries.csv");
