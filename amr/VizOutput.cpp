@@ -312,7 +312,8 @@ void write_file_series(const std::string& path, const std::vector<XdmfStep>& ste
 
 void write_xdmf_polylines(const std::string& xmf_path, const std::vector<std::array<double, 3>>& points,
                           const std::vector<std::array<int, 2>>& segments,
-                          const std::vector<NodeField>& fields, double time) {
+                          const std::vector<NodeField>& fields, double time,
+                          const std::vector<NodeField>& segment_fields) {
   if (!ends_with(xmf_path, ".xmf"))
     throw InputError("visualization output '" + xmf_path + "': an XDMF file must end in .xmf");
   const auto np = static_cast<int>(points.size());
@@ -325,6 +326,16 @@ void write_xdmf_polylines(const std::string& xmf_path, const std::vector<std::ar
     if (static_cast<int>(f.values.size()) != np)
       throw Error("write_xdmf_polylines('" + xmf_path + "'): field '" + f.name + "' has " +
                   std::to_string(f.values.size()) + " values for " + std::to_string(np) + " points");
+  for (const NodeField& f : segment_fields)
+    if (f.values.size() != segments.size())
+      throw Error("write_xdmf_polylines('" + xmf_path + "'): segment field '" + f.name + "' has " +
+                  std::to_string(f.values.size()) + " values for " + std::to_string(segments.size()) +
+                  " segments");
+  for (const NodeField& f : segment_fields)
+    if (f.values.size() != segments.size())
+      throw Error("write_xdmf_polylines('" + xmf_path + "'): segment field '" + f.name + "' has " +
+                  std::to_string(f.values.size()) + " values for " + std::to_string(segments.size()) +
+                  " segments");
   const std::string h5_path = xmf_path.substr(0, xmf_path.size() - 4) + ".h5";
   const std::string h5_name = fs::path(h5_path).filename().string();
   const std::string tmp = h5_path + ".tmp";
@@ -339,6 +350,8 @@ void write_xdmf_polylines(const std::string& xmf_path, const std::vector<std::ar
     for (const auto& s : segments) conn.insert(conn.end(), s.begin(), s.end());
     h5::write_vector(file, "segments", conn, {segments.size(), 2}, true);
     for (const NodeField& f : fields) h5::write_vector(file, f.name, f.values, {f.values.size()}, true);
+    for (const NodeField& f : segment_fields)
+      h5::write_vector(file, "segment_" + f.name, f.values, {f.values.size()}, true);
   }
   rename_into_place(tmp, h5_path);
 
@@ -356,6 +369,11 @@ void write_xdmf_polylines(const std::string& xmf_path, const std::vector<std::ar
     x << "      <Attribute Name=\"" << f.name << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
       << "        <DataItem Dimensions=\"" << np << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
       << h5_name << ":/" << f.name << "</DataItem>\n      </Attribute>\n";
+  for (const NodeField& f : segment_fields)
+    x << "      <Attribute Name=\"" << f.name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+      << "        <DataItem Dimensions=\"" << segments.size()
+      << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5_name << ":/segment_" << f.name
+      << "</DataItem>\n      </Attribute>\n";
   x << "    </Grid>\n  </Domain>\n</Xdmf>\n";
   write_text_atomic(xmf_path, x.str());
 }

@@ -61,10 +61,12 @@ struct NodeField {
   std::string name;
   std::vector<double> values;  // one per point
 };
-// Points are 3-D (z = 0 in 2D); segment s joins points segments[s][0] and segments[s][1]. Written by
-// the calling rank alone (structures are replicated on every rank).
+// Points are 3-D (z = 0 in 2D); segment s joins points segments[s][0] and segments[s][1]; `fields`
+// have a value per point, `segment_fields` one per segment. Written by the calling rank alone
+// (structures are replicated on every rank).
 void write_xdmf_polylines(const std::string& xmf_path, const std::vector<std::array<double, 3>>& points,
                           const std::vector<std::array<int, 2>>& segments,
-                          const std::vector<NodeField>& fields, double time);
+                          const std::vector<NodeField>& fields, double time,
+                          const std::vector<NodeField>& segment_fields = {});
 
 }  // namespace valveflow::amr

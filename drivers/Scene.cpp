@@ -224,6 +224,16 @@ Scene Scene::parse(std::string_view text, std::string source, const std::vector<
         continue;
       }
       const KeyDecl* k = find_key(name);
+      if (const toml::array* arr = node.as_array(); arr && !k && is_repeated_table(name)) {
+        // [[structure]] …: instance i's keys are structure[i].KEY (instance 0: structure.KEY).
+        if (arr->empty() || !arr->is_array_of_tables())
+          throw InputError(fmt::format("{}: '{}' is a table or an array of tables ([[{}]]), not a value",
+                                       where, name, name));
+        for (std::size_t i = 0; i < arr->size(); ++i)
+          self(self, *arr->get(i)->as_table(), i == 0 ? name : fmt::format("{}[{}]", name, i));
+        s.instances_[name] = static_cast<int>(arr->size());
+        continue;
+      }
       if (const toml::table* sub = node.as_table(); sub && !k) {
         if (!is_table_prefix(name)) unknown_table(where, name);
         self(self, *sub, name);
@@ -257,6 +267,13 @@ void Scene::apply_override(std::string_view assignment) {
     throw InputError(fmt::format("{}: set one constant at a time, e.g. --set constants.nu=0.01", where));
   const KeyDecl* k = find_key(name);
   if (!k && !is_constant_key(name)) unknown_key(where, name);
+  if (k && declared_name(name) != name) {
+    const std::string table = k->table();
+    const int i = std::stoi(name.substr(table.size() + 1));
+    if (i >= instances(table))
+      throw InputError(fmt::format("{}: the scene has {} [[{}]] table(s), numbered 0 to {}; there is no {}",
+                                   where, instances(table), table, instances(table) - 1, i));
+  }
   // The value is read as a TOML value, so `[2,1]`, `1e-3` and `"a b"` mean what they mean in a file;
   // a string may also be given bare (`--set output.dir=out/x`).
   toml::table t;
@@ -292,47 +309,60 @@ void Scene::fill_defaults_and_validate() {
                                  fmt::join(kind_decl.choices, ", ")));
   }
   if (!values_.count("dim")) values_["dim"] = Entry{*find_key("dim")->def, ""};
+  // Every key by its name in this scene: a repeated table's keys once per instance.
+  std::vector<std::pair<const KeyDecl*, std::string>> named;
   for (const KeyDecl& k : scene_keys()) {
+    const std::string table = k.table();
+    if (!is_repeated_table(table)) {
+      named.emplace_back(&k, k.name);
+      continue;
+    }
+    for (int i = 0; i < instances(table); ++i)
+      named.emplace_back(&k, instance_key(table, i, k.name.substr(table.size() + 1)));
+  }
+  for (const auto& [kp, name] : named) {
+    const KeyDecl& k = *kp;
     // Choices first, so that an unknown scene kind is reported as such.
-    if (const auto it = values_.find(k.name); it != values_.end() && !k.choices.empty()) {
+    if (const auto it = values_.find(name); it != values_.end() && !k.choices.empty()) {
       std::string v = format_value(it->second.value);
       if (k.type == KeyType::String) v = std::get<std::string>(it->second.value);
       if (std::find(k.choices.begin(), k.choices.end(), v) == k.choices.end()) {
-        throw InputError(fmt::format("{}: key '{}' must be one of {}, got {}", at(k.name), k.name,
+        throw InputError(fmt::format("{}: key '{}' must be one of {}, got {}", at(name), name,
                                      fmt::join(k.choices, ", "), format_value(it->second.value)));
       }
     }
   }
   const std::string& this_kind = get_string("scene");
   const int d = dim();
-  for (const KeyDecl& k : scene_keys()) {
-    auto it = values_.find(k.name);
+  for (const auto& [kp, name] : named) {
+    const KeyDecl& k = *kp;
+    auto it = values_.find(name);
     if (!k.kind.empty() && k.kind != this_kind) {
       if (it != values_.end())
         throw InputError(fmt::format("{}: key '{}' belongs to scene kind '{}', but scene = \"{}\"",
-                                     it->second.where, k.name, k.kind, this_kind));
+                                     it->second.where, name, k.kind, this_kind));
       continue;
     }
     if (it == values_.end()) {
-      if (!k.def) throw InputError(fmt::format("{}: missing required key '{}' ({})", source_, k.name, k.doc));
-      values_[k.name] = Entry{k.per_axis ? cut_to_dim(*k.def, d) : *k.def, ""};
+      if (!k.def) throw InputError(fmt::format("{}: missing required key '{}' ({})", source_, name, k.doc));
+      values_[name] = Entry{k.per_axis ? cut_to_dim(*k.def, d) : *k.def, ""};
       continue;
     }
     const Value& v = it->second.value;
     if (k.per_axis && length(v) != static_cast<std::size_t>(d))
       throw InputError(fmt::format("{}: key '{}' must have {} entries (one per axis, dim = {}), got {}",
-                                   at(k.name), k.name, d, d, length(v)));
+                                   at(name), name, d, d, length(v)));
     // inf and nan pass a half-open range and fail much later ("below -nan s"): no key takes them.
     if (k.type == KeyType::Double || k.type == KeyType::DoubleArray)
       for (double x : as_doubles(v))
         if (!std::isfinite(x))
-          throw InputError(fmt::format("{}: key '{}' must be a finite number, got {}", at(k.name), k.name,
-                                       format_value(v)));
+          throw InputError(
+              fmt::format("{}: key '{}' must be a finite number, got {}", at(name), name, format_value(v)));
     if (k.range)
       for (double x : as_doubles(v))
         if (!k.range->contains(x))
-          throw InputError(fmt::format("{}: value out of range {} for key '{}' (got {})", at(k.name),
-                                       k.range->str(), k.name, format_value(v)));
+          throw InputError(fmt::format("{}: value out of range {} for key '{}' (got {})", at(name),
+                                       k.range->str(), name, format_value(v)));
   }
 
   // Across keys: the domain and the hierarchy parameters.
@@ -482,17 +512,23 @@ std::string Scene::to_toml() const {
       tables.push_back(k.table());
   std::stable_partition(tables.begin(), tables.end(), [](const std::string& t) { return t.empty(); });
   for (const auto& t : tables) {
-    if (!t.empty()) out += fmt::format("\n[{}]\n", t);
-    for (const auto& k : scene_keys()) {
-      const auto it = values_.find(k.name);
-      if (it == values_.end() || k.table() != t) continue;
-      const std::string leaf = t.empty() ? k.name : k.name.substr(t.size() + 1);
-      const bool rel_file =
-          k.file && !get_string(k.name).empty() && std::filesystem::path(get_string(k.name)).is_relative();
-      const Value v = rel_file
-                          ? Value(std::filesystem::absolute(get_file(k.name)).lexically_normal().string())
-                          : it->second.value;
-      out += fmt::format("{} = {}{}\n", leaf, format_value(v), it->second.where.empty() ? "  # default" : "");
+    const bool repeated = is_repeated_table(t) && instances(t) > 1;
+    for (int i = 0; i < (repeated ? instances(t) : 1); ++i) {
+      if (!t.empty()) out += repeated ? fmt::format("\n[[{}]]\n", t) : fmt::format("\n[{}]\n", t);
+      for (const auto& k : scene_keys()) {
+        if (k.table() != t) continue;
+        const std::string leaf = t.empty() ? k.name : k.name.substr(t.size() + 1);
+        const std::string name = is_repeated_table(t) ? instance_key(t, i, leaf) : k.name;
+        const auto it = values_.find(name);
+        if (it == values_.end()) continue;
+        const bool rel_file =
+            k.file && !get_string(name).empty() && std::filesystem::path(get_string(name)).is_relative();
+        const Value v = rel_file
+                            ? Value(std::filesystem::absolute(get_file(name)).lexically_normal().string())
+                            : it->second.value;
+        out +=
+            fmt::format("{} = {}{}\n", leaf, format_value(v), it->second.where.empty() ? "  # default" : "");
+      }
     }
   }
   if (const auto c = constants(); !c.empty()) {

@@ -45,6 +45,13 @@ class Scene {
   // "scene.toml:7" for a key from the file, "--set grid.n=7" for an override, "default" otherwise.
   std::string where(std::string_view key) const;
 
+  // How many instances of a repeated table the scene has (drivers/SceneKeys.h is_repeated_table):
+  // the length of its array of tables, 1 for a single table or none.
+  int instances(std::string_view table) const {
+    const auto it = instances_.find(table);
+    return it == instances_.end() ? 1 : it->second;
+  }
+
   int dim() const { return static_cast<int>(get_int("dim")); }
   const std::string& kind() const { return get_string("scene"); }
   const std::string& source() const { return source_; }
@@ -76,6 +83,7 @@ class Scene {
 
   std::string source_;
   std::map<std::string, Entry, std::less<>> values_;
+  std::map<std::string, int, std::less<>> instances_;
 };
 
 }  // namespace valveflow::driver

@@ -283,9 +283,29 @@ const std::vector<KeyDecl>& scene_keys() {
   return keys;
 }
 
+bool is_repeated_table(std::string_view table) { return table == "structure"; }
+
+std::string instance_key(std::string_view table, int instance, std::string_view leaf) {
+  return instance == 0 ? fmt::format("{}.{}", table, leaf) : fmt::format("{}[{}].{}", table, instance, leaf);
+}
+
+std::string declared_name(std::string_view name) {
+  const auto open = name.find('[');
+  const auto dot = name.find('.');
+  if (open == std::string_view::npos || dot == std::string_view::npos || open > dot) return std::string(name);
+  const auto close = name.find(']', open);
+  if (close == std::string_view::npos || close + 1 != dot || close == open + 1 ||
+      !is_repeated_table(name.substr(0, open)))
+    return std::string(name);
+  for (auto i = open + 1; i < close; ++i)
+    if (name[i] < '0' || name[i] > '9') return std::string(name);
+  return std::string(name.substr(0, open)) + std::string(name.substr(dot));
+}
+
 const KeyDecl* find_key(std::string_view name) {
+  const std::string declared = declared_name(name);
   for (const auto& k : scene_keys())
-    if (k.name == name) return &k;
+    if (k.name == declared) return &k;
   return nullptr;
 }
 

@@ -70,7 +70,15 @@ KeyDecl strings_key(std::string name, std::vector<std::string> def, std::string 
 
 // All keys: the common ones followed by each scene kind's, in declaration order.
 const std::vector<KeyDecl>& scene_keys();
+// The declaration of a key; an instance of a repeated table ("structure[2].kind") finds its table's
+// ("structure.kind").
 const KeyDecl* find_key(std::string_view name);
+// Tables a scene may give several times, as an array of tables (`[[structure]]` …). The first
+// instance's keys are "structure.KEY", the i-th's (i ≥ 1) "structure[i].KEY".
+bool is_repeated_table(std::string_view table);
+std::string instance_key(std::string_view table, int instance, std::string_view leaf);
+// "structure[2].kind" → "structure.kind"; other names unchanged.
+std::string declared_name(std::string_view name);
 // The table of named constants for formulas, `constants.NAME = number` (drivers/Expression.h).
 inline constexpr std::string_view kConstantsTable = "constants";
 // True for "constants.NAME" (any NAME, checked when the scene is read).

@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "amr/Error.h"
 #include "amr/VizOutput.h"
+#include "drivers/Expression.h"
 #include "drivers/SceneHierarchy.h"
 #include "ib/IBMethod.h"
 #include "ib/IbamrFiles.h"
@@ -21,25 +23,56 @@ using namespace ib;
 
 std::vector<KeyDecl> structure_keys() {
   return {
-      string_key("structure.kind", "",
-                 "an immersed structure: ellipse (2D membrane), ellipsoid (3D membrane), ibamr_files; empty: "
-                 "none")
-          .one_of({"", "ellipse", "ellipsoid", "ibamr_files"}),
-      string_key("structure.name", "membrane", "the structure's name (prefix of its time-series columns)"),
-      doubles_key("structure.center", {0.5, 0.5, 0.5}, "cm", "ellipse, ellipsoid: centre").axis(),
-      doubles_key("structure.semi_axes", {0.25, 0.25, 0.25}, "cm",
-                  "ellipse, ellipsoid: semi-axes along x, y (z)")
+      string_key(
+          "structure.kind", "",
+          "an immersed structure: ellipse (2D membrane), ellipsoid (3D membrane), thick_ellipse (2D shell "
+          "of finite thickness), fiber (a straight elastic fiber), ibamr_files; empty: none. "
+          "[[structure]] tables give several")
+          .one_of({"", "ellipse", "ellipsoid", "thick_ellipse", "fiber", "ibamr_files"}),
+      string_key("structure.name", "membrane",
+                 "the structure's name (prefix of its time-series columns; unique in the scene)"),
+      doubles_key("structure.center", {0.5, 0.5, 0.5}, "cm", "ellipse, ellipsoid, thick_ellipse: centre")
           .axis(),
-      int_key("structure.nodes", 0, "-",
-              "ellipse, ellipsoid: number of nodes; 0: spaced half a finest cell on the circle (sphere) of "
-              "the same area (volume)")
+      doubles_key("structure.semi_axes", {0.25, 0.25, 0.25}, "cm",
+                  "ellipse, ellipsoid, thick_ellipse: semi-axes along x, y (z) (of the mid-surface)")
+          .axis(),
+      int_key(
+          "structure.nodes", 0, "-",
+          "ellipse, ellipsoid, thick_ellipse (per layer), fiber: number of nodes; 0: spaced half a finest "
+          "cell on the circle (sphere) of the same area (volume), or along the fiber")
           .in(Range::at_least(0)),
       double_key(
           "structure.tension", 1.0, "dyn/cm",
-          "ellipse, ellipsoid: membrane tension at the spacing of the circle (sphere) of the same area "
-          "(volume) (zero-rest-length springs; the ellipsoid's join each node to its 6 nearest)")
+          "ellipse, ellipsoid, thick_ellipse: membrane tension at the spacing of the circle (sphere) of the "
+          "same "
+          "area (volume) (zero-rest-length springs; the ellipsoid's join each node to its 6 nearest; the "
+          "thick shell's whole thickness carries it)")
           .in(Range::above(0)),
-      string_key("structure.files", "", "ibamr_files: BASE of BASE.vertex (.spring, .target, .anchor)")
+      double_key("structure.width", 0.0625, "cm", "thick_ellipse: thickness w of the shell")
+          .in(Range::above(0)),
+      int_key("structure.layers", 4, "-",
+              "thick_ellipse: rings across the thickness (tension density σ₀(1 + cos 2πρ/w)/2)")
+          .in(Range::at_least(1)),
+      doubles_key("structure.start", {0.5, 0.0, 0.5}, "cm", "fiber: first node").axis(),
+      doubles_key("structure.end", {0.5, 0.5, 0.5}, "cm", "fiber: last node").axis(),
+      double_key("structure.stretch_stiffness", 1.0, "dyn",
+                 "fiber: K_s of ½K_s∫(|X′| − 1)² (linear springs, their spacing as rest length)")
+          .in(Range::above(0)),
+      double_key("structure.bend_stiffness", 0.0, "dyn cm²", "fiber: K_b of ½K_b∫|X″|² (beams); 0: none")
+          .in(Range::at_least(0)),
+      string_key("structure.anchor", "none",
+                 "fiber: anchored ends (they stay put and neither spread nor interpolate)")
+          .one_of({"none", "start", "end", "both"}),
+      double_key("structure.target_stiffness", 0.0, "dyn/cm",
+                 "every node not anchored is also a target point of this stiffness at its first position "
+                 "(a rigid body, held by penalty springs); 0: none")
+          .in(Range::at_least(0)),
+      double_key("structure.target_damping", 0.0, "dyn s/cm", "the targets' damping η (force −ηU)")
+          .in(Range::at_least(0)),
+      strings_key("structure.target_motion", {},
+                  "where the targets are at time t: one formula per axis in the target's first position x, y "
+                  "(z) and t, e.g. [\"x + 0.1*sin(t)\", \"y\"]; empty: they stay"),
+      string_key("structure.files", "", "ibamr_files: BASE of BASE.vertex (.spring, .beam, .target, .anchor)")
           .file_path(),
       string_key("structure.kernel", "peskin_4", "delta function of spreading and interpolation")
           .one_of({"peskin_4", "roma_3", "bao_kaye_peskin_6", "piecewise_linear"}),
@@ -53,75 +86,158 @@ bool has_structure(const Scene& scene) { return !scene.get_string("structure.kin
 
 namespace {
 
+// The keys of the i-th [[structure]].
+struct Keys {
+  const Scene& scene;
+  int i;
+  std::string operator()(const char* leaf) const { return instance_key("structure", i, leaf); }
+  const std::string& str(const char* leaf) const { return scene.get_string((*this)(leaf)); }
+  double num(const char* leaf) const { return scene.get_double((*this)(leaf)); }
+  std::int64_t integer(const char* leaf) const { return scene.get_int((*this)(leaf)); }
+  const std::vector<double>& nums(const char* leaf) const { return scene.get_doubles((*this)(leaf)); }
+  std::string where(const char* leaf) const { return scene.where((*this)(leaf)); }
+};
+
 template <int D>
-Structure<D> build(const Scene& scene, double finest_dx) {
-  const std::string kind = scene.get_string("structure.kind"), name = scene.get_string("structure.name");
+Structure<D> build(const Keys& k, double finest_dx) {
+  const std::string kind = k.str("kind"), name = k.str("name");
+  const auto centre = [&]() {
+    Vec<D> c{};
+    for (int d = 0; d < D; ++d) c[d] = k.nums("center")[d];
+    return c;
+  };
+  const auto positive_axes = [&](const char* what) {
+    const auto& ab = k.nums("semi_axes");
+    for (double x : ab)
+      if (!(x > 0)) throw InputError(k.where("semi_axes") + ": " + what + " needs positive semi-axes");
+    return ab;
+  };
+  Structure<D> s;
   if (kind == "ellipsoid") {
     if constexpr (D != 3) {
-      throw InputError(scene.where("structure.kind") +
-                       ": an ellipsoid membrane is 3D; this scene is 2D (ellipse)");
+      throw InputError(k.where("kind") + ": an ellipsoid membrane is 3D; this scene is 2D (ellipse)");
     } else {
-      const auto c = scene.get_doubles("structure.center"), ab = scene.get_doubles("structure.semi_axes");
-      if (c.size() != 3 || ab.size() != 3 || !(ab[0] > 0) || !(ab[1] > 0) || !(ab[2] > 0))
-        throw InputError(scene.where("structure.semi_axes") +
-                         ": an ellipsoid needs 3 centre coordinates and 3 positive semi-axes");
+      const auto ab = positive_axes("an ellipsoid");
       const double R = std::cbrt(ab[0] * ab[1] * ab[2]);
-      int n = static_cast<int>(scene.get_int("structure.nodes"));
+      int n = static_cast<int>(k.integer("nodes"));
       if (n == 0) n = static_cast<int>(std::ceil(4 * M_PI * R * R / (0.25 * finest_dx * finest_dx)));
-      if (n < 8) throw InputError(scene.where("structure.nodes") + ": an ellipsoid needs at least 8 nodes");
-      return ellipsoid(name, {c[0], c[1], c[2]}, {ab[0], ab[1], ab[2]}, n,
-                       scene.get_double("structure.tension"));
+      if (n < 8) throw InputError(k.where("nodes") + ": an ellipsoid needs at least 8 nodes");
+      s = ellipsoid(name, centre(), {ab[0], ab[1], ab[2]}, n, k.num("tension"));
     }
-  }
-  if (kind == "ellipse") {
+  } else if (kind == "ellipse" || kind == "thick_ellipse") {
     if constexpr (D != 2) {
-      throw InputError(scene.where("structure.kind") +
-                       ": an ellipse membrane is 2D; this scene is 3D (ellipsoid)");
+      throw InputError(k.where("kind") + ": an " + kind + " is 2D; this scene is 3D (ellipsoid)");
     } else {
-      const auto c = scene.get_doubles("structure.center"), ab = scene.get_doubles("structure.semi_axes");
-      if (c.size() != 2 || ab.size() != 2 || !(ab[0] > 0) || !(ab[1] > 0))
-        throw InputError(scene.where("structure.semi_axes") +
-                         ": an ellipse needs 2 centre coordinates and 2 positive semi-axes");
-      int n = static_cast<int>(scene.get_int("structure.nodes"));
+      const auto ab = positive_axes(kind == "ellipse" ? "an ellipse" : "a thick ellipse");
+      int n = static_cast<int>(k.integer("nodes"));
       if (n == 0) n = static_cast<int>(std::ceil(2 * M_PI * std::sqrt(ab[0] * ab[1]) / (0.5 * finest_dx)));
-      if (n < 3) throw InputError(scene.where("structure.nodes") + ": an ellipse needs at least 3 nodes");
-      return ellipse(name, {c[0], c[1]}, ab[0], ab[1], n, scene.get_double("structure.tension"));
+      if (n < 3) throw InputError(k.where("nodes") + ": an ellipse needs at least 3 nodes");
+      if (kind == "ellipse") {
+        s = ellipse(name, centre(), ab[0], ab[1], n, k.num("tension"));
+      } else {
+        const double w = k.num("width");
+        if (!(w < 2 * std::min(ab[0], ab[1])))
+          throw InputError(
+              fmt::format("{}: the shell's thickness {} must be below twice the smaller semi-axis {}",
+                          k.where("width"), w, std::min(ab[0], ab[1])));
+        s = thick_ellipse(name, centre(), ab[0], ab[1], w, static_cast<int>(k.integer("layers")), n,
+                          k.num("tension"));
+      }
+      s.families[0] = "membrane";
     }
+  } else if (kind == "fiber") {
+    Vec<D> A{}, B{};
+    double L = 0;
+    for (int d = 0; d < D; ++d) {
+      A[d] = k.nums("start")[d];
+      B[d] = k.nums("end")[d];
+      L += (B[d] - A[d]) * (B[d] - A[d]);
+    }
+    L = std::sqrt(L);
+    if (!(L > 0)) throw InputError(k.where("end") + ": the fiber's end must differ from its start");
+    int n = static_cast<int>(k.integer("nodes"));
+    if (n == 0) n = 1 + static_cast<int>(std::ceil(L / (0.5 * finest_dx)));
+    if (n < 3) throw InputError(k.where("nodes") + ": a fiber needs at least 3 nodes");
+    const std::string& a = k.str("anchor");
+    s = fiber<D>(name, A, B, n, k.num("stretch_stiffness"), k.num("bend_stiffness"),
+                 a == "start" || a == "both", a == "end" || a == "both");
+    s.families[0] = "fiber";
+  } else {
+    if (k.str("files").empty())
+      throw InputError(k.where("files") + ": structure.kind = \"ibamr_files\" needs structure.files");
+    s = read_ibamr_structure<D>(k.scene.get_file(k("files")), name);
+    s.families[0] = "springs";
   }
-  if (scene.get_string("structure.files").empty())
-    throw InputError(scene.where("structure.files") +
-                     ": structure.kind = \"ibamr_files\" needs structure.files");
-  return read_ibamr_structure<D>(scene.get_file("structure.files"), name);
+  if (const double kt = k.num("target_stiffness"); kt > 0) {
+    std::set<int> taken(s.anchors.begin(), s.anchors.end());
+    for (const auto& g : s.targets) taken.insert(g.node);
+    for (int q = 0; q < s.size(); ++q)
+      if (!taken.count(q)) s.targets.push_back({q, kt, k.num("target_damping"), s.X[q]});
+  }
+  if (!k.scene.get_strings(k("target_motion")).empty()) {
+    if (s.targets.empty())
+      throw InputError(k.where("target_motion") +
+                       ": the structure has no targets to move (set structure.target_stiffness)");
+    const auto motion =
+        std::make_shared<VectorExpression<D>>(vector_expression<D>(k.scene, k("target_motion")));
+    s.target_motion = [motion](const Vec<D>& X0, double t) {
+      Vec<D> x{};
+      for (int d = 0; d < D; ++d) x[d] = (*motion)(X0, d, t);
+      return x;
+    };
+  }
+  return s;
 }
 
 template <int D, class K>
-FluidExtras attach(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins,
-                   Structure<D> s) {
-  const bool closed = scene.get_string("structure.kind") == "ellipse";
+FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins, Structure<D> s) {
+  const std::string kind = k.str("kind");
+  const bool closed = kind == "ellipse" || kind == "thick_ellipse";
+  // The closed curve whose area is recorded: the ellipse, the thick shell's inner ring.
+  const int ring = kind == "ellipse"         ? s.size()
+                   : kind == "thick_ellipse" ? s.size() / static_cast<int>(k.integer("layers"))
+                                             : 0;
   const std::string name = s.name;
-  auto ib = IBMethod<D, K>::attach(ins, std::move(s), static_cast<int>(scene.get_int("structure.buffer")));
+  auto ib = IBMethod<D, K>::attach(ins, std::move(s), static_cast<int>(k.integer("buffer")));
   FluidExtras e;
   for (int d = 0; d < D; ++d) e.columns.push_back(fmt::format("{}_centroid_{}", name, "xyz"[d]));
   e.columns.push_back(name + "_energy");
   if (closed) e.columns.push_back(name + "_area");
-  e.values = [ib, closed] {
+  // The stretch |d|/ref per family (ref: the rest length, or the first length of a zero-rest spring).
+  // (Families without springs have no stretch: no columns.)
+  std::vector<int> stretched;
+  for (std::size_t f = 0; f < ib->structure().families.size(); ++f)
+    for (const auto& sp : ib->structure().springs)
+      if (sp.family == static_cast<int>(f) && sp.ref > 0) {
+        stretched.push_back(static_cast<int>(f));
+        e.columns.push_back(fmt::format("{}_{}_stretch_min", name, ib->structure().families[f]));
+        e.columns.push_back(fmt::format("{}_{}_stretch_max", name, ib->structure().families[f]));
+        break;
+      }
+  const fluid::INSHierarchyIntegrator<D>* p = &ins;
+  e.values = [ib, closed, ring, p, stretched] {
     const auto& X = ib->positions();
     std::vector<double> v(D, 0.0);
-    for (const auto& p : X)
-      for (int d = 0; d < D; ++d) v[d] += p[d] / static_cast<double>(X.size());
-    v.push_back(ib->structure().energy(X));
+    for (const auto& q : X)
+      for (int d = 0; d < D; ++d) v[d] += q[d] / static_cast<double>(X.size());
+    v.push_back(ib->structure().energy(X, p->time()));
     if constexpr (D == 2)
-      if (closed) v.push_back(enclosed_area(X));
+      if (closed) v.push_back(enclosed_area(std::vector<Vec<D>>(X.begin(), X.begin() + ring)));
+    const auto range = ib->structure().stretch_range(X);
+    for (int f : stretched) {
+      v.push_back(range[static_cast<std::size_t>(f)].first);
+      v.push_back(range[static_cast<std::size_t>(f)].second);
+    }
     return v;
   };
-  fluid::INSHierarchyIntegrator<D>* p = &ins;
   e.regrid_due = [ib, p] { return p->hierarchy().max_levels() > 1 && ib->needs_regrid(p->hierarchy()); };
-  // viz/NAME_<step>.xmf: the nodes as points, the springs as segments, the nodal force; NAME.xmf the
-  // time series of them (rank 0 writes: the structure is replicated).
+  // viz/NAME_<step>.xmf: the nodes as points with their force, the springs as segments with their
+  // stretch and tension; NAME.xmf the time series of them (rank 0 writes: the structure is replicated).
   auto steps = std::make_shared<std::vector<amr::XdmfStep>>();
-  e.viz = [ib, steps, &ctx, name](std::int64_t step, double t) {
+  e.viz = [ib, steps, &ctx, name, p](std::int64_t step, double t) {
     if (!ctx.is_root()) return;
     const auto dir = ctx.out_dir() / "viz";
+    const Structure<D>& st = ib->structure();
     const auto& X = ib->positions();
     std::vector<std::array<double, 3>> pts;
     for (const auto& q : X) {
@@ -130,8 +246,15 @@ FluidExtras attach(const Scene& scene, RunContext& ctx, fluid::INSHierarchyInteg
       pts.push_back(a);
     }
     std::vector<std::array<int, 2>> seg;
-    for (const auto& sp : ib->structure().springs) seg.push_back({sp.a, sp.b});
-    const auto F = ib->structure().forces(X);
+    amr::NodeField stretch{"stretch", {}}, tension{"tension", {}};
+    for (const auto& sp : st.springs) {
+      seg.push_back({sp.a, sp.b});
+      const double len = Structure<D>::length(X, sp);
+      stretch.values.push_back(sp.ref > 0 ? len / sp.ref : 0.0);
+      tension.values.push_back(sp.law == 0 ? sp.k * (len - sp.rest)
+                                           : spring_law(sp.law).tension(len, sp.k, sp.rest, sp.p.data()));
+    }
+    const auto F = st.forces(X, p->time());
     std::vector<amr::NodeField> fields;
     for (int d = 0; d < D; ++d) {
       amr::NodeField f{fmt::format("force_{}", "xyz"[d]), {}};
@@ -139,7 +262,7 @@ FluidExtras attach(const Scene& scene, RunContext& ctx, fluid::INSHierarchyInteg
       fields.push_back(std::move(f));
     }
     const auto file = dir / fmt::format("{}_{:08d}.xmf", name, step);
-    amr::write_xdmf_polylines(file.string(), pts, seg, fields, t);
+    amr::write_xdmf_polylines(file.string(), pts, seg, fields, t, {stretch, tension});
     if (steps->empty()) {
       // A restart into the run's directory: the earlier pictures are listed in viz/index.csv (the
       // fluid's, at the same steps), those after the restart's step already removed.
@@ -148,11 +271,11 @@ FluidExtras attach(const Scene& scene, RunContext& ctx, fluid::INSHierarchyInteg
       std::getline(in, line);
       while (std::getline(in, line)) {
         std::istringstream row(line);
-        long long k = 0;
+        long long kk = 0;
         double tk = 0;
         char c1 = 0, c2 = 0;
-        if (!(row >> k >> c1 >> tk >> c2) || k >= step) continue;
-        const auto earlier = dir / fmt::format("{}_{:08d}.xmf", name, k);
+        if (!(row >> kk >> c1 >> tk >> c2) || kk >= step) continue;
+        const auto earlier = dir / fmt::format("{}_{:08d}.xmf", name, kk);
         if (std::filesystem::exists(earlier)) steps->push_back({tk, earlier.string()});
       }
     }
@@ -162,35 +285,77 @@ FluidExtras attach(const Scene& scene, RunContext& ctx, fluid::INSHierarchyInteg
   return e;
 }
 
+// Appends b's columns, values, regrid condition and pictures to a's.
+FluidExtras merge(FluidExtras a, FluidExtras b) {
+  if (a.columns.empty() && !a.values) return b;
+  FluidExtras m;
+  m.columns = a.columns;
+  m.columns.insert(m.columns.end(), b.columns.begin(), b.columns.end());
+  m.values = [va = a.values, vb = b.values] {
+    std::vector<double> v = va();
+    const std::vector<double> w = vb();
+    v.insert(v.end(), w.begin(), w.end());
+    return v;
+  };
+  m.regrid_due = [ra = a.regrid_due, rb = b.regrid_due] { return ra() || rb(); };
+  m.viz = [za = a.viz, zb = b.viz](std::int64_t step, double t) {
+    za(step, t);
+    zb(step, t);
+  };
+  return m;
+}
+
 }  // namespace
 
 void validate_structure(const Scene& scene) {
   if (!has_structure(scene)) return;
-  auto check = [&](auto dim) {
-    constexpr int D = decltype(dim)::value;
-    const amr::Geometry<D> g = scene_geometry<D>(scene);
-    const Structure<D> s = build<D>(scene, g.dx(0));
-    try {
-      check_inside(s, g);
-    } catch (const InputError& e) {
-      throw InputError(scene.where("structure.kind") + ": " + e.what());
-    }
-  };
-  if (scene.dim() == 2)
-    check(std::integral_constant<int, 2>{});
-  else
-    check(std::integral_constant<int, 3>{});
+  std::set<std::string> names;
+  for (int i = 0; i < scene.instances("structure"); ++i) {
+    const Keys k{scene, i};
+    if (k.str("kind").empty())
+      throw InputError(fmt::format("{}: [[structure]] table {} has no kind", k.where("kind"), i));
+    if (!names.insert(k.str("name")).second)
+      throw InputError(
+          fmt::format("{}: structure.name '{}' is taken by an earlier structure; each needs its own",
+                      k.where("name"), k.str("name")));
+    auto check = [&](auto dim) {
+      constexpr int D = decltype(dim)::value;
+      const amr::Geometry<D> g = scene_geometry<D>(scene);
+      const Structure<D> s = build<D>(k, g.dx(0));
+      try {
+        s.check();
+        check_inside(s, g);
+      } catch (const InputError& e) {
+        throw InputError(k.where("kind") + ": " + e.what());
+      }
+    };
+    if (scene.dim() == 2)
+      check(std::integral_constant<int, 2>{});
+    else
+      check(std::integral_constant<int, 3>{});
+  }
 }
 
 template <int D>
 FluidExtras attach_structure(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins,
                              double finest_dx) {
-  Structure<D> s = build<D>(scene, finest_dx);
-  const std::string k = scene.get_string("structure.kernel");
-  if (k == "roma_3") return attach<D, Roma3>(scene, ctx, ins, std::move(s));
-  if (k == "bao_kaye_peskin_6") return attach<D, BaoKayePeskin6>(scene, ctx, ins, std::move(s));
-  if (k == "piecewise_linear") return attach<D, PiecewiseLinear>(scene, ctx, ins, std::move(s));
-  return attach<D, Peskin4>(scene, ctx, ins, std::move(s));
+  FluidExtras all;
+  for (int i = 0; i < scene.instances("structure"); ++i) {
+    const Keys k{scene, i};
+    Structure<D> s = build<D>(k, finest_dx);
+    const std::string& kernel = k.str("kernel");
+    FluidExtras e;
+    if (kernel == "roma_3")
+      e = attach<D, Roma3>(k, ctx, ins, std::move(s));
+    else if (kernel == "bao_kaye_peskin_6")
+      e = attach<D, BaoKayePeskin6>(k, ctx, ins, std::move(s));
+    else if (kernel == "piecewise_linear")
+      e = attach<D, PiecewiseLinear>(k, ctx, ins, std::move(s));
+    else
+      e = attach<D, Peskin4>(k, ctx, ins, std::move(s));
+    all = merge(std::move(all), std::move(e));
+  }
+  return all;
 }
 
 template FluidExtras attach_structure<2>(const Scene&, RunContext&, fluid::INSHierarchyIntegrator<2>&,

@@ -1,7 +1,8 @@
 // The immersed boundary coupling of the paper §2.5 as a plug-in of the one Navier–Stokes integrator
 // (fluid/StepExtensions.h): a step observer before the step, a force source, a step observer after it.
 //   before the step from t^n:  U^n = J(X^n) u^n,  X^(n+1) = X^n + Δt U^n                       (2.49)
-//                              F^n = F(X^n),  F^(n+1) = F(X^(n+1))
+//                              F^n = F(X^n, t^n),  F^(n+1) = F(X^(n+1), t^(n+1))
+//                              (moving targets at those times; a target's damping −ηU^n in both)
 //   the force of the step:     f^{n+½} = ½ (S(X^n) F^n + S(X^(n+1)) F^(n+1))             (2.50), (2.51)
 //   (the fluid step (2.52)–(2.56) with that force)
 //   after it:                  X^{n+1} = X^n + (Δt/2)(U^n + J(X^(n+1)) u^{n+1})                (2.57)
@@ -41,6 +42,7 @@ class IBMethod : public fluid::ForceSource<D>,
  public:
   explicit IBMethod(Structure<D> s, int buffer = 2) : s_(std::move(s)), buffer_(buffer) {
     s_.check();
+    s_.set_reference_lengths();
     anchored_.assign(s_.X.size(), false);
     for (int a : s_.anchors) anchored_[a] = true;
     if (buffer < 0) throw InputError("structure '" + s_.name + "': the regrid buffer must be ≥ 0 cells");
@@ -149,8 +151,9 @@ class IBMethod : public fluid::ForceSource<D>,
       for (int c = 0; c < D; ++c) Xp_[q][c] += dt * Un_[q][c];
     if (const std::string bad = outside(ins.hierarchy(), Xp_); !bad.empty())
       return fluid::StepVerdict::halt(fmt_step(t, "the predicted " + bad));
-    Fn_ = s_.forces(s_.X);
-    Fp_ = s_.forces(Xp_);
+    // Damped targets take U^n in both (the velocity at the predicted positions is not known yet).
+    Fn_ = s_.forces(s_.X, t, &Un_);
+    Fp_ = s_.forces(Xp_, t + dt, &Un_);
     return fluid::StepVerdict::go();
   }
 

@@ -109,7 +109,7 @@ Structure<D> read_ibamr_structure(const fs::path& base, const std::string& name)
     std::set<std::pair<int, int>> seen;
     for (int k = 1; k <= m; ++k) {
       const auto& [line, f] = L.rows[k];
-      need(L, line, f, 4, 64, "a b stiffness rest_length [law [parameters]]");
+      need(L, line, f, 4, 5 + kMaxLawParams, "a b stiffness rest_length [law [parameters]]");
       Spring sp;
       sp.a = index(L, line, f[0], n, "node");
       sp.b = index(L, line, f[1], n, "node");
@@ -118,11 +118,47 @@ Structure<D> read_ibamr_structure(const fs::path& base, const std::string& name)
       if (sp.a == sp.b) L.fail(line, fmt::format("the spring joins node {} to itself", sp.a));
       if (!(sp.k > 0)) L.fail(line, fmt::format("the stiffness must be positive, found {}", sp.k));
       if (sp.rest < 0) L.fail(line, fmt::format("the rest length must be ≥ 0, found {}", sp.rest));
-      if (f.size() > 4 && number(L, line, f[4], "law index") != 0)
-        L.fail(line, fmt::format("spring law {} is not supported (law 0, the linear spring, is)", f[4]));
+      if (f.size() > 4) {
+        const double law = number(L, line, f[4], "law index");
+        if (law != std::floor(law) || !has_spring_law(static_cast<int>(law)))
+          L.fail(line, fmt::format("spring law {} is not known; the laws are {}", f[4], known_spring_laws()));
+        sp.law = static_cast<int>(law);
+        const SpringLaw& sl = spring_law(sp.law);
+        if (f.size() - 5 != static_cast<std::size_t>(sl.params))
+          L.fail(line, fmt::format("spring law {} ({}) takes {} parameter(s), found {}", sp.law, sl.name,
+                                   sl.params, f.size() - 5));
+        for (int j = 0; j < sl.params; ++j) sp.p[j] = number(L, line, f[5 + j], "law parameter");
+        if (sl.check)
+          if (const std::string why = sl.check(sp.k, sp.rest, sp.p.data()); !why.empty()) L.fail(line, why);
+      }
       if (!seen.insert(std::minmax(sp.a, sp.b)).second)
         L.fail(line, fmt::format("the spring between nodes {} and {} is listed twice", sp.a, sp.b));
       s.springs.push_back(sp);
+    }
+  }
+  if (fs::exists(with(".beam"))) {
+    const Lines L = read_lines(with(".beam"));
+    const int m = entries(L);
+    std::set<int> mids;
+    for (int k = 1; k <= m; ++k) {
+      const auto& [line, f] = L.rows[k];
+      need(L, line, f, 4, 4 + D,
+           D == 2 ? "prev mid next stiffness [curvature x y]" : "prev mid next stiffness [curvature x y z]");
+      if (f.size() != 4 && f.size() != 4 + D)
+        L.fail(line, fmt::format("the reference curvature has {} components, found {}", D, f.size() - 4));
+      Beam<D> b;
+      b.prev = index(L, line, f[0], n, "node");
+      b.mid = index(L, line, f[1], n, "node");
+      b.next = index(L, line, f[2], n, "node");
+      b.k = number(L, line, f[3], "stiffness");
+      if (b.prev == b.mid || b.mid == b.next || b.prev == b.next)
+        L.fail(line,
+               fmt::format("a beam needs three different nodes, found {} {} {}", b.prev, b.mid, b.next));
+      if (!(b.k > 0)) L.fail(line, fmt::format("the stiffness must be positive, found {}", b.k));
+      if (f.size() == 4 + D)
+        for (int d = 0; d < D; ++d) b.C[d] = number(L, line, f[4 + d], "curvature");
+      if (!mids.insert(b.mid).second) L.fail(line, fmt::format("node {} is the middle of two beams", b.mid));
+      s.beams.push_back(b);
     }
   }
   std::set<int> pinned;
@@ -136,8 +172,8 @@ Structure<D> read_ibamr_structure(const fs::path& base, const std::string& name)
       t.node = index(L, line, f[0], n, "node");
       t.k = number(L, line, f[1], "stiffness");
       if (!(t.k > 0)) L.fail(line, fmt::format("the stiffness must be positive, found {}", t.k));
-      if (f.size() == 3 && number(L, line, f[2], "damping") != 0)
-        L.fail(line, "target damping is not supported yet; give 0 or leave it out");
+      if (f.size() == 3) t.damping = number(L, line, f[2], "damping");
+      if (t.damping < 0) L.fail(line, fmt::format("the damping must be ≥ 0, found {}", t.damping));
       if (!pinned.insert(t.node).second) L.fail(line, fmt::format("node {} is a target twice", t.node));
       t.X0 = s.X[t.node];
       s.targets.push_back(t);

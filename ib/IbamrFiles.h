@@ -1,11 +1,13 @@
 // Structures from IBAMR's input files (IBStandardInitializer's formats), BASE.vertex and, when present,
-// BASE.spring, BASE.target, BASE.anchor:
+// BASE.spring, BASE.beam, BASE.target, BASE.anchor:
 //   .vertex  N, then N lines "x y [z]" (D numbers);
 //   .spring  M, then M lines "a b k L₀ [law [parameters…]]": nodes a, b (0-based), stiffness k > 0,
-//            rest length L₀ ≥ 0; the law index must be 0 (IBAMR's default, the linear spring
-//            T = k(|d| − L₀)) — other laws are refused until they exist;
+//            rest length L₀ ≥ 0, the law index (ib::spring_law: 0 linear, IBAMR's default; 1
+//            exponential with its parameter a; others as registered) and exactly the law's parameters;
+//   .beam    M, then M lines "prev mid next k [C_x C_y (C_z)]": bending stiffness k > 0 and the
+//            reference curvature C (default 0, a straight beam); a node is the middle of one beam at most;
 //   .target  M, then M lines "node k [damping]": a target point at the node's position in the file,
-//            stiffness k > 0 (damping must be 0 if given, not yet supported);
+//            stiffness k > 0, damping η ≥ 0 (default 0);
 //   .anchor  M, then M lines "node": the node stays where it is and neither spreads nor interpolates.
 // Everything after `!`, `#` or `%` on a line is a comment; blank lines are skipped. Each error is an
 // InputError naming the file and the line: a missing or wrong count, a non-number, a missing field, an

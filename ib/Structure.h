@@ -1,17 +1,29 @@
 // A Lagrangian structure (paper §2.2): nodes X_q and the forces between them, as nodal forces (the
-// force density times the node's Lagrangian volume Δq Δr Δs, what spreading (2.12) takes):
-//   springs  between nodes a and b, tension T = k(|d| − L₀) along d = X_b − X_a (L₀ = 0: a
-//            zero-rest-length spring, T = k|d|);
-//   targets  a node tied to a position X₀ by F = k (X₀ − X);
+// force density times the node's Lagrangian volume Δq Δr Δs, what spreading (2.12) takes), each
+// F_q = −∂E/∂X_q of the elastic energy E below:
+//   springs  between nodes a and b, tension T(|d|) along d = X_b − X_a by a law chosen by index
+//            (IBAMR's spring function index): law 0 linear, T = k(|d| − L₀) (L₀ = 0: a
+//            zero-rest-length spring, T = k|d|); law 1 exponential (collagen-like),
+//            T = k L₀ (e^{a ε} − 1)/a with the strain ε = (|d| − L₀)/L₀ and p[0] = a > 0; other laws
+//            registered with register_spring_law. E = ∫_{L₀}^{|d|} T.
+//   beams    bending about a reference configuration (the paper's (3.71), IBAMR's beams): nodes
+//            prev, mid, next, E = ½ k |X_next − 2 X_mid + X_prev − C|², C the reference curvature
+//            (that difference in the configuration that carries no bending force).
+//   targets  a node tied to a position X₀(t) by F = k (X₀(t) − X) − η U, U the node's velocity
+//            (η = 0: E = ½ k |X₀ − X|²). X₀(t) = target_motion(X₀, t) when the structure has a
+//            target motion, else X₀.
 //   anchors  nodes that stay where they are and neither spread nor interpolate (boundary anchor
 //            points: the forces on them go into the wall they are attached to).
-// Positions are not wrapped into a periodic domain (a structure across a periodic side keeps its
-// shape); the transfer operators wrap.
+// Springs and beams belong to named families (Structure::families), so that records can be kept per
+// family. Positions are not wrapped into a periodic domain (a structure across a periodic side keeps
+// its shape); the transfer operators wrap.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,16 +35,48 @@ namespace valveflow::ib {
 template <int D>
 using Vec = std::array<double, D>;
 
+// A tension law of a spring: T(ℓ) and E(ℓ) = ∫_{L₀}^{ℓ} T for stiffness k, rest length L₀ and up to
+// kMaxLawParams parameters.
+constexpr int kMaxLawParams = 4;
+struct SpringLaw {
+  std::string name;
+  int params = 0;  // how many parameters the law reads
+  double (*tension)(double len, double k, double rest, const double* p) = nullptr;
+  double (*energy)(double len, double k, double rest, const double* p) = nullptr;
+  // "" when the parameters are acceptable for stiffness k and rest length L₀, else why not.
+  std::string (*check)(double k, double rest, const double* p) = nullptr;
+};
+// The law of an index (0 linear, 1 exponential, others as registered); InputError for an unknown one.
+const SpringLaw& spring_law(int index);
+bool has_spring_law(int index);
+// "0 (linear), 1 (exponential), …": the registered laws, for messages.
+std::string known_spring_laws();
+// Registers a law under a new index (InputError when the index is taken).
+void register_spring_law(int index, SpringLaw law);
+
 struct Spring {
   int a = 0, b = 0;
   double k = 0;     // stiffness (force per length)
   double rest = 0;  // rest length L₀
+  int law = 0;      // spring_law(law)
+  std::array<double, kMaxLawParams> p{};
+  int family = 0;  // index into Structure::families
+  double ref = 0;  // reference length for the stretch |d|/ref (0: set from the first configuration)
+};
+
+template <int D>
+struct Beam {
+  int prev = 0, mid = 0, next = 0;
+  double k = 0;  // bending stiffness
+  Vec<D> C{};    // reference curvature: X_next − 2 X_mid + X_prev where the beam is unbent
+  int family = 0;
 };
 
 template <int D>
 struct Target {
   int node = 0;
-  double k = 0;  // stiffness (force per length)
+  double k = 0;        // stiffness (force per length)
+  double damping = 0;  // η (force per velocity)
   Vec<D> X0{};
 };
 
@@ -41,13 +85,23 @@ struct Structure {
   std::string name;
   std::vector<Vec<D>> X;
   std::vector<Spring> springs;
+  std::vector<Beam<D>> beams;
   std::vector<Target<D>> targets;
   std::vector<int> anchors;
+  std::vector<std::string> families{"fibers"};
+  // X₀(t) of a moving target from its X₀ (empty: targets stay at X₀).
+  std::function<Vec<D>(const Vec<D>& X0, double t)> target_motion;
 
   int size() const { return static_cast<int>(X.size()); }
 
-  // The nodal forces of the configuration Y (Y.size() == X.size()).
-  std::vector<Vec<D>> forces(const std::vector<Vec<D>>& Y) const {
+  Vec<D> target_position(const Target<D>& g, double t) const {
+    return target_motion ? target_motion(g.X0, t) : g.X0;
+  }
+
+  // The nodal forces of the configuration Y (Y.size() == X.size()) at time t; U the nodes' velocities
+  // for the targets' damping (nullptr: no damping force).
+  std::vector<Vec<D>> forces(const std::vector<Vec<D>>& Y, double t = 0,
+                             const std::vector<Vec<D>>* U = nullptr) const {
     std::vector<Vec<D>> F(Y.size(), Vec<D>{});
     for (const Spring& s : springs) {
       Vec<D> d{};
@@ -56,49 +110,131 @@ struct Structure {
         d[c] = Y[s.b][c] - Y[s.a][c];
         len2 += d[c] * d[c];
       }
-      // T d/|d| with T = k(|d| − L₀): k d − k L₀ d/|d|.
+      // T d/|d|; the linear law is k d − k L₀ d/|d|.
       const double len = std::sqrt(len2);
-      const double f = s.rest == 0 ? s.k : (len > 0 ? s.k * (len - s.rest) / len : 0.0);
+      double f = 0;
+      if (s.law == 0)
+        f = s.rest == 0 ? s.k : (len > 0 ? s.k * (len - s.rest) / len : 0.0);
+      else
+        f = len > 0 ? spring_law(s.law).tension(len, s.k, s.rest, s.p.data()) / len : 0.0;
       for (int c = 0; c < D; ++c) {
         F[s.a][c] += f * d[c];
         F[s.b][c] -= f * d[c];
       }
     }
-    for (const Target<D>& t : targets)
-      for (int c = 0; c < D; ++c) F[t.node][c] += t.k * (t.X0[c] - Y[t.node][c]);
+    for (const Beam<D>& b : beams) {
+      // r = X_next − 2 X_mid + X_prev − C;  −∂E/∂X: −k r, 2k r, −k r.
+      for (int c = 0; c < D; ++c) {
+        const double r = b.k * (Y[b.next][c] - 2 * Y[b.mid][c] + Y[b.prev][c] - b.C[c]);
+        F[b.prev][c] -= r;
+        F[b.mid][c] += 2 * r;
+        F[b.next][c] -= r;
+      }
+    }
+    for (const Target<D>& g : targets) {
+      const Vec<D> X0 = target_position(g, t);
+      for (int c = 0; c < D; ++c) {
+        F[g.node][c] += g.k * (X0[c] - Y[g.node][c]);
+        if (U && g.damping != 0) F[g.node][c] -= g.damping * (*U)[g.node][c];
+      }
+    }
     return F;
   }
 
-  // The elastic energy of Y: Σ ½k(|d| − L₀)² over the springs and ½k|X₀ − X|² over the targets.
-  double energy(const std::vector<Vec<D>>& Y) const {
+  // The elastic energy of Y at time t: Σ E(|d|) over the springs, ½k|D²X − C|² over the beams and
+  // ½k|X₀(t) − X|² over the targets.
+  double energy(const std::vector<Vec<D>>& Y, double t = 0) const {
     double e = 0;
     for (const Spring& s : springs) {
-      double len2 = 0;
-      for (int c = 0; c < D; ++c) len2 += (Y[s.b][c] - Y[s.a][c]) * (Y[s.b][c] - Y[s.a][c]);
-      const double stretch = std::sqrt(len2) - s.rest;
-      e += 0.5 * s.k * stretch * stretch;
+      const double len = length(Y, s);
+      if (s.law == 0)
+        e += 0.5 * s.k * (len - s.rest) * (len - s.rest);
+      else
+        e += spring_law(s.law).energy(len, s.k, s.rest, s.p.data());
     }
-    for (const Target<D>& t : targets) {
+    for (const Beam<D>& b : beams)
+      for (int c = 0; c < D; ++c) {
+        const double r = Y[b.next][c] - 2 * Y[b.mid][c] + Y[b.prev][c] - b.C[c];
+        e += 0.5 * b.k * r * r;
+      }
+    for (const Target<D>& g : targets) {
+      const Vec<D> X0 = target_position(g, t);
       double r2 = 0;
-      for (int c = 0; c < D; ++c) r2 += (t.X0[c] - Y[t.node][c]) * (t.X0[c] - Y[t.node][c]);
-      e += 0.5 * t.k * r2;
+      for (int c = 0; c < D; ++c) r2 += (X0[c] - Y[g.node][c]) * (X0[c] - Y[g.node][c]);
+      e += 0.5 * g.k * r2;
     }
     return e;
   }
 
-  // Error naming the structure when a spring or target names a node it does not have.
+  static double length(const std::vector<Vec<D>>& Y, const Spring& s) {
+    double len2 = 0;
+    for (int c = 0; c < D; ++c) len2 += (Y[s.b][c] - Y[s.a][c]) * (Y[s.b][c] - Y[s.a][c]);
+    return std::sqrt(len2);
+  }
+
+  // Springs with no reference length get their length in the current configuration.
+  void set_reference_lengths() {
+    for (Spring& s : springs)
+      if (s.ref == 0) s.ref = s.rest > 0 ? s.rest : length(X, s);
+  }
+
+  // Per family, the least and the largest stretch |d|/ref of its springs in Y (±inf... none: NaN).
+  std::vector<std::pair<double, double>> stretch_range(const std::vector<Vec<D>>& Y) const {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<std::pair<double, double>> r(families.size(), {nan, nan});
+    for (const Spring& s : springs) {
+      if (!(s.ref > 0)) continue;
+      const double lam = length(Y, s) / s.ref;
+      auto& [lo, hi] = r[static_cast<std::size_t>(s.family)];
+      lo = std::isnan(lo) ? lam : std::min(lo, lam);
+      hi = std::isnan(hi) ? lam : std::max(hi, lam);
+    }
+    return r;
+  }
+
+  // Error naming the structure when a spring, beam or target names a node it does not have, a family
+  // it does not have, or an unknown law or bad parameters.
   void check() const {
     const auto bad = [&](const std::string& what, int i) {
       throw InputError("structure '" + name + "': " + what + " names node " + std::to_string(i) + " of " +
                        std::to_string(size()));
     };
+    const auto node = [&](const std::string& what, int i) {
+      if (i < 0 || i >= size()) bad(what, i);
+    };
+    const auto family = [&](const std::string& what, int f) {
+      if (f < 0 || f >= static_cast<int>(families.size()))
+        throw InputError("structure '" + name + "': " + what + " is of family " + std::to_string(f) +
+                         "; the structure has " + std::to_string(families.size()));
+    };
     for (std::size_t s = 0; s < springs.size(); ++s) {
-      if (springs[s].a < 0 || springs[s].a >= size()) bad("spring " + std::to_string(s), springs[s].a);
-      if (springs[s].b < 0 || springs[s].b >= size()) bad("spring " + std::to_string(s), springs[s].b);
+      const std::string what = "spring " + std::to_string(s);
+      node(what, springs[s].a);
+      node(what, springs[s].b);
+      family(what, springs[s].family);
+      const SpringLaw& law = spring_law(springs[s].law);
+      if (law.check)
+        if (const std::string why = law.check(springs[s].k, springs[s].rest, springs[s].p.data());
+            !why.empty())
+          throw InputError("structure '" + name + "': " + what + " (law " + law.name + "): " + why);
     }
-    for (std::size_t t = 0; t < targets.size(); ++t)
-      if (targets[t].node < 0 || targets[t].node >= size())
-        bad("target " + std::to_string(t), targets[t].node);
+    for (std::size_t b = 0; b < beams.size(); ++b) {
+      const std::string what = "beam " + std::to_string(b);
+      node(what, beams[b].prev);
+      node(what, beams[b].mid);
+      node(what, beams[b].next);
+      family(what, beams[b].family);
+    }
+    for (std::size_t t = 0; t < targets.size(); ++t) node("target " + std::to_string(t), targets[t].node);
+    for (std::size_t a = 0; a < anchors.size(); ++a) node("anchor " + std::to_string(a), anchors[a]);
+  }
+
+  // The family index of a name, added when new.
+  int family(const std::string& f) {
+    for (std::size_t i = 0; i < families.size(); ++i)
+      if (families[i] == f) return static_cast<int>(i);
+    families.push_back(f);
+    return static_cast<int>(families.size()) - 1;
   }
 };
 
@@ -165,6 +301,59 @@ inline Structure<3> ellipsoid(const std::string& name, Vec<3> centre, Vec<3> sem
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   for (const auto& [a, b] : pairs) s.springs.push_back({a, b, T / hs, 0.0});
+  return s;
+}
+
+}  // namespace valveflow::ib
+
+namespace valveflow::ib {
+
+// A thick elliptical shell (2D, the thick shell of Griffith & Peskin's order-of-accuracy study):
+// `layers` rings at ρ_j = −w/2 + (j + ½) w/layers off the ellipse of semi-axes a, b (the node of angle
+// θ at ((a + ρ) cos θ, (b + ρ) sin θ)), n nodes each at the same angles, zero-rest-length springs
+// between neighbours on a ring. The tension density across the shell is σ(ρ) = σ₀ (1 + cos(2πρ/w))/2,
+// smooth and vanishing at both faces, with σ₀ = 2T/w so that the whole shell carries the tension T
+// of the thin membrane (ellipse above): a ring's springs have stiffness σ(ρ_j) (w/layers) / Δs₀.
+inline Structure<2> thick_ellipse(const std::string& name, Vec<2> centre, double a, double b, double w,
+                                  int layers, int n, double T) {
+  Structure<2> s;
+  s.name = name;
+  const double ds0 = 2 * M_PI * std::sqrt(a * b) / n, dr = w / layers, sigma0 = 2 * T / w;
+  for (int j = 0; j < layers; ++j) {
+    const double rho = -0.5 * w + (j + 0.5) * dr;
+    const double sigma = 0.5 * sigma0 * (1 + std::cos(2 * M_PI * rho / w));
+    for (int q = 0; q < n; ++q) {
+      const double th = 2 * M_PI * q / n;
+      s.X.push_back({centre[0] + (a + rho) * std::cos(th), centre[1] + (b + rho) * std::sin(th)});
+      s.springs.push_back({j * n + q, j * n + (q + 1) % n, sigma * dr / ds0, 0.0});
+    }
+  }
+  return s;
+}
+
+// A straight fiber (2D or 3D) of n ≥ 3 nodes from A to B: linear springs between neighbours with
+// their spacing Δs as rest length and stiffness K_s/Δs (K_s the stretching stiffness, a force), and
+// straight beams about each inner node of stiffness K_b/Δs³ (K_b the bending stiffness, force ×
+// length²): the discrete energy of ½K_s∫(|X′| − 1)² ds + ½K_b∫|X″|² ds. `anchor_start`, `anchor_end`
+// anchor the end nodes (to attach the fiber to a wall at the domain boundary).
+template <int D>
+Structure<D> fiber(const std::string& name, Vec<D> A, Vec<D> B, int n, double Ks, double Kb,
+                   bool anchor_start, bool anchor_end) {
+  Structure<D> s;
+  s.name = name;
+  double L = 0;
+  for (int d = 0; d < D; ++d) L += (B[d] - A[d]) * (B[d] - A[d]);
+  const double ds = std::sqrt(L) / (n - 1);
+  for (int q = 0; q < n; ++q) {
+    Vec<D> x{};
+    for (int d = 0; d < D; ++d) x[d] = A[d] + (B[d] - A[d]) * q / (n - 1);
+    s.X.push_back(x);
+  }
+  for (int q = 0; q + 1 < n; ++q) s.springs.push_back({q, q + 1, Ks / ds, ds});
+  if (Kb > 0)
+    for (int q = 1; q + 1 < n; ++q) s.beams.push_back({q - 1, q, q + 1, Kb / (ds * ds * ds), Vec<D>{}});
+  if (anchor_start) s.anchors.push_back(0);
+  if (anchor_end) s.anchors.push_back(n - 1);
   return s;
 }
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "RunOutputs.h"
@@ -127,4 +128,75 @@ TEST(IBScenes, AnEllipsoidalShellRelaxesIn3D) {
   ASSERT_GE(ts.at("shell_energy").size(), 2u);
   EXPECT_LT(ts.at("shell_energy").back(), ts.at("shell_energy").front());  // it relaxes
   EXPECT_EQ(json_number(s, "dim"), 3.0);
+}
+
+TEST(IBScenes, SeveralStructuresEachWithItsRecords) {
+  // Two [[structure]] tables: a thin membrane and a thick shell side by side, each with its columns;
+  // the run's scene.toml (written with [[structure]] tables) runs to the same state.
+  TempDir dir;
+  const auto scene = dir / "two.toml";
+  std::ofstream(scene) << R"(scene = "fluid"
+dim = 2
+[domain]
+lo = [0.0, 0.0]
+hi = [1.0, 1.0]
+periodic = [true, true]
+[grid]
+n = 32
+[time]
+end = 0.02
+dt = 0.001
+[fluid]
+rho = 1.0
+mu = 0.1
+[flow]
+u = ["0", "0"]
+[[structure]]
+kind = "ellipse"
+name = "thin"
+center = [0.3, 0.5]
+semi_axes = [0.15, 0.1]
+[[structure]]
+kind = "thick_ellipse"
+name = "thick"
+center = [0.7, 0.5]
+semi_axes = [0.1, 0.15]
+width = 0.05
+)";
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene.string() + " --out " + (dir / "a").string()), 0);
+  const std::string a = slurp(dir / "a" / "summary.json");
+  EXPECT_NEAR(json_number(a, "thin_centroid_x"), 0.3, 1e-3) << a;
+  EXPECT_NEAR(json_number(a, "thick_centroid_x"), 0.7, 1e-3) << a;
+  EXPECT_NEAR(json_number(a, "thin_area"), M_PI * 0.15 * 0.1, 0.01 * M_PI * 0.15 * 0.1);
+  // The thick shell's inner ring: semi-axes less half the width (and the ring polygon's deficit).
+  EXPECT_NEAR(json_number(a, "thick_area"), M_PI * (0.1 - 0.01875) * (0.15 - 0.01875), 2e-4);
+  EXPECT_GT(json_number(a, "thick_membrane_stretch_max"), 1.0);
+  EXPECT_LT(json_number(a, "thick_membrane_stretch_min"), 1.0);
+  const std::string toml = slurp(dir / "a" / "scene.toml");
+  EXPECT_NE(toml.find("[[structure]]\nkind = \"thick_ellipse\""), std::string::npos) << toml;
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + (dir / "a" / "scene.toml").string() + " --out " +
+                      (dir / "b").string()),
+            0);
+  EXPECT_EQ(json_string(slurp(dir / "b" / "summary.json"), "state_digest"), json_string(a, "state_digest"));
+  // Overrides reach an instance by its index; a missing instance or a taken name is bad input.
+  std::string err;
+  EXPECT_EQ(
+      run_err(valveflow_exe + " check " + scene.string() + " --set 'structure[1].tension=2'", dir / "e", err),
+      0)
+      << err;
+  EXPECT_EQ(
+      run_err(valveflow_exe + " check " + scene.string() + " --set 'structure[2].tension=2'", dir / "e", err),
+      2);
+  EXPECT_NE(err.find("the scene has 2 [[structure]] table(s), numbered 0 to 1; there is no 2"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(
+      run_err(valveflow_exe + " check " + scene.string() + " --set 'structure[1].name=thin'", dir / "e", err),
+      2);
+  EXPECT_NE(err.find("--set structure[1].name=thin: structure.name 'thin' is taken"), std::string::npos)
+      << err;
+  EXPECT_EQ(run_err(valveflow_exe + " check " + scene.string() + " --set 'structure[1].kernel=hat'",
+                    dir / "e", err),
+            2);
+  EXPECT_NE(err.find("structure[1].kernel"), std::string::npos) << err;
 }

@@ -20,10 +20,11 @@ const std::string kCircle = VALVEFLOW_SOURCE_DIR "/regression_data/ibamr/circle6
 
 std::string error_of(const valveflow::driver::testing::TempDir& dir, const std::string& vertex,
                      const std::string& spring = "", const std::string& target = "",
-                     const std::string& anchor = "") {
+                     const std::string& anchor = "", const std::string& beam = "") {
   const auto base = dir.path() / "s";
   std::ofstream(base.string() + ".vertex") << vertex;
-  for (const auto& [ext, text] : {std::pair{".spring", spring}, {".target", target}, {".anchor", anchor}}) {
+  for (const auto& [ext, text] :
+       {std::pair{".spring", spring}, {".target", target}, {".anchor", anchor}, {".beam", beam}}) {
     const std::string f = base.string() + ext;
     std::filesystem::remove(f);
     if (!text.empty()) std::ofstream(f) << text;
@@ -66,7 +67,7 @@ TEST(IbamrFiles, BadInputNamesTheFileAndLine) {
   valveflow::driver::testing::TempDir dir;
   const std::string v3 = "3\n0 0\n0.5 0.5 # c\n1 1\n";
   struct Case {
-    std::string vertex, spring, target, anchor, expect;
+    std::string vertex, spring, target, anchor, expect, beam = "";
   };
   for (const Case& c : {
            Case{"", "", "", "", "s.vertex:1: the file is empty"},
@@ -85,16 +86,31 @@ TEST(IbamrFiles, BadInputNamesTheFileAndLine) {
            Case{v3, "1\n0 1 0.0 0.0\n", "", "", "s.spring:2: the stiffness must be positive"},
            Case{v3, "1\n0 1 -2 0.0\n", "", "", "s.spring:2: the stiffness must be positive"},
            Case{v3, "1\n0 1 1.0 -1\n", "", "", "s.spring:2: the rest length must be ≥ 0"},
-           Case{v3, "1\n0 1 1.0 0.0 3\n", "", "", "s.spring:2: spring law 3 is not supported"},
+           Case{v3, "1\n0 1 1.0 0.0 3\n", "", "",
+                "s.spring:2: spring law 3 is not known; the laws are 0 (linear), 1 (exponential)"},
+           Case{v3, "1\n0 1 1.0 0.5 1\n", "", "",
+                "s.spring:2: spring law 1 (exponential) takes 1 parameter(s), found 0"},
+           Case{v3, "1\n0 1 1.0 0.5 1 -2\n", "", "",
+                "s.spring:2: the exponential law's parameter a must be > 0"},
+           Case{v3, "1\n0 1 1.0 0.0 1 2\n", "", "",
+                "s.spring:2: the exponential law needs a rest length > 0"},
+           Case{v3, "1\n0 1 1.0 0.0 0 2\n", "", "",
+                "s.spring:2: spring law 0 (linear) takes 0 parameter(s), found 1"},
+           Case{v3, "", "", "", "s.beam:2: a beam needs three different nodes", "1\n0 1 1 2.0\n"},
+           Case{v3, "", "", "", "s.beam:2: the reference curvature has 2 components, found 1",
+                "1\n0 1 2 2.0 0.1\n"},
+           Case{v3, "", "", "", "s.beam:2: the stiffness must be positive", "1\n0 1 2 0\n"},
+           Case{v3, "", "", "", "s.beam:2: node 4 is out of range", "1\n0 1 4 1\n"},
+           Case{v3, "", "", "", "s.beam:3: node 1 is the middle of two beams", "2\n0 1 2 1\n2 1 0 1\n"},
            Case{v3, "1\n0 1 1.0\n", "", "", "s.spring:2: expected a b stiffness rest_length"},
            Case{v3, "1\n0.5 1 1.0 0.0\n", "", "", "s.spring:2: node '0.5' is not a whole number"},
            Case{v3, "", "2\n0 1.0\n0 2.0\n", "", "s.target:3: node 0 is a target twice"},
            Case{v3, "", "1\n0 -1.0\n", "", "s.target:2: the stiffness must be positive"},
-           Case{v3, "", "1\n0 1.0 0.5\n", "", "s.target:2: target damping is not supported yet"},
+           Case{v3, "", "1\n0 1.0 -0.5\n", "", "s.target:2: the damping must be ≥ 0, found -0.5"},
            Case{v3, "", "", "1\n5\n", "s.anchor:2: node 5 is out of range"},
            Case{v3, "", "", "2\n1\n1\n", "s.anchor:3: node 1 is anchored twice"},
        }) {
-    const std::string e = error_of(dir, c.vertex, c.spring, c.target, c.anchor);
+    const std::string e = error_of(dir, c.vertex, c.spring, c.target, c.anchor, c.beam);
     EXPECT_NE(e.find(c.expect), std::string::npos) << "expected: " << c.expect << "\n got: " << e;
   }
   EXPECT_NE(error_of(dir, "1 ! one\n% only comments and blank lines around\n\n0.5 0.5\n").find("no error"),
