@@ -16,6 +16,7 @@
 #include "drivers/Expression.h"
 #include "drivers/FluidOutputs.h"
 #include "drivers/FluidScene.h"
+#include "drivers/FluxPlanes.h"
 #include "drivers/Ghia.h"
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
@@ -113,7 +114,8 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   double t = 0;
   // The immersed structure joins before the levels are made (its tags make them, its state restarts).
   const FluidExtras extras =
-      has_structure(scene) ? attach_structure<D>(scene, ctx, *ins, S.finest_dx) : FluidExtras{};
+      merge_extras(has_structure(scene) ? attach_structure<D>(scene, ctx, *ins, S.finest_dx) : FluidExtras{},
+                   flux_planes<D>(scene, *ins));
   const double change =
       advance_fluid<D>(scene, ctx, *ins, dt, scene.get_double("flow.steady_tol"), step, t, extras);
   const std::vector<std::string> modules = diagnostics(scene);
@@ -159,6 +161,7 @@ class FluidRunner : public SceneRunner {
 void validate_fluid(const Scene& scene) {
   validate_fluid_scene(scene);
   validate_structure(scene);
+  validate_flux_planes(scene);
   auto check = [&](auto dim) {
     constexpr int D = decltype(dim)::value;
     vector_expression<D>(scene, "flow.u");
@@ -259,6 +262,7 @@ RunnerInfo fluid_runner() {
                  "stop when max|Δu|/Δt falls below this (0: run to time.end)")
           .in(Range::at_least(0)),
   };
+  r.keys.push_back(flux_planes_key());
   for (KeyDecl& k : structure_keys()) r.keys.push_back(std::move(k));
   r.validate = validate_fluid;
   r.probe_fields = fluid_probe_fields();

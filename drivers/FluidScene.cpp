@@ -35,6 +35,27 @@ AdvectionScheme scheme_of(const std::string& s) {
 }
 }  // namespace
 
+FluidExtras merge_extras(FluidExtras a, FluidExtras b) {
+  FluidExtras m;
+  m.columns = a.columns;
+  m.columns.insert(m.columns.end(), b.columns.begin(), b.columns.end());
+  if (a.values || b.values)
+    m.values = [va = a.values, vb = b.values] {
+      std::vector<double> v = va ? va() : std::vector<double>{};
+      const std::vector<double> w = vb ? vb() : std::vector<double>{};
+      v.insert(v.end(), w.begin(), w.end());
+      return v;
+    };
+  if (a.regrid_due || b.regrid_due)
+    m.regrid_due = [ra = a.regrid_due, rb = b.regrid_due] { return (ra && ra()) || (rb && rb()); };
+  if (a.viz || b.viz)
+    m.viz = [za = a.viz, zb = b.viz](std::int64_t step, double t) {
+      if (za) za(step, t);
+      if (zb) zb(step, t);
+    };
+  return m;
+}
+
 template <int D>
 FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx, const std::string& kind,
                                bool periodic_ok) {

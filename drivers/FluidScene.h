@@ -74,6 +74,8 @@ struct FluidExtras {
   std::function<bool()> regrid_due;
   std::function<void(std::int64_t step, double t)> viz;  // with each fluid picture
 };
+// a's columns, values, regrid condition and pictures followed by b's (either may be empty).
+FluidExtras merge_extras(FluidExtras a, FluidExtras b);
 
 // Makes the levels (from scratch, or from --restart), then advances to time.end (or time.max_steps)
 // in steps of at most dt (FluidRun::plan_fixed; dt is the Δt of the last step on return),

@@ -74,8 +74,11 @@ std::vector<KeyDecl> structure_keys() {
                   "(z) and t, e.g. [\"x + 0.1*sin(t)\", \"y\"]; empty: they stay"),
       string_key("structure.files", "", "ibamr_files: BASE of BASE.vertex (.spring, .beam, .target, .anchor)")
           .file_path(),
-      string_key("structure.kernel", "peskin_4", "delta function of spreading and interpolation")
-          .one_of({"peskin_4", "roma_3", "bao_kaye_peskin_6", "piecewise_linear"}),
+      string_key(
+          "structure.kernel", "peskin_4",
+          "delta function of spreading and interpolation (peskin_4 has the boundary modification at walls; "
+          "peskin_4_truncated is it cut at a wall instead, for comparisons)")
+          .one_of({"peskin_4", "roma_3", "bao_kaye_peskin_6", "piecewise_linear", "peskin_4_truncated"}),
       int_key("structure.buffer", 2, "cells",
               "finest cells kept around the kernel support of every node; a regrid comes after half of it")
           .in(Range::closed(0, 16)),
@@ -285,26 +288,6 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
   return e;
 }
 
-// Appends b's columns, values, regrid condition and pictures to a's.
-FluidExtras merge(FluidExtras a, FluidExtras b) {
-  if (a.columns.empty() && !a.values) return b;
-  FluidExtras m;
-  m.columns = a.columns;
-  m.columns.insert(m.columns.end(), b.columns.begin(), b.columns.end());
-  m.values = [va = a.values, vb = b.values] {
-    std::vector<double> v = va();
-    const std::vector<double> w = vb();
-    v.insert(v.end(), w.begin(), w.end());
-    return v;
-  };
-  m.regrid_due = [ra = a.regrid_due, rb = b.regrid_due] { return ra() || rb(); };
-  m.viz = [za = a.viz, zb = b.viz](std::int64_t step, double t) {
-    za(step, t);
-    zb(step, t);
-  };
-  return m;
-}
-
 }  // namespace
 
 void validate_structure(const Scene& scene) {
@@ -349,11 +332,13 @@ FluidExtras attach_structure(const Scene& scene, RunContext& ctx, fluid::INSHier
       e = attach<D, Roma3>(k, ctx, ins, std::move(s));
     else if (kernel == "bao_kaye_peskin_6")
       e = attach<D, BaoKayePeskin6>(k, ctx, ins, std::move(s));
+    else if (kernel == "peskin_4_truncated")
+      e = attach<D, Peskin4Truncated>(k, ctx, ins, std::move(s));
     else if (kernel == "piecewise_linear")
       e = attach<D, PiecewiseLinear>(k, ctx, ins, std::move(s));
     else
       e = attach<D, Peskin4>(k, ctx, ins, std::move(s));
-    all = merge(std::move(all), std::move(e));
+    all = merge_extras(std::move(all), std::move(e));
   }
   return all;
 }

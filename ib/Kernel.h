@@ -8,7 +8,8 @@
 //   PiecewiseLinear  φ(r) = 1 − |r| on |r| < 1 (2 points; for tests);
 //   Roma3            Roma, Peskin & Berger (1999), 3 points;
 //   Peskin4          Peskin (2002), Eq. (2.21), 4 points, with the boundary modification below;
-//   BaoKayePeskin6   Bao, Kaye & Peskin (2016), 6 points, three continuous derivatives.
+//   BaoKayePeskin6   Bao, Kaye & Peskin (2016), 6 points, three continuous derivatives;
+//   Peskin4Truncated Peskin4 cut at a wall instead of modified (for comparisons only).
 //
 // Boundary modification (Peskin4 only): on a non-periodic axis [lo, hi] with A = (X − lo)/h < 3/2 the
 // point takes the four cells nearest lo with the weights φ̃_0..φ̃_3 of Eqs. (2.28)–(2.30), (2.33) — the
@@ -57,6 +58,16 @@ struct Peskin4 {
     if (a < 2) return (5 - 2 * a - std::sqrt(std::max(0.0, -7 + 12 * a - 4 * a * a))) / 8;
     return 0.0;
   }
+};
+
+// Peskin4 without the boundary modification, its support cut where it leaves a non-periodic axis (the
+// weights beyond the wall dropped, so the force spread there is lost and the interpolation no longer
+// sums to one). Only for measuring what the modification of (2.25)–(2.37) buys next to a wall.
+struct Peskin4Truncated {
+  static constexpr int support = 4;
+  static constexpr const char* name = "peskin_4_truncated";
+  static constexpr bool truncated = true;
+  static double phi(double r) { return Peskin4::phi(r); }
 };
 
 // NUMERICS §4: the six weights of the points r − 3 … r + 2 for r ∈ [0, 1), from one quadratic.
@@ -137,9 +148,14 @@ AxisWeights<K> axis_weights(double X, double lo, double h, int n, bool periodic)
   out.first = static_cast<int>(std::floor(xi + 0.5 - 0.5 * s));
   for (int k = 0; k < s; ++k) out.w[k] = K::phi(out.first + k + 0.5 - xi);
   if (!periodic && (out.first < 0 || out.first + s > n)) {
-    // Weights beyond the axis that are zero (a point exactly where the support ends) are harmless.
+    // Weights beyond the axis that are zero (a point exactly where the support ends) are harmless;
+    // a truncated kernel drops the others.
     for (int k = 0; k < s; ++k) {
       const int i = out.first + k;
+      if constexpr (requires { K::truncated; }) {
+        if (i < 0 || i >= n) out.w[k] = 0;
+        continue;
+      }
       if ((i < 0 || i >= n) && out.w[k] != 0)
         throw Error(std::string("IB kernel: ") + K::name + " at " + std::to_string(X) +
                     " reaches beyond a non-periodic boundary; it has no boundary modification (use "

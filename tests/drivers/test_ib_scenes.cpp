@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "RunOutputs.h"
 #include "StabilityRuns.h"
@@ -199,4 +201,64 @@ width = 0.05
                     dir / "e", err),
             2);
   EXPECT_NE(err.find("structure[1].kernel"), std::string::npos) << err;
+}
+
+TEST(IBScenes, AThickShellRunsTheSameOnOneAndTwoLevels) {
+  TempDir dir;
+  const std::string one = run_scene_summary("thick_shell_2d", "--set time.end=0.05", dir / "one");
+  const std::string two = run_scene_summary(
+      "thick_shell_2d", "--set time.end=0.05 --set amr.levels=2 --set grid.n=32", dir / "two");
+  EXPECT_EQ(json_number(two, "levels"), 2.0);
+  for (const char* k : {"shell_area", "shell_energy", "shell_membrane_stretch_max"})
+    EXPECT_NEAR(json_number(two, k), json_number(one, k), 1e-6 * std::abs(json_number(one, k))) << k;
+  // The area inside the inner ring (at ρ = −w/2 + w/48) stays that of its ellipse (the fluid inside is
+  // incompressible), less the polygon's deficit.
+  const double inner = M_PI * (0.3 - 0.1 + 0.2 / 48) * (0.2 - 0.1 + 0.2 / 48);
+  EXPECT_NEAR(json_number(one, "shell_area"), inner, 0.005 * inner);
+}
+
+TEST(IBScenes, AFlapAnchoredToTheWallBendsWithTheChannelFlow) {
+  // Measured (t = 0.2): Q = 0.0849 through both ends (0.0855 on 32² + a level following the flap),
+  // 0 through the walls; the flap's centroid moves downstream to x = 0.5081. Held rigid by targets,
+  // Q = 0.0670 and the flow through its line under the tip is −0.0005 (−0.7 % of Q: a recirculation
+  // behind the flap seen through the smeared force).
+  TempDir dir;
+  const std::string one = run_scene_summary("flap_channel_2d", "--set time.end=0.2", dir / "one");
+  const std::string two = run_scene_summary(
+      "flap_channel_2d", "--set time.end=0.2 --set amr.levels=2 --set grid.n=32", dir / "two");
+  for (const std::string* s : {&one, &two}) {
+    const double q = json_number(*s, "flux_x_lo");
+    EXPECT_GT(q, 0.02) << *s;
+    EXPECT_NEAR(json_number(*s, "flux_x_hi"), q, 1e-4 * q);     // measured 6e-5 (approximate projection)
+    EXPECT_NEAR(json_number(*s, "flux_plane_1"), q, 0.01 * q);  // through x = 1.5
+    EXPECT_EQ(json_number(*s, "flux_y_lo"), 0.0);
+    EXPECT_GT(json_number(*s, "flap_centroid_x"), 0.5);
+    EXPECT_GT(json_number(*s, "flap_fiber_stretch_max"), 1.0);
+  }
+  EXPECT_EQ(json_number(two, "levels"), 2.0);
+  EXPECT_NEAR(json_number(two, "flux_x_lo"), json_number(one, "flux_x_lo"),
+              0.01 * json_number(one, "flux_x_lo"));
+  const std::string rigid = run_scene_summary(
+      "flap_channel_2d", "--set time.end=0.2 --set structure.target_stiffness=200 --set time.dt=0.0005",
+      dir / "r");
+  EXPECT_LT(std::abs(json_number(rigid, "flux_plane_0")), 0.01 * json_number(rigid, "flux_x_lo")) << rigid;
+  EXPECT_NEAR(json_number(rigid, "flap_centroid_x"), 0.5, 1e-3);
+}
+
+TEST(IBScenes, BadFluxPlanesAreInputErrorsNamingTheKey) {
+  TempDir dir;
+  for (const auto& [set, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"[0, 0.5, 0.0]", "flow.flux_planes holds 4 numbers per region"},
+           {"[2, 0.5, 0.0, 0.4]", "flux plane 0 has axis 2; it must be 0 … 1"},
+           {"[0, 2.5, 0.0, 0.4]", "flux plane 0 lies at x = 2.5, outside the domain [0, 2]"},
+           {"[0, 0.5, 0.0, 0.4, 1, 0.5, 0.3, 0.2]", "flux plane 1 spans [0.3, 0.2] along x"}}) {
+    std::string err;
+    EXPECT_EQ(run_err(valveflow_exe + " check " + scenes +
+                          "flap_channel_2d.toml --set 'flow.flux_planes=" + set + "'",
+                      dir / "e", err),
+              2)
+        << set;
+    EXPECT_NE(err.find(expect), std::string::npos) << set << ": " << err;
+    EXPECT_NE(err.find("--set flow.flux_planes="), std::string::npos) << err;
+  }
 }

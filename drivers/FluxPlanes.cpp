@@ -1,0 +1,144 @@
+#include "drivers/FluxPlanes.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+
+#include "amr/Error.h"
+#include "amr/PointSampler.h"
+
+namespace valveflow::driver {
+
+KeyDecl flux_planes_key() {
+  return doubles_key(
+      "flow.flux_planes", {}, "-",
+      "regions whose volume flux the time series records as flux_plane_0, ...: per region axis, "
+      "position, tangential lower corner, tangential upper corner (2 + 2(dim − 1) numbers), e.g. "
+      "[0, 0.5, 0.0, 0.25] for x = 0.5, 0 ≤ y ≤ 0.25");
+}
+
+namespace {
+
+struct Plane {
+  int axis = 0;
+  double at = 0;
+  std::vector<double> lo, hi;  // tangential axes in increasing order
+};
+
+std::vector<Plane> planes(const Scene& scene) {
+  const int D = scene.dim();
+  const auto& v = scene.get_doubles("flow.flux_planes");
+  const std::size_t per = 2 + 2 * static_cast<std::size_t>(D - 1);
+  const std::string where = scene.where("flow.flux_planes");
+  if (v.size() % per != 0)
+    throw InputError(
+        fmt::format("{}: flow.flux_planes holds {} numbers per region (axis, position, {} lower "
+                    "and {} upper tangential coordinates), got {} numbers",
+                    where, per, D - 1, D - 1, v.size()));
+  const auto& lo = scene.get_doubles("domain.lo");
+  const auto& hi = scene.get_doubles("domain.hi");
+  std::vector<Plane> out;
+  for (std::size_t r = 0; r < v.size(); r += per) {
+    Plane p;
+    const double a = v[r];
+    if (a != std::round(a) || a < 0 || a >= D)
+      throw InputError(
+          fmt::format("{}: flux plane {} has axis {}; it must be 0 … {}", where, r / per, a, D - 1));
+    p.axis = static_cast<int>(a);
+    p.at = v[r + 1];
+    if (p.at < lo[p.axis] || p.at > hi[p.axis])
+      throw InputError(fmt::format("{}: flux plane {} lies at {} = {}, outside the domain [{}, {}]", where,
+                                   r / per, "xyz"[p.axis], p.at, lo[p.axis], hi[p.axis]));
+    int t = 0;
+    for (int d = 0; d < D; ++d) {
+      if (d == p.axis) continue;
+      const double l = v[r + 2 + t], h = v[r + 2 + (D - 1) + t];
+      if (!(h > l) || l < lo[d] || h > hi[d])
+        throw InputError(
+            fmt::format("{}: flux plane {} spans [{}, {}] along {}; it must be a non-empty interval "
+                        "inside the domain [{}, {}]",
+                        where, r / per, l, h, "xyz"[d], lo[d], hi[d]));
+      p.lo.push_back(l);
+      p.hi.push_back(h);
+      ++t;
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace
+
+void validate_flux_planes(const Scene& scene) { planes(scene); }
+
+template <int D>
+FluidExtras flux_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<D>& ins) {
+  FluidExtras e;
+  const std::vector<Plane> ps = planes(scene);
+  if (ps.empty()) return e;
+  // Sample points and their area weights, plane after plane.
+  struct Samples {
+    std::vector<std::array<double, D>> x;
+    std::vector<double> w;
+    std::vector<int> plane, axis;
+  };
+  auto s = std::make_shared<Samples>();
+  const auto& h = ins.hierarchy();
+  const double dxf = h.geometry(h.max_levels() - 1).dx(0);
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    e.columns.push_back(fmt::format("flux_plane_{}", k));
+    const Plane& p = ps[k];
+    std::array<int, D> m{};
+    std::array<double, D> step{};
+    m.fill(1);
+    double area = 1;
+    int t = 0;
+    for (int d = 0; d < D; ++d) {
+      if (d == p.axis) continue;
+      m[d] = std::max(2, static_cast<int>(std::ceil((p.hi[t] - p.lo[t]) / (0.5 * dxf))));
+      step[d] = (p.hi[t] - p.lo[t]) / m[d];
+      area *= step[d];
+      ++t;
+    }
+    amr::IntVect<D> lo = amr::IntVect<D>::constant(0), hi;
+    for (int d = 0; d < D; ++d) hi[d] = m[d] - 1;
+    amr::for_each_cell(amr::Box<D>(lo, hi), [&](const amr::IntVect<D>& i) {
+      std::array<double, D> x{};
+      int tt = 0;
+      for (int d = 0; d < D; ++d) {
+        if (d == p.axis) {
+          x[d] = p.at;
+          continue;
+        }
+        x[d] = p.lo[tt++] + (i[d] + 0.5) * step[d];
+      }
+      s->x.push_back(x);
+      s->w.push_back(area);
+      s->plane.push_back(static_cast<int>(k));
+      s->axis.push_back(p.axis);
+    });
+  }
+  const fluid::INSHierarchyIntegrator<D>* in = &ins;
+  const auto n = ps.size();
+  e.values = [s, in, n] {
+    const auto& hh = in->hierarchy();
+    std::vector<const amr::Level<D>*> levels;
+    std::vector<const amr::LevelData<D>*> u;
+    for (int l = 0; l < hh.num_levels(); ++l) {
+      levels.push_back(&hh.level(l));
+      u.push_back(&in->fields()(in->velocity_field(), l));
+    }
+    const amr::PointSampler<D> sampler(levels, s->x);
+    const std::vector<double> v = sampler.sample(u, 0, D);
+    std::vector<double> q(n, 0.0);
+    for (std::size_t j = 0; j < s->x.size(); ++j) q[s->plane[j]] += s->w[j] * v[j * D + s->axis[j]];
+    return q;
+  };
+  return e;
+}
+
+template FluidExtras flux_planes<2>(const Scene&, const fluid::INSHierarchyIntegrator<2>&);
+template FluidExtras flux_planes<3>(const Scene&, const fluid::INSHierarchyIntegrator<3>&);
+
+}  // namespace valveflow::driver

@@ -1,0 +1,26 @@
+// The volume flux through planar regions of a `fluid` scene (key flow.flux_planes): each region is
+// a segment (2D) or a rectangle (3D) normal to an axis, given as [axis, position, tangential lower
+// corner, tangential upper corner] (2 + 2(dim − 1) numbers; several regions one after the other).
+// Q_k = ∫ u·e_axis dA by the midpoint rule at half the finest spacing, each sample the multi-linear
+// interpolant of the finest level that holds it (amr::PointSampler: the same on any number of ranks).
+// The time series and summary.json get flux_plane_<k> (cm²/s in 2D, cm³/s in 3D).
+#pragma once
+
+#include <vector>
+
+#include "drivers/FluidScene.h"
+#include "drivers/Scene.h"
+#include "drivers/SceneKeys.h"
+#include "fluid/INSHierarchyIntegrator.h"
+
+namespace valveflow::driver {
+
+KeyDecl flux_planes_key();
+// InputError naming the key: a wrong count of numbers, an axis that is not 0 … dim − 1, a position or
+// region outside the domain, an empty region.
+void validate_flux_planes(const Scene& scene);
+
+template <int D>
+FluidExtras flux_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<D>& ins);
+
+}  // namespace valveflow::driver
