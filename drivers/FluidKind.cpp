@@ -116,8 +116,16 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   const FluidExtras extras =
       merge_extras(has_structure(scene) ? attach_structure<D>(scene, ctx, *ins, S.finest_dx) : FluidExtras{},
                    flux_planes<D>(scene, *ins));
+  // A Courant-chosen Δt is lowered to the structures' stable estimate (a time.dt above it was
+  // refused by validate_structure, unless structure.dt_check = "allow").
+  if (dt > extras.dt_max) {
+    ctx.log()("time step {:.4g} lowered to {:.4g}, the immersed structures' stable Δt estimate", dt,
+              extras.dt_max);
+    dt = extras.dt_max;
+  }
   const double change =
       advance_fluid<D>(scene, ctx, *ins, dt, scene.get_double("flow.steady_tol"), step, t, extras);
+  if (extras.at_end) extras.at_end();
   const std::vector<std::string> modules = diagnostics(scene);
   const auto wants = [&](const char* m) {
     return std::find(modules.begin(), modules.end(), m) != modules.end();

@@ -37,6 +37,7 @@ AdvectionScheme scheme_of(const std::string& s) {
 
 FluidExtras merge_extras(FluidExtras a, FluidExtras b) {
   FluidExtras m;
+  m.dt_max = std::min(a.dt_max, b.dt_max);
   m.columns = a.columns;
   m.columns.insert(m.columns.end(), b.columns.begin(), b.columns.end());
   if (a.values || b.values)
@@ -48,6 +49,11 @@ FluidExtras merge_extras(FluidExtras a, FluidExtras b) {
     };
   if (a.regrid_due || b.regrid_due)
     m.regrid_due = [ra = a.regrid_due, rb = b.regrid_due] { return (ra && ra()) || (rb && rb()); };
+  if (a.at_end || b.at_end)
+    m.at_end = [ea = a.at_end, eb = b.at_end] {
+      if (ea) ea();
+      if (eb) eb();
+    };
   if (a.viz || b.viz)
     m.viz = [za = a.viz, zb = b.viz](std::int64_t step, double t) {
       if (za) za(step, t);

@@ -5,6 +5,8 @@
 // solution.
 #pragma once
 
+#include <cmath>
+
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -73,6 +75,8 @@ struct FluidExtras {
   std::function<std::vector<double>()> values;  // one per column
   std::function<bool()> regrid_due;
   std::function<void(std::int64_t step, double t)> viz;  // with each fluid picture
+  double dt_max = INFINITY;      // a bound on Δt (an immersed structure's stable estimate)
+  std::function<void()> at_end;  // after the last step of a run that finished
 };
 // a's columns, values, regrid condition and pictures followed by b's (either may be empty).
 FluidExtras merge_extras(FluidExtras a, FluidExtras b);

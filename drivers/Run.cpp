@@ -31,7 +31,8 @@ namespace {
 const std::vector<std::string> kRunOutputs = {
     "scene.toml",     "summary.json",         "log.txt",
     "timeseries.csv", "checkpoints",          "viz",
-    "probes",         "probe_u_vertical.csv", "probe_v_horizontal.csv"};
+    "probes",         "probe_u_vertical.csv", "probe_v_horizontal.csv",
+    "structures"};
 
 // Keeps the header and the rows of a CSV file whose first number is at most `last`.
 void cut_rows(const fs::path& file, double last) {

@@ -16,6 +16,8 @@
 #include "drivers/SceneHierarchy.h"
 #include "ib/IBMethod.h"
 #include "ib/IbamrFiles.h"
+#include "ib/Stability.h"
+#include "ib/StructureFile.h"
 
 namespace valveflow::driver {
 
@@ -26,9 +28,11 @@ std::vector<KeyDecl> structure_keys() {
       string_key(
           "structure.kind", "",
           "an immersed structure: ellipse (2D membrane), ellipsoid (3D membrane), thick_ellipse (2D shell "
-          "of finite thickness), fiber (a straight elastic fiber), ibamr_files; empty: none. "
+          "of finite thickness), fiber (a straight elastic fiber), ibamr_files, structure_file (valveflow's "
+          "HDF5 "
+          "format); empty: none. "
           "[[structure]] tables give several")
-          .one_of({"", "ellipse", "ellipsoid", "thick_ellipse", "fiber", "ibamr_files"}),
+          .one_of({"", "ellipse", "ellipsoid", "thick_ellipse", "fiber", "ibamr_files", "structure_file"}),
       string_key("structure.name", "membrane",
                  "the structure's name (prefix of its time-series columns; unique in the scene)"),
       doubles_key("structure.center", {0.5, 0.5, 0.5}, "cm", "ellipse, ellipsoid, thick_ellipse: centre")
@@ -72,13 +76,21 @@ std::vector<KeyDecl> structure_keys() {
       strings_key("structure.target_motion", {},
                   "where the targets are at time t: one formula per axis in the target's first position x, y "
                   "(z) and t, e.g. [\"x + 0.1*sin(t)\", \"y\"]; empty: they stay"),
-      string_key("structure.files", "", "ibamr_files: BASE of BASE.vertex (.spring, .beam, .target, .anchor)")
+      string_key(
+          "structure.files", "",
+          "ibamr_files: BASE of BASE.vertex (.spring, .beam, .target, .anchor); structure_file: the .h5 file "
+          "(docs/ib.md)")
           .file_path(),
       string_key(
           "structure.kernel", "peskin_4",
           "delta function of spreading and interpolation (peskin_4 has the boundary modification at walls; "
           "peskin_4_truncated is it cut at a wall instead, for comparisons)")
           .one_of({"peskin_4", "roma_3", "bao_kaye_peskin_6", "piecewise_linear", "peskin_4_truncated"}),
+      string_key(
+          "structure.dt_check", "refuse",
+          "refuse: a time.dt above the structure's stable Δt estimate (docs/ib.md) is an error and a "
+          "Courant-chosen Δt is lowered to it; allow: take Δt as it is (the run stops if it goes unstable)")
+          .one_of({"refuse", "allow"}),
       int_key("structure.buffer", 2, "cells",
               "finest cells kept around the kernel support of every node; a regrid comes after half of it")
           .in(Range::closed(0, 16)),
@@ -167,9 +179,18 @@ Structure<D> build(const Keys& k, double finest_dx) {
     s.families[0] = "fiber";
   } else {
     if (k.str("files").empty())
-      throw InputError(k.where("files") + ": structure.kind = \"ibamr_files\" needs structure.files");
-    s = read_ibamr_structure<D>(k.scene.get_file(k("files")), name);
-    s.families[0] = "springs";
+      throw InputError(k.where("files") + ": structure.kind = \"" + kind + "\" needs structure.files");
+    if (kind == "structure_file") {
+      try {
+        s = read_structure_file<D>(k.scene.get_file(k("files")));
+      } catch (const InputError& e) {
+        throw InputError(k.where("files") + ": " + e.what());
+      }
+      s.name = name;
+    } else {
+      s = read_ibamr_structure<D>(k.scene.get_file(k("files")), name);
+      s.families[0] = "springs";
+    }
   }
   if (const double kt = k.num("target_stiffness"); kt > 0) {
     std::set<int> taken(s.anchors.begin(), s.anchors.end());
@@ -190,6 +211,25 @@ Structure<D> build(const Keys& k, double finest_dx) {
     };
   }
   return s;
+}
+
+// The structure's stable Δt estimate (ib/Stability.h) on the finest spacing h with its kernel.
+template <int D>
+double dt_estimate(const Keys& k, const Structure<D>& s, double h, double rho) {
+  const std::string& kernel = k.str("kernel");
+  if (kernel == "roma_3") return stable_dt_estimate<D, Roma3>(s, h, rho);
+  if (kernel == "bao_kaye_peskin_6") return stable_dt_estimate<D, BaoKayePeskin6>(s, h, rho);
+  if (kernel == "piecewise_linear") return stable_dt_estimate<D, PiecewiseLinear>(s, h, rho);
+  if (kernel == "peskin_4_truncated") return stable_dt_estimate<D, Peskin4Truncated>(s, h, rho);
+  return stable_dt_estimate<D, Peskin4>(s, h, rho);
+}
+
+double finest_spacing(const Scene& scene) {
+  const auto& lo = scene.get_doubles("domain.lo");
+  const auto& hi = scene.get_doubles("domain.hi");
+  return (hi[0] - lo[0]) / static_cast<double>(scene.get_int("grid.n")) /
+         std::pow(static_cast<double>(scene.get_int("amr.ratio")),
+                  static_cast<double>(scene.get_int("amr.levels") - 1));
 }
 
 template <int D, class K>
@@ -232,6 +272,12 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
       v.push_back(range[static_cast<std::size_t>(f)].second);
     }
     return v;
+  };
+  // DIR/structures/NAME.h5: the last configuration in valveflow's format, to start another run from.
+  e.at_end = [ib, &ctx, name] {
+    if (!ctx.is_root()) return;
+    std::filesystem::create_directories(ctx.out_dir() / "structures");
+    write_structure_file(ctx.out_dir() / "structures" / (name + ".h5"), ib->structure());
   };
   e.regrid_due = [ib, p] { return p->hierarchy().max_levels() > 1 && ib->needs_regrid(p->hierarchy()); };
   // viz/NAME_<step>.xmf: the nodes as points with their force, the springs as segments with their
@@ -311,6 +357,13 @@ void validate_structure(const Scene& scene) {
       } catch (const InputError& e) {
         throw InputError(k.where("kind") + ": " + e.what());
       }
+      const double dt = scene.get_double("time.dt");
+      const double limit = dt_estimate<D>(k, s, finest_spacing(scene), scene.get_double("fluid.rho"));
+      if (dt > limit && k.str("dt_check") == "refuse")
+        throw InputError(fmt::format(
+            "{}: time.dt = {} is above the stable Δt estimate {:.4g} of structure '{}' on the finest spacing "
+            "{:.4g} (docs/ib.md, \"Time step\"); lower time.dt, or set {} = \"allow\" to take it as it is",
+            scene.where("time.dt"), dt, limit, s.name, finest_spacing(scene), k("dt_check")));
     };
     if (scene.dim() == 2)
       check(std::integral_constant<int, 2>{});
@@ -326,6 +379,8 @@ FluidExtras attach_structure(const Scene& scene, RunContext& ctx, fluid::INSHier
   for (int i = 0; i < scene.instances("structure"); ++i) {
     const Keys k{scene, i};
     Structure<D> s = build<D>(k, finest_dx);
+    const double limit =
+        k.str("dt_check") == "refuse" ? dt_estimate<D>(k, s, finest_dx, ins.density()) : INFINITY;
     const std::string& kernel = k.str("kernel");
     FluidExtras e;
     if (kernel == "roma_3")
@@ -338,6 +393,7 @@ FluidExtras attach_structure(const Scene& scene, RunContext& ctx, fluid::INSHier
       e = attach<D, PiecewiseLinear>(k, ctx, ins, std::move(s));
     else
       e = attach<D, Peskin4>(k, ctx, ins, std::move(s));
+    e.dt_max = limit;
     all = merge_extras(std::move(all), std::move(e));
   }
   return all;

@@ -10,13 +10,16 @@
 // J interpolates and S spreads with the same weights (ib/Transfer.h), on the finest level that holds
 // each node's kernel support. The Lagrangian data are replicated: every rank has every node, and
 // every rank computes the same positions (the interpolated velocities are summed over the ranks).
-// A node that leaves a non-periodic domain, or a non-finite position, stops the run (StepVerdict).
+// A node that leaves a non-periodic domain, a non-finite position or energy, or an elastic energy
+// that grows 100× in 10 steps (an unstable Δt) stops the run (StepVerdict) with a message naming the
+// structure.
 //
 // It is also a regrid participant: level l tags the cells under the level-(l+1) kernel support of
 // every node grown by `buffer` cells of level l+1, so that the finest level holds every node's support
 // with that margin (combined with any other tags); needs_regrid() says when a node has moved more than
 // half the buffer since the levels last changed. And a checkpoint participant ("ib.<structure name>",
-// version 1): the positions, bit for bit, in the checkpoint and in state_digest.
+// version 2): the whole structure (its record, ib/StructureFile.h), bit for bit, in the checkpoint, and
+// the positions in state_digest.
 #pragma once
 
 #include <cmath>
@@ -30,6 +33,7 @@
 #include "fluid/INSHierarchyIntegrator.h"
 #include "fluid/StepExtensions.h"
 #include "ib/Structure.h"
+#include "ib/StructureFile.h"
 #include "ib/Transfer.h"
 
 namespace valveflow::ib {
@@ -43,6 +47,14 @@ class IBMethod : public fluid::ForceSource<D>,
   explicit IBMethod(Structure<D> s, int buffer = 2) : s_(std::move(s)), buffer_(buffer) {
     s_.check();
     s_.set_reference_lengths();
+    // The energy scale below which growth is not checked: 1e-6 of the energy of every spring at
+    // twice its reference length, every beam bent by its spacing and every target off by it.
+    double ell = 0, scale = 0;
+    for (const Spring& sp : s_.springs) ell = std::max(ell, sp.ref);
+    for (const Spring& sp : s_.springs) scale += 0.5 * sp.k * sp.ref * sp.ref;
+    for (const Beam<D>& b : s_.beams) scale += 0.5 * b.k * ell * ell;
+    for (const Target<D>& g : s_.targets) scale += 0.5 * g.k * ell * ell;
+    energy_floor_ = 1e-6 * scale;
     anchored_.assign(s_.X.size(), false);
     for (int a : s_.anchors) anchored_[a] = true;
     if (buffer < 0) throw InputError("structure '" + s_.name + "': the regrid buffer must be ≥ 0 cells");
@@ -118,19 +130,55 @@ class IBMethod : public fluid::ForceSource<D>,
   }
 
   // ---- checkpoint participant
+  // Version 2: the whole structure as its record (ib/StructureFile.h) under "ib.<name>.", and the
+  // positions of the last regrid. A restore takes the state from it — positions, spring reference
+  // lengths, beam curvatures, target positions X₀ — and the parameters (stiffnesses, laws) from the
+  // scene; the structure must have the same nodes, springs, beams, targets and anchors. Version 1
+  // (positions only) is still read.
   std::string name() const override { return "ib." + s_.name; }
-  int version() const override { return 1; }
+  int version() const override { return 2; }
   void save(amr::CheckpointWriter<D>&, amr::CheckpointMeta& meta) const override {
-    meta.arrays[name() + ".X"] = flat(s_.X);
+    for (auto& [k, v] : structure_record(s_)) meta.arrays[name() + "." + k] = std::move(v);
     meta.arrays[name() + ".X_regrid"] = flat(X_regrid_);
   }
-  void restore(const amr::CheckpointReader<D>& in, int) override {
+  void restore(const amr::CheckpointReader<D>& in, int version) override {
     const auto& a = in.meta().arrays;
+    const std::string where = "checkpoint '" + in.path() + "'";
     const auto x = a.find(name() + ".X"), xr = a.find(name() + ".X_regrid");
     if (x == a.end() || xr == a.end() || x->second.size() != s_.X.size() * D ||
         xr->second.size() != s_.X.size() * D)
-      throw InputError("checkpoint '" + in.path() + "' holds no positions of the " +
-                       std::to_string(s_.X.size()) + " nodes of structure '" + s_.name + "'");
+      throw InputError(where + " holds no positions of the " + std::to_string(s_.X.size()) +
+                       " nodes of structure '" + s_.name + "'");
+    if (version >= 2) {
+      StructureRecord r;
+      const std::string prefix = name() + ".";
+      for (const auto& [k, v] : a)
+        if (k.compare(0, prefix.size(), prefix) == 0 && k != prefix + "X_regrid")
+          r[k.substr(prefix.size())] = v;
+      const Structure<D> c = structure_from_record<D>(r, s_.name, s_.families, where);
+      const auto same = [&](std::size_t m, std::size_t n, const char* what) {
+        if (m != n)
+          throw InputError(where + ": structure '" + s_.name + "' has " + std::to_string(m) + " " + what +
+                           " there and " + std::to_string(n) + " in the scene");
+      };
+      same(c.springs.size(), s_.springs.size(), "springs");
+      same(c.beams.size(), s_.beams.size(), "beams");
+      same(c.targets.size(), s_.targets.size(), "targets");
+      same(c.anchors.size(), s_.anchors.size(), "anchors");
+      for (std::size_t m = 0; m < c.springs.size(); ++m) {
+        if (c.springs[m].a != s_.springs[m].a || c.springs[m].b != s_.springs[m].b)
+          throw InputError(where + ": spring " + std::to_string(m) + " of structure '" + s_.name +
+                           "' joins other nodes there than in the scene");
+        s_.springs[m].ref = c.springs[m].ref;
+      }
+      for (std::size_t b = 0; b < c.beams.size(); ++b) s_.beams[b].C = c.beams[b].C;
+      for (std::size_t t = 0; t < c.targets.size(); ++t) {
+        if (c.targets[t].node != s_.targets[t].node)
+          throw InputError(where + ": target " + std::to_string(t) + " of structure '" + s_.name +
+                           "' is another node there than in the scene");
+        s_.targets[t].X0 = c.targets[t].X0;
+      }
+    }
     unflat(x->second, s_.X);
     unflat(xr->second, X_regrid_);
     restored_ = true;
@@ -144,7 +192,17 @@ class IBMethod : public fluid::ForceSource<D>,
     transfer_ = std::make_unique<Transfer<D, K>>(ins.hierarchy());
     if (const std::string bad = outside(ins.hierarchy(), s_.X); !bad.empty())
       return fluid::StepVerdict::halt(fmt_step(t, bad));
-    Un_ = transfer_->interpolate(s_.X, velocity(ins));
+    Pn_ = transfer_->place_all(s_.X);
+    // The tags keep every node's support on the finest level; a node below it means the structure
+    // outran the regrids (a buffer too small for how far it moves between them).
+    const int finest = ins.hierarchy().num_levels() - 1;
+    for (std::size_t q = 0; q < Pn_.size(); ++q)
+      if (Pn_[q].level != finest && !anchored_[q])
+        return fluid::StepVerdict::halt(fmt_step(
+            t, "node " + std::to_string(q) + " of structure '" + s_.name + "' is on level " +
+                   std::to_string(Pn_[q].level) + ", not on the finest level " + std::to_string(finest) +
+                   " (it moved past the refined region between regrids: raise structure.buffer)"));
+    Un_ = transfer_->interpolate(Pn_, velocity(ins));
     pin(Un_);
     Xp_ = s_.X;
     for (std::size_t q = 0; q < Xp_.size(); ++q)
@@ -152,6 +210,8 @@ class IBMethod : public fluid::ForceSource<D>,
     if (const std::string bad = outside(ins.hierarchy(), Xp_); !bad.empty())
       return fluid::StepVerdict::halt(fmt_step(t, "the predicted " + bad));
     // Damped targets take U^n in both (the velocity at the predicted positions is not known yet).
+    if (energies_.empty()) energies_.push_back(s_.energy(s_.X, t));
+    Pp_ = transfer_->place_all(Xp_);
     Fn_ = s_.forces(s_.X, t, &Un_);
     Fp_ = s_.forces(Xp_, t + dt, &Un_);
     return fluid::StepVerdict::go();
@@ -163,22 +223,47 @@ class IBMethod : public fluid::ForceSource<D>,
     for (std::size_t q = 0; q < half.size(); ++q)
       for (int c = 0; c < D; ++c) half[q][c] = 0.5 * Fn_[q][c];
     pin(half);
-    transfer_->spread(s_.X, half, f);
+    transfer_->spread(Pn_, half, f);
     for (std::size_t q = 0; q < half.size(); ++q)
       for (int c = 0; c < D; ++c) half[q][c] = 0.5 * Fp_[q][c];
     pin(half);
-    transfer_->spread(Xp_, half, f);
+    transfer_->spread(Pp_, half, f);
   }
 
   fluid::StepVerdict after_step(fluid::INSHierarchyIntegrator<D>& ins, double t, double dt) override {
-    std::vector<Vec<D>> Up = transfer_->interpolate(Xp_, velocity(ins));
+    std::vector<Vec<D>> Up = transfer_->interpolate(Pp_, velocity(ins));
     pin(Up);
     for (std::size_t q = 0; q < s_.X.size(); ++q)
       for (int c = 0; c < D; ++c) s_.X[q][c] += 0.5 * dt * (Un_[q][c] + Up[q][c]);
     if (const std::string bad = outside(ins.hierarchy(), s_.X); !bad.empty())
       return fluid::StepVerdict::halt(fmt_step(t + dt, bad));
+    // An explicit IB step that is too long shows as the elastic energy growing by orders of magnitude
+    // in a few steps (a driven structure's grows smoothly: from rest, E ∝ t⁴ at most, 16× from step 10
+    // to step 20).
+    const double E = s_.energy(s_.X, t + dt);
+    if (!std::isfinite(E))
+      return fluid::StepVerdict::halt(
+          fmt_step(t + dt, "the elastic energy of structure '" + s_.name + "' is not finite"));
+    // energies_[0] is the energy when this run began; the others after each step. Early on the
+    // reference is the start's (when it is not zero: a structure at rest may start at 0), later the
+    // energy kGrowthSteps steps before.
+    energies_.push_back(E);
+    const std::size_t n = energies_.size();
+    const std::size_t ref = n > 2 * kGrowthSteps + 1 ? n - 1 - kGrowthSteps : 0;
+    if (energies_[ref] > 0 && E > kGrowthFactor * energies_[ref] && E > energy_floor_)
+      return fluid::StepVerdict::halt(fmt_step(
+          t + dt,
+          "the elastic energy of structure '" + s_.name + "' grew from " + std::to_string(energies_[ref]) +
+              " to " + std::to_string(E) + " in " + std::to_string(n - 1 - ref) +
+              " steps: the explicit coupling is unstable (Δt above the structure's stable estimate?)"));
+    if (n > 4 * kGrowthSteps)  // keep the start's and the last 2·kGrowthSteps
+      energies_.erase(energies_.begin() + 1, energies_.begin() + static_cast<long>(n - 2 * kGrowthSteps));
     return fluid::StepVerdict::go();
   }
+
+  // An instability: the energy kGrowthFactor× what it was kGrowthSteps steps before.
+  static constexpr std::size_t kGrowthSteps = 10;
+  static constexpr double kGrowthFactor = 100;
 
  private:
   static std::vector<const amr::LevelData<D>*> velocity(const fluid::INSHierarchyIntegrator<D>& ins) {
@@ -226,6 +311,11 @@ class IBMethod : public fluid::ForceSource<D>,
   bool restored_ = false;
   std::unique_ptr<Transfer<D, K>> transfer_;
   std::vector<Vec<D>> Un_, Xp_, Fn_, Fp_;
+  std::vector<typename Transfer<D, K>::Placement> Pn_,
+      Pp_;  // of X^n and X^(n+1): each node placed twice a step
+  double energy_floor_ = 0;
+  std::vector<double> energies_;  // after the last steps of this run (not checkpointed: a restart
+                                  // starts counting again)
 };
 
 }  // namespace valveflow::ib

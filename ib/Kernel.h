@@ -58,6 +58,12 @@ struct Peskin4 {
     if (a < 2) return (5 - 2 * a - std::sqrt(std::max(0.0, -7 + 12 * a - 4 * a * a))) / 8;
     return 0.0;
   }
+  // φ(r + 1), φ(r), φ(1 − r), φ(2 − r) for r ∈ [0, 1): the four branches of (2.21) share one root,
+  // Q = √(1 + 4r − 4r²).
+  static std::array<double, 4> weights(double r) {
+    const double Q = std::sqrt(1 + 4 * r - 4 * r * r);
+    return {(3 - 2 * r - Q) / 8, (3 - 2 * r + Q) / 8, (1 + 2 * r + Q) / 8, (1 + 2 * r - Q) / 8};
+  }
 };
 
 // Peskin4 without the boundary modification, its support cut where it leaves a non-periodic axis (the
@@ -146,7 +152,12 @@ AxisWeights<K> axis_weights(double X, double lo, double h, int n, bool periodic)
     }
   }
   out.first = static_cast<int>(std::floor(xi + 0.5 - 0.5 * s));
-  for (int k = 0; k < s; ++k) out.w[k] = K::phi(out.first + k + 0.5 - xi);
+  if constexpr (std::is_same_v<K, Peskin4> || std::is_same_v<K, Peskin4Truncated>) {
+    // The point is r ∈ [0, 1) past the centre of cell first + 1: one root for the four weights.
+    out.w = Peskin4::weights(xi - (out.first + 1.5));
+  } else {
+    for (int k = 0; k < s; ++k) out.w[k] = K::phi(out.first + k + 0.5 - xi);
+  }
   if (!periodic && (out.first < 0 || out.first + s > n)) {
     // Weights beyond the axis that are zero (a point exactly where the support ends) are harmless;
     // a truncated kernel drops the others.

@@ -286,17 +286,42 @@ inline Structure<3> ellipsoid(const std::string& name, Vec<3> centre, Vec<3> sem
   }
   const double R = std::cbrt(semi[0] * semi[1] * semi[2]);
   const double hs = R * std::sqrt(4 * M_PI / n);
+  // The k nearest of each point: candidates from the cells of a grid over [−1, 1]³ around it, the
+  // grid's cell ~2 spacings wide, the search widened until k are found within the searched radius.
+  const double cell = 2 * std::sqrt(4 * M_PI / n);
+  const int m = std::max(1, static_cast<int>(std::ceil(2 / cell)));
+  const auto bin = [&](double x) { return std::clamp(static_cast<int>((x + 1) / 2 * m), 0, m - 1); };
+  std::vector<std::vector<int>> grid(static_cast<std::size_t>(m) * m * m);
+  const auto at = [&](int i, int j, int l) -> std::vector<int>& {
+    return grid[(static_cast<std::size_t>(i) * m + j) * m + l];
+  };
+  for (int q = 0; q < n; ++q) at(bin(unit[q][0]), bin(unit[q][1]), bin(unit[q][2])).push_back(q);
   std::vector<std::pair<int, int>> pairs;
+  std::vector<std::pair<double, int>> d;
   for (int q = 0; q < n; ++q) {
-    std::vector<std::pair<double, int>> d;
-    for (int p = 0; p < n; ++p) {
-      if (p == q) continue;
-      double r2 = 0;
-      for (int c = 0; c < 3; ++c) r2 += (unit[p][c] - unit[q][c]) * (unit[p][c] - unit[q][c]);
-      d.push_back({r2, p});
+    const int bi = bin(unit[q][0]), bj = bin(unit[q][1]), bl = bin(unit[q][2]);
+    for (int r = 1;; ++r) {
+      d.clear();
+      for (int i = std::max(0, bi - r); i <= std::min(m - 1, bi + r); ++i)
+        for (int j = std::max(0, bj - r); j <= std::min(m - 1, bj + r); ++j)
+          for (int l = std::max(0, bl - r); l <= std::min(m - 1, bl + r); ++l)
+            for (int p : at(i, j, l)) {
+              if (p == q) continue;
+              double r2 = 0;
+              for (int c = 0; c < 3; ++c) r2 += (unit[p][c] - unit[q][c]) * (unit[p][c] - unit[q][c]);
+              d.push_back({r2, p});
+            }
+      // Found when k candidates lie within r cells: nothing outside the searched block is nearer.
+      if (static_cast<int>(d.size()) >= k) {
+        std::partial_sort(d.begin(), d.begin() + k, d.end());
+        const double reach = (r * 2.0 / m);
+        if (d[k - 1].first <= reach * reach || r >= m) break;
+      } else if (r >= m) {
+        break;
+      }
     }
-    std::partial_sort(d.begin(), d.begin() + k, d.end());
-    for (int j = 0; j < k; ++j) pairs.push_back(std::minmax(q, d[j].second));
+    const int found = std::min<int>(k, static_cast<int>(d.size()));
+    for (int j = 0; j < found; ++j) pairs.push_back(std::minmax(q, d[j].second));
   }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());

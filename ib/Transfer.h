@@ -77,41 +77,62 @@ class Transfer {
     return {0, support(X, 0)};
   }
   int level_of(const Point<D>& X) const { return place(X).level; }
+  // The placements of many nodes: what spread and interpolate need, found once for both when the
+  // nodes do not move in between (ib/IBMethod.h places X^n and X^(n+1) once each per step).
+  std::vector<Placement> place_all(const std::vector<Point<D>>& X) const {
+    std::vector<Placement> P;
+    P.reserve(X.size());
+    for (const auto& x : X) P.push_back(place(x));
+    return P;
+  }
 
   // f[l] (D components, valid cells of this rank's patches) += the spread nodal forces F.
   void spread(const std::vector<Point<D>>& X, const std::vector<Point<D>>& F,
               const std::vector<amr::LevelData<D>*>& f) const {
-    for (std::size_t q = 0; q < X.size(); ++q) {
-      const Placement p = place(X[q]);
+    spread(place_all(X), F, f);
+  }
+  void spread(const std::vector<Placement>& P, const std::vector<Point<D>>& F,
+              const std::vector<amr::LevelData<D>*>& f) const {
+    for (std::size_t q = 0; q < P.size(); ++q) {
+      const Placement& p = P[q];
       const amr::Geometry<D>& g = h_.geometry(p.level);
       double vol = 1;
       for (int d = 0; d < D; ++d) vol *= g.dx(d);
-      visit(
-          p,
-          [&](amr::CellData<D>& c, const amr::IntVect<D>& i, double w) {
-            for (int k = 0; k < D; ++k) c(i, k) += F[q][k] * w / vol;
-          },
-          *f[p.level]);
+      std::array<double, D> Fq;
+      for (int k = 0; k < D; ++k) Fq[k] = F[q][k] / vol;
+      visit(p, *f[p.level], [&](amr::CellData<D>& c, const amr::Box<D>& r, const amr::IntVect<D>& shift) {
+        double* data = c.data();
+        const std::ptrdiff_t cs = c.comp_stride();
+        weighted_cells(c, r, shift, p.support, [&](std::ptrdiff_t o, double w) {
+          for (int k = 0; k < D; ++k) data[o + k * cs] += Fq[k] * w;
+        });
+      });
     }
   }
 
   // U_q: the fields u[l] (D components) at the nodes, on every rank.
   std::vector<Point<D>> interpolate(const std::vector<Point<D>>& X,
                                     const std::vector<const amr::LevelData<D>*>& u) const {
-    std::vector<double> sum(X.size() * D, 0.0);
-    for (std::size_t q = 0; q < X.size(); ++q) {
-      const Placement p = place(X[q]);
-      visit(
-          p,
-          [&](const amr::CellData<D>& c, const amr::IntVect<D>& i, double w) {
-            for (int k = 0; k < D; ++k) sum[q * D + k] += c(i, k) * w;
-          },
-          *u[p.level]);
-    }
+    return interpolate(place_all(X), u);
+  }
+  std::vector<Point<D>> interpolate(const std::vector<Placement>& P,
+                                    const std::vector<const amr::LevelData<D>*>& u) const {
+    std::vector<double> sum(P.size() * D, 0.0);
+    for (std::size_t q = 0; q < P.size(); ++q)
+      visit(P[q], *u[P[q].level],
+            [&](const amr::CellData<D>& c, const amr::Box<D>& r, const amr::IntVect<D>& shift) {
+              const double* data = c.data();
+              const std::ptrdiff_t cs = c.comp_stride();
+              std::array<double, D> acc{};
+              weighted_cells(c, r, shift, P[q].support, [&](std::ptrdiff_t o, double w) {
+                for (int k = 0; k < D; ++k) acc[k] += data[o + k * cs] * w;
+              });
+              for (int k = 0; k < D; ++k) sum[q * D + k] += acc[k];
+            });
     MPI_Allreduce(MPI_IN_PLACE, sum.data(), static_cast<int>(sum.size()), MPI_DOUBLE, MPI_SUM,
                   h_.comm().get());
-    std::vector<Point<D>> U(X.size());
-    for (std::size_t q = 0; q < X.size(); ++q)
+    std::vector<Point<D>> U(P.size());
+    for (std::size_t q = 0; q < P.size(); ++q)
       for (int k = 0; k < D; ++k) U[q][k] = sum[q * D + k];
     return U;
   }
@@ -119,12 +140,16 @@ class Transfer {
  private:
   // The pieces of an unwrapped box inside the domain of level l, each with the shift that takes its
   // cells back to the unwrapped index (periodic images; on walled axes the box is inside already).
+  // Only images that can meet the domain are tried (one for a support away from the periodic sides).
   template <class Fn>
   void for_each_piece(int l, const amr::Box<D>& b, Fn&& fn) const {
     const amr::Geometry<D>& g = h_.geometry(l);
     amr::IntVect<D> lo = amr::IntVect<D>::constant(0), hi = amr::IntVect<D>::constant(0);
     for (int d = 0; d < D; ++d)
-      if (g.periodic[d]) lo[d] = -1, hi[d] = 1;
+      if (g.periodic[d]) {
+        if (b.hi[d] - g.domain.size(d) >= g.domain.lo[d]) lo[d] = -1;
+        if (b.lo[d] + g.domain.size(d) <= g.domain.hi[d]) hi[d] = 1;
+      }
     amr::for_each_cell(amr::Box<D>(lo, hi), [&](const amr::IntVect<D>& m) {
       amr::IntVect<D> shift;
       for (int d = 0; d < D; ++d) shift[d] = m[d] * g.domain.size(d);
@@ -134,38 +159,63 @@ class Transfer {
   }
 
   bool covered(int l, const amr::Box<D>& piece) const {
-    std::vector<int> near;
-    search_[l].intersecting(piece, near);
+    near_.clear();
+    search_[l].intersecting(piece, near_);
+    for (int b : near_)  // the usual case: one box holds the whole piece
+      if (h_.level(l).layout[b].contains(piece)) return true;
     amr::BoxList<D> list;
-    for (int b : near) list.push_back(h_.level(l).layout[b]);
+    for (int b : near_) list.push_back(h_.level(l).layout[b]);
     return amr::covers(list, piece);
   }
 
-  // fn(patch, cell, w) for the cells of a node's support on its level in this rank's patches of q, w
-  // the product of the axis weights.
+  // fn(patch, region, shift) for the parts of a node's support on its level in this rank's patches
+  // of q: region the cells (level indices) of one patch, shift what takes them back to the unwrapped
+  // support.
   template <class Data, class Fn>
-  void visit(const Placement& p, Fn&& fn, Data& q) const {
+  void visit(const Placement& p, Data& q, Fn&& fn) const {
     const int l = p.level;
-    const Support& s = p.support;
     const amr::Level<D>& level = h_.level(l);
-    std::vector<int> near;
-    for_each_piece(l, s.box, [&](const amr::Box<D>& piece, const amr::IntVect<D>& shift) {
-      near.clear();
-      search_[l].intersecting(piece, near);
-      for (int b : near) {
-        if (!level.owns(b)) continue;
-        auto& patch = q.patch(q.local_index(b));
-        amr::for_each_cell(piece & level.layout[b], [&](const amr::IntVect<D>& i) {
-          double w = 1;
-          for (int d = 0; d < D; ++d) w *= s.axis[d].w[i[d] - shift[d] - s.box.lo[d]];
-          fn(patch, i, w);
-        });
-      }
+    for_each_piece(l, p.support.box, [&](const amr::Box<D>& piece, const amr::IntVect<D>& shift) {
+      near_.clear();
+      search_[l].intersecting(piece, near_);
+      for (int b : near_)
+        if (level.owns(b)) fn(q.patch(q.local_index(b)), piece & level.layout[b], shift);
     });
+  }
+
+  // fn(offset of component 0, w) for each cell of region r of patch c, w the product of the axis
+  // weights of support s (x fastest, the weights of a row taken from one array).
+  template <class Patch, class Fn>
+  static void weighted_cells(const Patch& c, const amr::Box<D>& r, const amr::IntVect<D>& shift,
+                             const Support& s, Fn&& fn) {
+    const std::ptrdiff_t sx = c.stride(0);
+    const int nx = r.hi[0] - r.lo[0] + 1;
+    const double* wx = s.axis[0].w.data() + (r.lo[0] - shift[0] - s.box.lo[0]);
+    amr::IntVect<D> at = r.lo;
+    if constexpr (D == 2) {
+      for (int j = r.lo[1]; j <= r.hi[1]; ++j) {
+        const double wy = s.axis[1].w[j - shift[1] - s.box.lo[1]];
+        at[1] = j;
+        std::ptrdiff_t o = c.offset(at);
+        for (int i = 0; i < nx; ++i, o += sx) fn(o, wx[i] * wy);
+      }
+    } else {
+      for (int k = r.lo[2]; k <= r.hi[2]; ++k) {
+        const double wz = s.axis[2].w[k - shift[2] - s.box.lo[2]];
+        at[2] = k;
+        for (int j = r.lo[1]; j <= r.hi[1]; ++j) {
+          const double wyz = s.axis[1].w[j - shift[1] - s.box.lo[1]] * wz;
+          at[1] = j;
+          std::ptrdiff_t o = c.offset(at);
+          for (int i = 0; i < nx; ++i, o += sx) fn(o, wx[i] * wyz);
+        }
+      }
+    }
   }
 
   const amr::Hierarchy<D>& h_;
   std::vector<amr::BoxSearch<D>> search_;
+  mutable std::vector<int> near_;  // scratch of the box searches (a Transfer is used by one thread)
 };
 
 }  // namespace valveflow::ib

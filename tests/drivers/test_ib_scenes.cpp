@@ -262,3 +262,88 @@ TEST(IBScenes, BadFluxPlanesAreInputErrorsNamingTheKey) {
     EXPECT_NE(err.find("--set flow.flux_planes="), std::string::npos) << err;
   }
 }
+
+TEST(IBScenes, ATimeStepAboveTheStructuresEstimateIsRefusedOrStopsTheRun) {
+  TempDir dir;
+  std::string err;
+  // membrane_ellipse_2d (T = 1 on 64²): the estimate is 5.5e-3, the measured limit 1.04e-2.
+  EXPECT_EQ(run_err(valveflow_exe + " check " + scenes + "membrane_ellipse_2d.toml --set time.dt=0.05",
+                    dir / "e", err),
+            2);
+  EXPECT_NE(err.find("--set time.dt=0.05: time.dt = 0.05 is above the stable Δt estimate"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("structure.dt_check = \"allow\""), std::string::npos) << err;
+  EXPECT_EQ(run_err(valveflow_exe + " run " + scenes + "membrane_ellipse_2d.toml --set time.dt=0.05 --out " +
+                        (dir / "refused").string(),
+                    dir / "e", err),
+            2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "refused"));
+  // Allowed, it goes unstable: a failed run (exit 1) naming the structure, with its summary.
+  EXPECT_EQ(run_err(valveflow_exe + " run " + scenes +
+                        "membrane_ellipse_2d.toml --set time.dt=0.05 --set structure.dt_check=allow "
+                        "--set fluid.max_cfl=1e9 --set output.progress_interval=0 --out " +
+                        (dir / "a").string(),
+                    dir / "e", err),
+            1);
+  EXPECT_NE(err.find("the elastic energy of structure 'membrane' grew from"), std::string::npos) << err;
+  EXPECT_EQ(json_string(slurp(dir / "a" / "summary.json"), "status"), "failed");
+  // A Courant-chosen Δt is lowered to the estimate, and the log says so.
+  run_scene_summary("membrane_ellipse_2d", "--set time.dt=0 --set flow.speed=1 --set time.end=0.02",
+                    dir / "b");
+  EXPECT_NE(slurp(dir / "b" / "log.txt").find("the immersed structures' stable Δt estimate"),
+            std::string::npos);
+}
+
+TEST(IBScenes, OnLevelsThatFollowTheStructureTheErrorsAreThoseOfTheUniformGrid) {
+  // Measured: pressurized_circle_2d on 64² (4096 cells), 32² + 1 level (3712) and 16² + 2 levels (3968):
+  // u L1 1.6244e-3, 1.6231e-3, 1.6231e-3; p L1 0.069782 on all three.
+  TempDir dir;
+  const std::string uniform = run_scene_summary("pressurized_circle_2d", "--set grid.n=64", dir / "u");
+  for (const auto& [sets, levels] : {std::pair{std::string("--set grid.n=32 --set amr.levels=2"), 2.0},
+                                     {"--set grid.n=16 --set amr.levels=3", 3.0}}) {
+    const std::string s = run_scene_summary("pressurized_circle_2d", sets, dir / "a");
+    EXPECT_EQ(json_number(s, "levels"), levels);
+    EXPECT_LT(json_number(s, "cells"), 4096);
+    for (const char* f : {"u", "p"})
+      for (const char* norm : {"L1", "L2", "max"})
+        EXPECT_LE(json_error(s, f, norm), 1.1 * json_error(uniform, f, norm))
+            << sets << " " << f << " " << norm;
+    std::filesystem::remove_all(dir / "a");
+  }
+  // The other structure scenes run on two levels too.
+  const std::string files = run_scene_summary(
+      "ibamr_files_2d", "--set amr.levels=2 --set grid.n=32 --set time.end=0.01", dir / "f");
+  EXPECT_EQ(json_number(files, "levels"), 2.0);
+  EXPECT_NEAR(json_number(files, "circle_centroid_x"), 0.5, 1e-4);
+  const std::string shell = run_scene_summary(
+      "shell_3d", "--set amr.levels=2 --set grid.n=16 --set time.end=0.01 --set structure.nodes=800",
+      dir / "s");
+  EXPECT_EQ(json_number(shell, "levels"), 2.0);
+  EXPECT_NEAR(json_number(shell, "shell_centroid_z"), 0.5, 1e-4);
+}
+
+TEST(IBScenes, ARunLeavesItsStructuresInValveflowsFormatToStartAnotherFrom) {
+  TempDir dir;
+  const std::string a = run_scene_summary("membrane_ellipse_2d", "--set time.end=0.05", dir / "a");
+  const auto file = dir / "a" / "structures" / "membrane.h5";
+  ASSERT_TRUE(std::filesystem::exists(file));
+  // The second run starts from the relaxed membrane: its energy after one step is the first's last
+  // (a file's structure is not known to be closed: no area column).
+  const std::string b = run_scene_summary(
+      "membrane_ellipse_2d",
+      "--set structure.kind=structure_file --set structure.files=" + file.string() + " --set time.end=0.001",
+      dir / "b");
+  EXPECT_NEAR(json_number(b, "membrane_energy"), json_number(a, "membrane_energy"),
+              2e-3 * json_number(a, "membrane_energy"));
+  EXPECT_TRUE(std::isnan(json_number(b, "membrane_area")));
+  EXPECT_NEAR(json_number(b, "membrane_centroid_x"), json_number(a, "membrane_centroid_x"), 1e-6);
+  std::string err;
+  EXPECT_EQ(
+      run_err(valveflow_exe + " check " + scenes +
+                  "membrane_ellipse_2d.toml --set structure.kind=structure_file --set structure.files=" +
+                  (dir / "a" / "summary.json").string(),
+              dir / "e", err),
+      2);
+  EXPECT_NE(err.find("--set structure.files="), std::string::npos) << err;
+  EXPECT_NE(err.find("summary.json: not an HDF5 file"), std::string::npos) << err;
+}

@@ -1,0 +1,81 @@
+// The time-step restriction of the explicit IB coupling (paper §2.5: the structure's forces are
+// explicit in (2.49)–(2.51), so a stiff structure limits Δt).
+//
+// A node of stiffness κ (force per displacement) moves the fluid under its kernel: a force F spread
+// and interpolated back gives the node an acceleration F c_K /(ρ h^D), with c_K = (Σ_i φ(r_i)²)^D the
+// kernel's self-weight (3/8 per axis for Peskin4 away from walls, the sum of squares (2.24)). The node
+// is an oscillator of frequency ω² = κ c_K /(ρ h^D), and the estimate is
+//     Δt_IB = C_IB · sqrt(ρ h^D / (c_K κ_max)),
+// κ_max the largest Gershgorin bound of the structure's stiffness matrix over the nodes: 2 dT/dℓ
+// per spring at each end (the tension law's slope at the current length, at least T/ℓ for the
+// transverse part), 4k, 8k, 4k per beam at prev, mid, next, and k per target. C_IB is measured
+// (bench/bench_ib_stability.cpp, docs/verification.md): the largest stable Δt found by bisection,
+// divided by the estimate with C_IB = 1, over a membrane and a stiff fiber at several stiffnesses and h.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+#include <vector>
+
+#include "ib/Kernel.h"
+#include "ib/Structure.h"
+
+namespace valveflow::ib {
+
+// C_IB: below the least measured ratio (4.45) of the largest stable Δt to the estimate with C_IB = 1.
+inline constexpr double kStabilityConstant = 3.0;
+
+// Σ_i φ(r_i)² of kernel K for a point at offset r from a cell centre, averaged over r ∈ [0, 1).
+template <class K>
+double kernel_self_weight() {
+  double s = 0;
+  constexpr int samples = 64;
+  for (int j = 0; j < samples; ++j) {
+    const double r = (j + 0.5) / samples;
+    for (int i = -K::support; i <= K::support; ++i) s += K::phi(i + r) * K::phi(i + r);
+  }
+  return s / samples;
+}
+
+// The largest row sum of |stiffness| over the nodes of s in configuration Y (anchored nodes included:
+// they pull on their neighbours).
+template <int D>
+double stiffness_bound(const Structure<D>& s, const std::vector<std::type_identity_t<Vec<D>>>& Y) {
+  std::vector<double> row(Y.size(), 0.0);
+  for (const Spring& sp : s.springs) {
+    const double len = Structure<D>::length(Y, sp);
+    double k = sp.k;  // the slope of T, and T/ℓ for the transverse stiffness
+    if (sp.law != 0) {
+      const SpringLaw& law = spring_law(sp.law);
+      const double e = 1e-6 * std::max(len, 1e-12);
+      const double slope = (law.tension(len + e, sp.k, sp.rest, sp.p.data()) -
+                            law.tension(std::max(0.0, len - e), sp.k, sp.rest, sp.p.data())) /
+                           (len + e - std::max(0.0, len - e));
+      const double transverse = len > 0 ? std::abs(law.tension(len, sp.k, sp.rest, sp.p.data())) / len : 0.0;
+      k = std::max(std::abs(slope), transverse);
+    }
+    row[sp.a] += 2 * k;
+    row[sp.b] += 2 * k;
+  }
+  for (const Beam<D>& b : s.beams) {
+    row[b.prev] += 4 * b.k;
+    row[b.mid] += 8 * b.k;
+    row[b.next] += 4 * b.k;
+  }
+  for (const Target<D>& t : s.targets) row[t.node] += t.k;
+  double m = 0;
+  for (double r : row) m = std::max(m, r);
+  return m;
+}
+
+// Δt_IB of structure s on spacing h with kernel K in a fluid of density ρ (infinite without forces).
+template <int D, class K>
+double stable_dt_estimate(const Structure<D>& s, double h, double rho) {
+  const double kappa = stiffness_bound(s, s.X);
+  if (!(kappa > 0)) return INFINITY;
+  const double cK = std::pow(kernel_self_weight<K>(), D);
+  return kStabilityConstant * std::sqrt(rho * std::pow(h, D) / (cK * kappa));
+}
+
+}  // namespace valveflow::ib

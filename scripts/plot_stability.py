@@ -1,0 +1,53 @@
+#!/usr/bin/env python3
+"""Stability map of the explicit IB step: the largest stable Δt (found by bisection) against the
+stiffness, one line per grid and structure, with the estimate of ib/Stability.h (C_IB as the bench
+wrote it) as dashed lines.
+
+    build/bench/bench_ib_stability stab.csv      # the measurements
+    python3 scripts/plot_stability.py stab.csv docs/plots/ib_stability.png
+
+Exits with code 3 when matplotlib is missing.
+"""
+import csv
+import sys
+
+
+def main():
+    if len(sys.argv) != 3:
+        print(__doc__)
+        return 2
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("plot_stability.py: matplotlib is missing (apt install python3-matplotlib)", file=sys.stderr)
+        return 3
+    with open(sys.argv[1], newline="") as f:
+        rows = list(csv.DictReader(f))
+    structures = sorted({r["structure"] for r in rows})
+    fig, axes = plt.subplots(1, len(structures), figsize=(5.5 * len(structures), 4.2))
+    if len(structures) == 1:
+        axes = [axes]
+    label = {"membrane": "membrane tension T (dyn/cm)", "fiber": "fiber bending stiffness K_b (dyn cm²)"}
+    for ax, s in zip(axes, structures):
+        for n in sorted({int(r["n"]) for r in rows if r["structure"] == s}):
+            rs = sorted((r for r in rows if r["structure"] == s and int(r["n"]) == n), key=lambda r: float(r["stiffness"]))
+            k = [float(r["stiffness"]) for r in rs]
+            line = ax.loglog(k, [float(r["measured"]) for r in rs], "o-", label=f"{n}² measured")[0]
+            c = float(rs[0]["C"])
+            ax.loglog(k, [c * float(r["estimate_c1"]) for r in rs], "--", color=line.get_color(),
+                      label=f"{n}² estimate (C = {c:g})")
+        ax.set_xlabel(label.get(s, s + " stiffness"))
+        ax.set_ylabel("largest stable Δt (s)")
+        ax.set_title(s)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(sys.argv[2], dpi=120)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
