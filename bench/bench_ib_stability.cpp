@@ -1,17 +1,19 @@
 // The largest stable Δt of the explicit IB step (ib/IBMethod.h) against the estimate of
-// ib/Stability.h, found by bisection, for two structures in a periodic unit square (ρ = 1, μ = 0.1,
-// Peskin4, one level):
+// ib/Stability.h, found by bisection, for three structures in a periodic unit box (ρ = 1, μ = 0.1 and
+// 0.01, Peskin4, one level):
 //   membrane  IBAMR's ex1 ellipse (semi-axes 0.35, 0.178571), zero-rest-length springs, tension T,
 //             nodes half a cell apart;
 //   fiber     a sine-arched fiber across the box (0.2 … 0.8, amplitude 0.05), stretching stiffness 1,
-//             bending stiffness K_b, nodes half a cell apart.
+//             bending stiffness K_b, nodes half a cell apart;
+//   shell     3D: the ellipsoid (0.3, 0.25, 0.2) of Fibonacci nodes half a cell apart, each joined to
+//             its 6 nearest, tension T.
 // A Δt is stable when 300 steps (or to t = 0.5 if that is fewer steps) end with finite positions, no
 // node halted, and a total energy (elastic + kinetic) no more than 1 % above the start's (these runs
 // only lose energy when stable). Bisection in log Δt between a stable and an unstable Δt, 9 halvings
 // (0.3 % apart). Prints a Markdown table and, with an argument, a CSV of it for
 // scripts/plot_stability.py.
 //
-//   bench_ib_stability [out.csv]
+//   bench_ib_stability [out.csv|-] [structure]   (structure: membrane, fiber, shell; default all)
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -34,42 +36,57 @@ using namespace valveflow::ib;
 namespace {
 
 struct Case {
-  std::string structure;
-  double stiffness;  // T for the membrane, K_b for the fiber
+  std::string structure;  // membrane, fiber (2D); shell (3D)
+  double stiffness;       // T for the membranes, K_b for the fiber
   int n;
+  double mu = 0.1;
+  int dim() const { return structure == "shell" ? 3 : 2; }
 };
 
-Structure<2> make(const Case& c) {
+template <int D>
+Structure<D> make(const Case& c) {
   const double h = 1.0 / c.n;
-  if (c.structure == "membrane") {
-    const int nodes = static_cast<int>(std::ceil(2 * M_PI * 0.25 / (0.5 * h)));
-    return ellipse("membrane", {0.5, 0.5}, 0.35, 0.178571, nodes, c.stiffness);
+  if constexpr (D == 3) {
+    const double R = std::cbrt(0.3 * 0.25 * 0.2);
+    const int nodes = static_cast<int>(std::ceil(4 * M_PI * R * R / (0.25 * h * h)));
+    return ellipsoid("shell", {0.5, 0.5, 0.5}, {0.3, 0.25, 0.2}, nodes, c.stiffness);
+  } else {
+    if (c.structure == "membrane") {
+      const int nodes = static_cast<int>(std::ceil(2 * M_PI * 0.25 / (0.5 * h)));
+      return ellipse("membrane", {0.5, 0.5}, 0.35, 0.178571, nodes, c.stiffness);
+    }
+    const int nodes = 1 + static_cast<int>(std::ceil(0.6 / (0.5 * h)));
+    Structure<2> s = fiber<2>("fiber", {0.2, 0.5}, {0.8, 0.5}, nodes, 1.0, c.stiffness, false, false);
+    // Arch it: the reference (straight, C = 0) is its rest shape, so it springs back.
+    for (int q = 0; q < nodes; ++q) s.X[q][1] += 0.05 * std::sin(M_PI * q / (nodes - 1));
+    return s;
   }
-  const int nodes = 1 + static_cast<int>(std::ceil(0.6 / (0.5 * h)));
-  Structure<2> s = fiber<2>("fiber", {0.2, 0.5}, {0.8, 0.5}, nodes, 1.0, c.stiffness, false, false);
-  // Arch it: the reference (straight, C = 0) is its rest shape, so it springs back.
-  for (int q = 0; q < nodes; ++q) s.X[q][1] += 0.05 * std::sin(M_PI * q / (nodes - 1));
-  return s;
 }
 
-double total_energy(const INSHierarchyIntegrator<2>& ins, const IBMethod<2>& ib) {
+template <int D>
+double total_energy(const INSHierarchyIntegrator<D>& ins, const IBMethod<D>& ib) {
   double ke = 0;
-  for (int c = 0; c < 2; ++c)
-    ke += 0.5 * composite_integral<2>(ins.hierarchy(), ins.fields(), ins.velocity_field(), c,
-                                      [](double v, const std::array<double, 2>&) { return v * v; });
+  for (int c = 0; c < D; ++c)
+    ke += 0.5 * composite_integral<D>(ins.hierarchy(), ins.fields(), ins.velocity_field(), c,
+                                      [](double v, const std::array<double, D>&) { return v * v; });
   return ke + ib.structure().energy(ib.positions());
 }
 
+template <int D>
 bool stable(const Case& c, double dt) {
-  HierarchyParams<2> p;
-  Hierarchy<2> h(Geometry<2>(Box<2>({0, 0}, {c.n - 1, c.n - 1}), {0, 0}, {1, 1}, {true, true}), p);
+  HierarchyParams<D> p;
+  p.max_box_size = D == 2 ? 64 : 32;
+  std::array<double, D> lo{}, hi{};
+  std::array<bool, D> per{};
+  for (int d = 0; d < D; ++d) hi[d] = 1, per[d] = true;
+  Hierarchy<D> h(Geometry<D>(Box<D>(IntVect<D>::constant(0), IntVect<D>::constant(c.n - 1)), lo, hi, per), p);
   INSOptions o;
   o.scheme = AdvectionScheme::godunov_xsppm7;
   o.max_cfl = 1e30;  // the energy decides, not the Courant check
-  INSHierarchyIntegrator<2> ins(h, FluidProperties{1.0, 0.1}, o);
-  ins.initialize([](const std::array<double, 2>&, int) { return 0.0; });
+  INSHierarchyIntegrator<D> ins(h, FluidProperties{1.0, c.mu}, o);
+  ins.initialize([](const std::array<double, D>&, int) { return 0.0; });
   ins.init_from_scratch(0.0);
-  auto ib = IBMethod<2>::attach(ins, make(c));
+  auto ib = IBMethod<D>::attach(ins, make<D>(c));
   const double e0 = total_energy(ins, *ib);
   const int steps = std::min(300, static_cast<int>(std::ceil(0.5 / dt)));
   try {
@@ -78,9 +95,27 @@ bool stable(const Case& c, double dt) {
       if (s % 10 == 9 && !(total_energy(ins, *ib) <= 1.01 * e0)) return false;
     }
   } catch (const std::exception&) {
-    return false;  // a node out of the domain, a solver that failed to converge, ...
+    return false;  // a node out of the domain, an energy that grew, a solver that failed, ...
   }
   return total_energy(ins, *ib) <= 1.01 * e0;
+}
+
+template <int D>
+void measure(const Case& c, std::ofstream& csv) {
+  const Structure<D> s = make<D>(c);
+  const double est = stable_dt_estimate<D, Peskin4>(s, 1.0 / c.n, 1.0) / stability_constant<D>();
+  double lo = est / 16, hi = est * 64;
+  while (!stable<D>(c, lo) && lo > est * 1e-4) lo /= 4;
+  for (int k = 0; k < 9; ++k) {
+    const double mid = std::sqrt(lo * hi);
+    (stable<D>(c, mid) ? lo : hi) = mid;
+  }
+  std::printf("| %s | %g | %d^%d | %g | %.4g | %.3e | %.3e | %.2f |\n", c.structure.c_str(), c.stiffness, c.n,
+              D, c.mu, stiffness_bound(s, s.X), est, lo, lo / est);
+  std::fflush(stdout);
+  if (csv)
+    csv << c.structure << "," << c.stiffness << "," << c.n << "," << c.mu << "," << stiffness_bound(s, s.X)
+        << "," << est << "," << lo << "," << stability_constant<D>() << "\n";
 }
 
 }  // namespace
@@ -88,32 +123,29 @@ bool stable(const Case& c, double dt) {
 int main(int argc, char** argv) {
   MpiSession mpi(&argc, &argv);
   HypreSession hypre;
+  const std::string only = argc > 2 ? argv[2] : "";
   std::vector<Case> cases;
-  for (int n : {32, 64, 128})
-    for (double T : {1.0, 10.0, 100.0}) cases.push_back({"membrane", T, n});
+  for (double mu : {0.1, 0.01})
+    for (int n : {32, 64, 128})
+      for (double T : {1.0, 10.0, 100.0}) cases.push_back({"membrane", T, n, mu});
   for (int n : {32, 64, 128})
     for (double Kb : {1e-3, 1e-2, 1e-1}) cases.push_back({"fiber", Kb, n});
-  std::printf("| structure | stiffness | grid | κ_max | estimate (C = 1) | largest stable Δt | ratio |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
+  for (double mu : {0.1, 0.01})
+    for (int n : {16, 32})
+      for (double T : {0.1, 1.0}) cases.push_back({"shell", T, n, mu});
+  std::printf(
+      "| structure | stiffness | grid | μ | κ_max | estimate (C = 1) | largest stable Δt | ratio |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
   std::ofstream csv;
-  if (argc > 1) {
+  if (argc > 1 && std::string(argv[1]) != "-") {
     csv.open(argv[1]);
-    csv << "structure,stiffness,n,kappa,estimate_c1,measured,C\n";
+    csv << "structure,stiffness,n,mu,kappa,estimate_c1,measured,C\n";
   }
   for (const Case& c : cases) {
-    const Structure<2> s = make(c);
-    const double est = stable_dt_estimate<2, Peskin4>(s, 1.0 / c.n, 1.0) / kStabilityConstant;
-    double lo = est / 16, hi = est * 64;
-    while (!stable(c, lo) && lo > est * 1e-4) lo /= 4;
-    for (int k = 0; k < 9; ++k) {
-      const double mid = std::sqrt(lo * hi);
-      (stable(c, mid) ? lo : hi) = mid;
-    }
-    std::printf("| %s | %g | %d² | %.4g | %.3e | %.3e | %.2f |\n", c.structure.c_str(), c.stiffness, c.n,
-                stiffness_bound(s, s.X), est, lo, lo / est);
-    std::fflush(stdout);
-    if (csv)
-      csv << c.structure << "," << c.stiffness << "," << c.n << "," << stiffness_bound(s, s.X) << "," << est
-          << "," << lo << "," << kStabilityConstant << "\n";
+    if (!only.empty() && c.structure + "/" + std::to_string(c.mu) != only && c.structure != only) continue;
+    if (c.dim() == 3)
+      measure<3>(c, csv);
+    else
+      measure<2>(c, csv);
   }
 }

@@ -8,7 +8,8 @@
 //     Δt_IB = C_IB · sqrt(ρ h^D / (c_K κ_max)),
 // κ_max the largest Gershgorin bound of the structure's stiffness matrix over the nodes: 2 dT/dℓ
 // per spring at each end (the tension law's slope at the current length, at least T/ℓ for the
-// transverse part), 4k, 8k, 4k per beam at prev, mid, next, and k per target. C_IB is measured
+// transverse part), 4k, 8k, 4k per beam at prev, mid, next, and k per target. C_IB (3 in 2D, 1.4 in
+// 3D) is measured
 // (bench/bench_ib_stability.cpp, docs/verification.md): the largest stable Δt found by bisection,
 // divided by the estimate with C_IB = 1, over a membrane and a stiff fiber at several stiffnesses and h.
 #pragma once
@@ -23,8 +24,12 @@
 
 namespace valveflow::ib {
 
-// C_IB: below the least measured ratio (4.45) of the largest stable Δt to the estimate with C_IB = 1.
-inline constexpr double kStabilityConstant = 3.0;
+// C_IB per dimension: below the least measured ratio of the largest stable Δt to the estimate with
+// C_IB = 1 (2D 4.15, membranes and fibers, μ = 0.1 and 0.01; 3D 2.08, ellipsoidal membranes).
+template <int D>
+constexpr double stability_constant() {
+  return D == 2 ? 3.0 : 1.4;
+}
 
 // Σ_i φ(r_i)² of kernel K for a point at offset r from a cell centre, averaged over r ∈ [0, 1).
 template <class K>
@@ -75,7 +80,7 @@ double stable_dt_estimate(const Structure<D>& s, double h, double rho) {
   const double kappa = stiffness_bound(s, s.X);
   if (!(kappa > 0)) return INFINITY;
   const double cK = std::pow(kernel_self_weight<K>(), D);
-  return kStabilityConstant * std::sqrt(rho * std::pow(h, D) / (cK * kappa));
+  return stability_constant<D>() * std::sqrt(rho * std::pow(h, D) / (cK * kappa));
 }
 
 }  // namespace valveflow::ib

@@ -27,23 +27,29 @@ def main():
     with open(sys.argv[1], newline="") as f:
         rows = list(csv.DictReader(f))
     structures = sorted({r["structure"] for r in rows})
-    fig, axes = plt.subplots(1, len(structures), figsize=(5.5 * len(structures), 4.2))
+    fig, axes = plt.subplots(1, len(structures), figsize=(5.5 * len(structures), 4.6))
     if len(structures) == 1:
         axes = [axes]
-    label = {"membrane": "membrane tension T (dyn/cm)", "fiber": "fiber bending stiffness K_b (dyn cm²)"}
+    label = {"membrane": "membrane tension T (dyn/cm)", "fiber": "fiber bending stiffness K_b (dyn cm²)",
+             "shell": "3D membrane tension T (dyn/cm)"}
     for ax, s in zip(axes, structures):
-        for n in sorted({int(r["n"]) for r in rows if r["structure"] == s}):
-            rs = sorted((r for r in rows if r["structure"] == s and int(r["n"]) == n), key=lambda r: float(r["stiffness"]))
+        series = sorted({(int(r["n"]), r.get("mu", "")) for r in rows if r["structure"] == s})
+        for n, mu in series:
+            rs = sorted((r for r in rows if r["structure"] == s and int(r["n"]) == n and r.get("mu", "") == mu),
+                        key=lambda r: float(r["stiffness"]))
             k = [float(r["stiffness"]) for r in rs]
-            line = ax.loglog(k, [float(r["measured"]) for r in rs], "o-", label=f"{n}² measured")[0]
+            dims = "³" if s == "shell" else "²"
+            tag = f"{n}{dims}" + (f", μ = {mu}" if mu else "")
+            style = "o-" if mu in ("", "0.1") else "s:"
+            line = ax.loglog(k, [float(r["measured"]) for r in rs], style, label=f"{tag} measured")[0]
             c = float(rs[0]["C"])
             ax.loglog(k, [c * float(r["estimate_c1"]) for r in rs], "--", color=line.get_color(),
-                      label=f"{n}² estimate (C = {c:g})")
+                      label=f"{tag} estimate (C = {c:g})")
         ax.set_xlabel(label.get(s, s + " stiffness"))
         ax.set_ylabel("largest stable Δt (s)")
         ax.set_title(s)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(sys.argv[2], dpi=120)
     return 0

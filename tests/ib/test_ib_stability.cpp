@@ -35,7 +35,7 @@ TEST(IBStability, TheStiffnessBoundIsTheLargestGershgorinRow) {
   EXPECT_NEAR(stiffness_bound(s, s.X), 80 + 24 + 5, 1e-12);  // node 2: springs, beam middle, target
   // The estimate: C sqrt(ρ h² / (c_K κ)).
   const double est = stable_dt_estimate<2, Peskin4>(s, 0.05, 2.0);
-  EXPECT_NEAR(est, kStabilityConstant * std::sqrt(2.0 * 0.0025 / (9.0 / 64 * 109)), 1e-12);
+  EXPECT_NEAR(est, stability_constant<2>() * std::sqrt(2.0 * 0.0025 / (9.0 / 64 * 109)), 1e-12);
 }
 
 namespace {
