@@ -105,6 +105,41 @@ TEST(IBScenes, TheStructureIsDrawnBesideEachFluidPicture) {
   EXPECT_NE(got.find("cells=202 points=202"), std::string::npos) << got;  // 202 nodes, 202 springs
   EXPECT_NE(got.find("timesteps=3"), std::string::npos) << got;
   EXPECT_EQ(slurp(dir / "pv.err").find("ERR|"), std::string::npos) << slurp(dir / "pv.err");
+  // The springs' stretch and tension are segment (cell) data.
+  ASSERT_EQ(std::system(("pvpython " VALVEFLOW_SOURCE_DIR "/tests/amr/read_viz.py " +
+                         (viz / "membrane.xmf").string() + ":stretch " + (viz / "membrane.xmf").string() +
+                         ":tension > " + (dir / "pv2.out").string() + " 2> " + (dir / "pv2.err").string())
+                            .c_str()),
+            0);
+  const std::string seg = slurp(dir / "pv2.out");
+  EXPECT_NE(seg.find("range=0.9"), std::string::npos) << seg;  // stretches just below and above 1
+  EXPECT_EQ(slurp(dir / "pv2.err").find("ERR|"), std::string::npos) << slurp(dir / "pv2.err");
+}
+
+TEST(IBScenes, TwoRanksAgreeWithOneAndARestartMayChangeTheRankCount) {
+  // Replicated nodes, each rank spreading into its own patches: the runs differ by round-off (the
+  // solvers' sums in another order). A checkpoint written on 2 ranks restarts on 1 to the same.
+  TempDir dir;
+  const std::string sets =
+      " --set time.end=0.06 --set grid.n=32 --set amr.levels=2 --set output.checkpoint_interval=30 "
+      "--set output.progress_interval=0";
+  const std::string scene = scenes + "membrane_ellipse_2d.toml";
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene + sets + " --out " + (dir / "one").string()), 0);
+  ASSERT_EQ(
+      run_quiet(clean_mpiexec + valveflow_exe + " run " + scene + sets + " --out " + (dir / "two").string()),
+      0);
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene + sets + " --restart " +
+                      (dir / "two" / "checkpoints" / "chk_00000030.h5").string() + " --out " +
+                      (dir / "back").string()),
+            0);
+  const std::string one = slurp(dir / "one" / "summary.json");
+  for (const char* run : {"two", "back"}) {
+    const std::string s = slurp(dir / run / "summary.json");
+    for (const char* k :
+         {"membrane_area", "membrane_energy", "membrane_centroid_x", "membrane_membrane_stretch_max"})
+      EXPECT_NEAR(json_number(s, k), json_number(one, k), 1e-9 * std::abs(json_number(one, k)) + 1e-12)
+          << run << " " << k;
+  }
 }
 
 TEST(IBScenes, APressurizedCircleConvergesToRestAndItsPressureJump) {
