@@ -149,6 +149,8 @@ class IBMethod : public fluid::ForceSource<D>,
         xr->second.size() != s_.X.size() * D)
       throw InputError(where + " holds no positions of the " + std::to_string(s_.X.size()) +
                        " nodes of structure '" + s_.name + "'");
+    // Into a copy first: a refused restore changes nothing.
+    Structure<D> next = s_;
     if (version >= 2) {
       StructureRecord r;
       const std::string prefix = name() + ".";
@@ -169,18 +171,19 @@ class IBMethod : public fluid::ForceSource<D>,
         if (c.springs[m].a != s_.springs[m].a || c.springs[m].b != s_.springs[m].b)
           throw InputError(where + ": spring " + std::to_string(m) + " of structure '" + s_.name +
                            "' joins other nodes there than in the scene");
-        s_.springs[m].ref = c.springs[m].ref;
+        next.springs[m].ref = c.springs[m].ref;
       }
-      for (std::size_t b = 0; b < c.beams.size(); ++b) s_.beams[b].C = c.beams[b].C;
+      for (std::size_t b = 0; b < c.beams.size(); ++b) next.beams[b].C = c.beams[b].C;
       for (std::size_t t = 0; t < c.targets.size(); ++t) {
         if (c.targets[t].node != s_.targets[t].node)
           throw InputError(where + ": target " + std::to_string(t) + " of structure '" + s_.name +
                            "' is another node there than in the scene");
-        s_.targets[t].X0 = c.targets[t].X0;
+        next.targets[t].X0 = c.targets[t].X0;
       }
     }
-    unflat(x->second, s_.X);
+    unflat(x->second, next.X);
     unflat(xr->second, X_regrid_);
+    s_ = std::move(next);
     restored_ = true;
   }
   void digest(amr::Digest& d) const override { d.add(flat(s_.X)); }

@@ -48,10 +48,7 @@ template <int D>
 StructureRecord structure_record(const Structure<D>& s) {
   StructureRecord r;
   for (const auto& x : s.X) r["X"].insert(r["X"].end(), x.begin(), x.end());
-  for (const char* e : {"X", "spring.a", "spring.b", "spring.k", "spring.rest", "spring.ref", "spring.law",
-                        "spring.p", "spring.family", "beam.nodes", "beam.k", "beam.C", "beam.family",
-                        "target.node", "target.k", "target.damping", "target.X0", "anchor"})
-    r[e];  // every entry present, empty ones too
+  for (const Entry& e : kEntries) r[e.name];  // every entry present, empty ones too
   for (const Spring& sp : s.springs) {
     r["spring.a"].push_back(sp.a);
     r["spring.b"].push_back(sp.b);

@@ -382,3 +382,43 @@ TEST(IBScenes, ARunLeavesItsStructuresInValveflowsFormatToStartAnotherFrom) {
   EXPECT_NE(err.find("--set structure.files="), std::string::npos) << err;
   EXPECT_NE(err.find("summary.json: not an HDF5 file"), std::string::npos) << err;
 }
+
+TEST(IBScenes, ARestartRefusesAStructureOfAnotherMakeAndWritesNothing) {
+  // The checkpoint holds the whole structure (version 2 of "ib.<name>"): a scene whose structure has
+  // other anchors, or other nodes, is refused before anything is written.
+  TempDir dir;
+  run_scene_summary("flap_channel_2d", "--set time.end=0.02 --set output.checkpoint_interval=10", dir / "a");
+  const std::string chk = (dir / "a" / "checkpoints" / "chk_00000010.h5").string();
+  std::string err;
+  EXPECT_EQ(run_err(valveflow_exe + " run " + scenes +
+                        "flap_channel_2d.toml --set time.end=0.02 --set structure.anchor=both --restart " +
+                        chk + " --out " + (dir / "b").string(),
+                    dir / "e", err),
+            2);
+  EXPECT_NE(err.find("structure 'flap' has 1 anchors there and 2 in the scene"), std::string::npos) << err;
+  EXPECT_EQ(run_err(valveflow_exe + " run " + scenes +
+                        "flap_channel_2d.toml --set time.end=0.02 --set structure.nodes=15 --restart " + chk +
+                        " --out " + (dir / "c").string(),
+                    dir / "e", err),
+            2);
+  EXPECT_NE(err.find("holds no positions of the 15 nodes of structure 'flap'"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "b"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "c"));
+}
+
+TEST(IBScenes, ATargetHeldBodyFollowsItsPrescribedMotionAndRestartsBitForBit) {
+  // The membrane held by stiff targets that move as x + 0.5 t: its centroid follows, lagging by the
+  // small stretch of the penalty springs; a restart mid-run continues to the same state.
+  TempDir dir;
+  const std::string sets =
+      "--set time.end=0.1 --set grid.n=32 --set structure.target_stiffness=50 --set "
+      "structure.semi_axes=[0.2,0.15] "
+      "--set 'structure.target_motion=[\"x + 0.5*t\", \"y\"]' --set output.checkpoint_interval=50";
+  const std::string a = run_scene_summary("membrane_ellipse_2d", sets, dir / "a");
+  EXPECT_NEAR(json_number(a, "membrane_centroid_x"), 0.55, 2e-3) << a;
+  EXPECT_NEAR(json_number(a, "membrane_centroid_y"), 0.5, 1e-6);
+  const std::string b = run_scene_summary(
+      "membrane_ellipse_2d", sets + " --restart " + (dir / "a" / "checkpoints" / "chk_00000050.h5").string(),
+      dir / "b");
+  EXPECT_EQ(json_string(b, "state_digest"), json_string(a, "state_digest"));
+}
