@@ -379,8 +379,13 @@ FluidExtras attach_structure(const Scene& scene, RunContext& ctx, fluid::INSHier
   for (int i = 0; i < scene.instances("structure"); ++i) {
     const Keys k{scene, i};
     Structure<D> s = build<D>(k, finest_dx);
-    const double limit =
-        k.str("dt_check") == "refuse" ? dt_estimate<D>(k, s, finest_dx, ins.density()) : INFINITY;
+    const double estimate = dt_estimate<D>(k, s, finest_dx, ins.density());
+    const double limit = k.str("dt_check") == "refuse" ? estimate : INFINITY;
+    ctx.log()(
+        "structure '{}' ({}): {} nodes, {} springs, {} beams, {} targets, {} anchors; kernel {}; stable Δt "
+        "estimate {:.4g} on the finest spacing {:.4g}",
+        s.name, k.str("kind"), s.size(), s.springs.size(), s.beams.size(), s.targets.size(), s.anchors.size(),
+        k.str("kernel"), estimate, finest_dx);
     const std::string& kernel = k.str("kernel");
     FluidExtras e;
     if (kernel == "roma_3")

@@ -34,7 +34,7 @@ using Point = std::array<double, D>;
 template <int D, class K>
 class Transfer {
  public:
-  explicit Transfer(const amr::Hierarchy<D>& h) : h_(h) {
+  explicit Transfer(const amr::Hierarchy<D>& h) : h_(h), rank_(h.comm().rank()) {
     for (int l = 0; l < h.num_levels(); ++l) search_.emplace_back(h.level(l).layout.boxes());
   }
 
@@ -179,7 +179,7 @@ class Transfer {
       near_.clear();
       search_[l].intersecting(piece, near_);
       for (int b : near_)
-        if (level.owns(b)) fn(q.patch(q.local_index(b)), piece & level.layout[b], shift);
+        if (level.owners[b] == rank_) fn(q.patch(q.local_index(b)), piece & level.layout[b], shift);
     });
   }
 
@@ -214,6 +214,7 @@ class Transfer {
   }
 
   const amr::Hierarchy<D>& h_;
+  int rank_;  // this rank in the hierarchy's communicator (owners are compared with it per node)
   std::vector<amr::BoxSearch<D>> search_;
   mutable std::vector<int> near_;  // scratch of the box searches (a Transfer is used by one thread)
 };
