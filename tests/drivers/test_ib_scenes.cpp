@@ -422,3 +422,40 @@ TEST(IBScenes, ATargetHeldBodyFollowsItsPrescribedMotionAndRestartsBitForBit) {
       dir / "b");
   EXPECT_EQ(json_string(b, "state_digest"), json_string(a, "state_digest"));
 }
+
+TEST(IBScenes, WithoutAnchorsABarrierAttachedToTheWallsIsBlownDownstream) {
+  // The paper's §2.3 finding: an elastic barrier from wall to wall across the pressure-driven channel
+  // (springs and beams only, no targets) holds when its ends are boundary anchor points, and leaks
+  // — here it slides down the channel — when its ends are ordinary nodes a quarter cell off the walls.
+  // Measured on 32 × 16 to t = 1.6: anchored, centroid x 0.535 and a mean flow 0.007 over t > 0.4 (it
+  // rocks about its rest); free, centroid x 0.911 and mean flow 0.304.
+  TempDir dir;
+  const std::string common =
+      "--set grid.n=32 --set structure.nodes=17 --set time.end=1.6 --set time.dt=0.002 "
+      "--set structure.stretch_stiffness=50 --set structure.bend_stiffness=0.001 --set 'flow.flux_planes=[0, "
+      "1.5, 0.0, "
+      "1.0]' ";
+  const auto mean_flow = [](const std::filesystem::path& d) {
+    const auto ts = read_timeseries(d / "timeseries.csv");
+    double sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < ts.at("t").size(); ++i)
+      if (ts.at("t")[i] > 0.4) sum += ts.at("flux_plane_0")[i], ++n;
+    return sum / n;
+  };
+  const std::string held = run_scene_summary(
+      "flap_channel_2d",
+      common +
+          "--set structure.anchor=both --set 'structure.start=[0.5, 0.0]' --set 'structure.end=[0.5, 1.0]'",
+      dir / "held");
+  const std::string free =
+      run_scene_summary("flap_channel_2d",
+                        common +
+                            "--set structure.anchor=none --set 'structure.start=[0.5, 0.015625]' "
+                            "--set 'structure.end=[0.5, 0.984375]'",
+                        dir / "free");
+  EXPECT_NEAR(json_number(held, "flap_centroid_x"), 0.535, 0.05) << held;
+  EXPECT_LT(std::abs(mean_flow(dir / "held")), 0.03);
+  EXPECT_GT(json_number(free, "flap_centroid_x"), 0.8) << free;
+  EXPECT_GT(mean_flow(dir / "free"), 0.2);
+}
