@@ -248,3 +248,30 @@ TEST(IBMembrane, AnEllipsoidInThreeDimensionsRelaxesTowardsASphere) {
   for (int d = 0; d < 3; ++d) EXPECT_NEAR(c[d], 0.5, 1e-4);
   EXPECT_LT(m, 1e-12);
 }
+
+TEST(IBMembrane, AStructureThatOutrunsTheFinestLevelStopsTheRun) {
+  // The membrane carried by u = (1, ½) on two levels made by its tags, never regridded: once a node's
+  // support leaves level 1 the step halts, naming the node, its level and the key to raise.
+  HierarchyParams<2> p;
+  p.max_levels = 2;
+  p.ratios = {2};
+  Hierarchy<2> h(Geometry<2>(Box<2>({0, 0}, {31, 31}), {0, 0}, {1, 1}, {true, true}), p);
+  INSOptions o;
+  o.scheme = AdvectionScheme::godunov_xsppm7;
+  INSHierarchyIntegrator<2> ins(h, FluidProperties{1.0, 0.1}, o);
+  ins.initialize([](const std::array<double, 2>&, int c) { return c == 0 ? 1.0 : 0.5; });
+  IBMethod<2>::attach(ins, ellipse("membrane", {0.5, 0.5}, 0.2, 0.12, 120, 0.2), 1);
+  ins.init_from_scratch(0.0);
+  std::string why;
+  int s = 0;
+  try {
+    for (; s < 200; ++s) ins.step(s * 2e-3, 2e-3);
+  } catch (const StepHalted& e) {
+    why = e.what();
+  }
+  EXPECT_LT(s, 200) << "never halted";
+  EXPECT_GT(s, 2);  // it starts inside
+  EXPECT_NE(why.find("of structure 'membrane' is on level 0, not on the finest level 1"), std::string::npos)
+      << why;
+  EXPECT_NE(why.find("raise structure.buffer"), std::string::npos) << why;
+}
