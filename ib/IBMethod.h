@@ -248,12 +248,13 @@ class IBMethod : public fluid::ForceSource<D>,
       return fluid::StepVerdict::halt(
           fmt_step(t + dt, "the elastic energy of structure '" + s_.name + "' is not finite"));
     // energies_[0] is the energy when this run began; the others after each step. Early on the
-    // reference is the start's (when it is not zero: a structure at rest may start at 0), later the
-    // energy kGrowthSteps steps before.
+    // reference is the start's, later the energy kGrowthSteps steps before; a reference below the
+    // floor is no reference (a structure at rest starts at round-off, and any driven growth from
+    // there is many times it).
     energies_.push_back(E);
     const std::size_t n = energies_.size();
     const std::size_t ref = n > 2 * kGrowthSteps + 1 ? n - 1 - kGrowthSteps : 0;
-    if (energies_[ref] > 0 && E > kGrowthFactor * energies_[ref] && E > energy_floor_)
+    if (energies_[ref] > energy_floor_ && E > kGrowthFactor * energies_[ref])
       return fluid::StepVerdict::halt(fmt_step(
           t + dt,
           "the elastic energy of structure '" + s_.name + "' grew from " + std::to_string(energies_[ref]) +

@@ -459,3 +459,20 @@ TEST(IBScenes, WithoutAnchorsABarrierAttachedToTheWallsIsBlownDownstream) {
   EXPECT_GT(json_number(free, "flap_centroid_x"), 0.8) << free;
   EXPECT_GT(mean_flow(dir / "free"), 0.2);
 }
+
+TEST(IBScenes, TheExampleOfDocsIbMdRuns) {
+  // The scene of docs/ib.md "A complete example", as printed there.
+  TempDir dir;
+  const std::string md = slurp(VALVEFLOW_SOURCE_DIR "/docs/ib.md");
+  const auto begin = md.find("```toml\n");
+  ASSERT_NE(begin, std::string::npos);
+  const auto end = md.find("```", begin + 8);
+  std::ofstream(dir / "example.toml") << md.substr(begin + 8, end - begin - 8);
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + (dir / "example.toml").string() +
+                      " --set time.end=0.05 --set output.progress_interval=0 --out " + (dir / "a").string()),
+            0);
+  const std::string s = slurp(dir / "a" / "summary.json");
+  for (const char* k : {"flap_fiber_stretch_max", "body_area", "flux_plane_0"})
+    EXPECT_FALSE(std::isnan(json_number(s, k))) << k;
+  EXPECT_TRUE(std::filesystem::exists(dir / "a" / "structures" / "flap.h5"));
+}
