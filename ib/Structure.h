@@ -80,6 +80,17 @@ struct Target {
   Vec<D> X0{};
 };
 
+// The law of the last index asked for: the registry (locked) is searched only when the index changes,
+// not once per spring.
+struct LawCache {
+  int index = -1;
+  const SpringLaw* law = nullptr;
+  const SpringLaw& operator()(int i) {
+    if (i != index) law = &spring_law(i), index = i;
+    return *law;
+  }
+};
+
 template <int D>
 struct Structure {
   std::string name;
@@ -103,6 +114,7 @@ struct Structure {
   std::vector<Vec<D>> forces(const std::vector<Vec<D>>& Y, double t = 0,
                              const std::vector<Vec<D>>* U = nullptr) const {
     std::vector<Vec<D>> F(Y.size(), Vec<D>{});
+    LawCache laws;
     for (const Spring& s : springs) {
       Vec<D> d{};
       double len2 = 0;
@@ -116,7 +128,7 @@ struct Structure {
       if (s.law == 0)
         f = s.rest == 0 ? s.k : (len > 0 ? s.k * (len - s.rest) / len : 0.0);
       else
-        f = len > 0 ? spring_law(s.law).tension(len, s.k, s.rest, s.p.data()) / len : 0.0;
+        f = len > 0 ? laws(s.law).tension(len, s.k, s.rest, s.p.data()) / len : 0.0;
       for (int c = 0; c < D; ++c) {
         F[s.a][c] += f * d[c];
         F[s.b][c] -= f * d[c];
@@ -145,12 +157,13 @@ struct Structure {
   // ½k|X₀(t) − X|² over the targets.
   double energy(const std::vector<Vec<D>>& Y, double t = 0) const {
     double e = 0;
+    LawCache laws;
     for (const Spring& s : springs) {
       const double len = length(Y, s);
       if (s.law == 0)
         e += 0.5 * s.k * (len - s.rest) * (len - s.rest);
       else
-        e += spring_law(s.law).energy(len, s.k, s.rest, s.p.data());
+        e += laws(s.law).energy(len, s.k, s.rest, s.p.data());
     }
     for (const Beam<D>& b : beams)
       for (int c = 0; c < D; ++c) {
