@@ -65,6 +65,7 @@ target_compile_definitions(valveflow_hdf5 INTERFACE ${HDF5_C_DEFINITIONS} ${HDF5
 add_subdirectory(amr)
 add_subdirectory(fluid)
 add_subdirectory(ib)
+add_subdirectory(models)
 add_subdirectory(drivers)
 
 enable_testing()

@@ -12,6 +12,7 @@
 #include "amr/Error.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
+#include "models/BoundaryModels.h"
 
 namespace valveflow::driver {
 
@@ -40,6 +41,8 @@ constexpr Applies kApplies[] = {
     {"waveform", "", ""},
     {"sine", "", ""},
     {"table", "", ""},
+    {"model", "", ""},
+    {"model_parameters", "", ""},
 };
 
 // Set to a value other than its default: a resolved scene.toml lists every key with its default, and
@@ -119,6 +122,42 @@ std::array<double, D> tangential(const Scene& scene, const std::string& k, int a
   return x;
 }
 
+// The model a face names (models/BoundaryModels.h): one that exists, drives this kind of region and
+// gets the right number of valid parameters; it replaces the waveform and, on a pressure region, the
+// pressure, and a velocity region takes its profile from `speed` (the model's factor multiplies it).
+models::BoundaryModelInfo check_model(const Scene& scene, int a, int s, const std::string& kind) {
+  const std::string k = key(a, s, "model"), name = scene.get_string(k);
+  models::BoundaryModelInfo m;
+  if (!models::find_boundary_model(name, m)) {
+    std::vector<std::string> names;
+    for (const auto& i : models::boundary_models()) names.push_back(i.name);
+    const std::string near = suggest(name, names);
+    throw InputError(fmt::format(
+        "{}: key '{}' names '{}', which is no boundary model{}; they are: {}", scene.where(k), k, name,
+        near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), fmt::join(names, ", ")));
+  }
+  if (!listed(m.regions.c_str(), kind))
+    throw InputError(fmt::format("{}: key '{}': the model '{}' drives regions of kind \"{}\", not \"{}\"",
+                                 scene.where(k), k, name, m.regions, kind));
+  const std::string kp = key(a, s, "model_parameters");
+  const auto& p = scene.get_doubles(kp);
+  if (p.size() != m.parameters.size())
+    throw InputError(fmt::format("{}: key '{}': the model '{}' takes {} parameter{} ({}), got {}",
+                                 scene.where(given(scene, kp) ? kp : k), kp, name, m.parameters.size(),
+                                 m.parameters.size() == 1 ? "" : "s", fmt::join(m.parameters, ", "),
+                                 p.size()));
+  if (m.check)
+    if (const std::string why = m.check(p); !why.empty())
+      throw InputError(fmt::format("{}: key '{}': {}", scene.where(kp), kp, why));
+  for (const char* leaf : {"waveform", "pressure", "velocity"})
+    if (given(scene, key(a, s, leaf)))
+      throw InputError(fmt::format("{}: key '{}': the model '{}' of this face gives its {}; drop '{}'",
+                                   scene.where(key(a, s, leaf)), key(a, s, leaf), name,
+                                   kind == "pressure" ? "pressure" : "time factor of `speed`",
+                                   key(a, s, leaf)));
+  return m;
+}
+
 template <int D>
 void check_keys(const Scene& scene, bool takes_boundary) {
   for (int a = 0; a < 3; ++a)
@@ -183,6 +222,11 @@ void check_keys(const Scene& scene, bool takes_boundary) {
         throw InputError(fmt::format("{}: key '{}' must have dim = {} entries, got {}",
                                      scene.where(key(a, s, "velocity")), key(a, s, "velocity"), D,
                                      scene.get_doubles(key(a, s, "velocity")).size()));
+      if (given(scene, key(a, s, "model"))) check_model(scene, a, s, kind);
+      if (given(scene, key(a, s, "model_parameters")) && !given(scene, key(a, s, "model")))
+        throw InputError(fmt::format("{}: key '{}' is given but '{}' names no model",
+                                     scene.where(key(a, s, "model_parameters")),
+                                     key(a, s, "model_parameters"), key(a, s, "model")));
       const std::string region = scene.get_string(key(a, s, "region"));
       if (region == "disc") {
         tangential<D>(scene, key(a, s, "center"), a);
@@ -248,6 +292,13 @@ std::vector<KeyDecl> boundary_keys() {
                                 "waveform table: CSV file of t,value rows (linear in between, end values "
                                 "held), relative to the scene file")
                          .file_path());
+      keys.push_back(
+          string_key(k("model"), "",
+                     "a reduced model that gives the region's pressure (pressure) or the factor of "
+                     "its `speed` (velocity) each step, fed the flow rate through the face: "
+                     "resistance, or one registered in C++ (see *Boundary models*); empty: none"));
+      keys.push_back(doubles_key(k("model_parameters"), {}, "-",
+                                 "the model's parameters, in the order *Boundary models* gives them"));
     }
   keys.push_back(int_key("boundary.fringe_width", 0, "cells",
                          "cells next to prescribed-velocity sides forced towards the boundary velocity "
@@ -304,6 +355,8 @@ fluid::VelocityBoundary<D> scene_boundary(const Scene& scene, const amr::Geometr
         r.shape.hi = geom.prob_hi;
       }
       r.waveform = face_waveform(scene, a, s);
+      if (!scene.get_string(key(a, s, "model")).empty())
+        r.model = check_model(scene, a, s, kind).make(scene.get_doubles(key(a, s, "model_parameters")));
       if (kind == "pressure") {
         r.kind = BoundaryKind::traction;
         r.pressure = scene.get_double(key(a, s, "pressure"));

@@ -4,7 +4,7 @@ file(GLOB VALVEFLOW_DRIVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 list(REMOVE_ITEM VALVEFLOW_DRIVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(valveflow_driver_lib ${VALVEFLOW_DRIVER_SOURCES})
 target_include_directories(valveflow_driver_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(valveflow_driver_lib PUBLIC valveflow_amr valveflow_fluid valveflow_ib fmt::fmt
+target_link_libraries(valveflow_driver_lib PUBLIC valveflow_amr valveflow_fluid valveflow_ib valveflow_models fmt::fmt
                       PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11 Eigen3::Eigen PkgConfig::MUPARSER
                               valveflow_warnings)
 target_compile_definitions(valveflow_driver_lib PRIVATE VALVEFLOW_VERSION="${PROJECT_VERSION}"

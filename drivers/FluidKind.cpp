@@ -13,6 +13,7 @@
 
 #include "amr/Loop.h"
 #include "drivers/BoundaryKeys.h"
+#include "drivers/ClosedForms.h"
 #include "drivers/Expression.h"
 #include "drivers/FluidOutputs.h"
 #include "drivers/FluidScene.h"
@@ -53,11 +54,46 @@ class FormulaForce : public ForceSource<D> {
   VectorExpression<D> f_;
 };
 
+// The time-series columns of the regions driven by boundary models (boundary.FACE.model):
+// FACE_model_value (the pressure or inflow factor the model answers now) and FACE_model_outflow (the
+// flow rate out of the domain through the face).
+template <int D>
+FluidExtras model_records(const VelocityBoundary<D>& bc, INSHierarchyIntegrator<D>& ins) {
+  struct Face {
+    int axis, side;
+    std::shared_ptr<BoundaryModel> model;
+  };
+  std::vector<Face> faces;
+  FluidExtras x;
+  bc.for_each_region([&](int a, int s, const BoundaryRegion<D>& r) {
+    if (!r.model) return;
+    faces.push_back({a, s, r.model});
+    x.columns.push_back(face_name(a, s) + "_model_value");
+    x.columns.push_back(face_name(a, s) + "_model_outflow");
+  });
+  if (faces.empty()) return {};
+  x.values = [faces, &ins] {
+    std::vector<double> v;
+    for (const Face& f : faces) {
+      v.push_back(f.model->value(ins.time()));
+      const double q = ins.boundary_flux(f.axis, f.side);
+      v.push_back(f.side == 1 ? q : -q);
+    }
+    return v;
+  };
+  return x;
+}
+
+// An exact solution is given, by formulas or by name.
+bool has_exact(const Scene& scene) {
+  return !scene.get_strings("flow.exact_u").empty() || !scene.get_string("flow.exact").empty();
+}
+
 // The modules of flow.diagnostics; without the key, "errors" when an exact solution is given.
 const std::vector<std::string> kDiagnostics = {"errors", "flux", "ghia", "kinetic_energy", "divergence"};
 std::vector<std::string> diagnostics(const Scene& scene) {
   if (scene.is_set("flow.diagnostics")) return scene.get_strings("flow.diagnostics");
-  if (!scene.get_strings("flow.exact_u").empty()) return {"errors"};
+  if (has_exact(scene)) return {"errors"};
   return {};
 }
 
@@ -73,18 +109,28 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   FluidSetup<D> S = make_fluid_setup<D>(scene, ctx, "fluid", true);
   const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
   const VectorExpression<D> u0 = vector_expression<D>(scene, "flow.u");
-  std::optional<ScalarExpression<D>> p0, pe;
-  std::optional<VectorExpression<D>> ue;
+  std::optional<ScalarExpression<D>> p0;
   if (!scene.get_string("flow.p").empty()) p0 = scalar_expression<D>(scene, "flow.p");
-  if (!scene.get_strings("flow.exact_u").empty()) ue = vector_expression<D>(scene, "flow.exact_u");
-  if (!scene.get_string("flow.exact_p").empty()) pe = scalar_expression<D>(scene, "flow.exact_p");
+  // The exact solution: formulas (flow.exact_u, flow.exact_p) or a closed form by name (flow.exact).
+  ClosedForm<D> exact;
+  if (!scene.get_string("flow.exact").empty()) {
+    exact = scene_closed_form<D>(scene);
+  } else {
+    if (!scene.get_strings("flow.exact_u").empty())
+      exact.u = [e = vector_expression<D>(scene, "flow.exact_u")](const std::array<double, D>& x, int c,
+                                                                  double t) { return e(x, c, t); };
+    if (!scene.get_string("flow.exact_p").empty())
+      exact.p = [e = scalar_expression<D>(scene, "flow.exact_p")](const std::array<double, D>& x, double t) {
+        return e(x, t);
+      };
+  }
   VelocityBoundary<D> bc(S.geom);
   if (scene.get_bool("flow.exact_boundary")) {
     // The exact velocity on every non-periodic side (validate_fluid makes sure flow.exact_u is given).
     for (int a = 0; a < D; ++a)
       for (int s = 0; s < 2 && !S.geom.periodic[a]; ++s) {
         BoundaryRegion<D> r;
-        r.velocity = [e = *ue](const std::array<double, D>& x, int c, double t) { return e(x, c, t); };
+        r.velocity = exact.u;
         r.key = scene.where("flow.exact_boundary") + ": key 'flow.exact_boundary'";
         bc.add(a, s, r);
       }
@@ -115,7 +161,7 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   // The immersed structure joins before the levels are made (its tags make them, its state restarts).
   const FluidExtras extras =
       merge_extras(has_structure(scene) ? attach_structure<D>(scene, ctx, *ins, S.finest_dx) : FluidExtras{},
-                   flux_planes<D>(scene, *ins));
+                   merge_extras(flux_planes<D>(scene, *ins), model_records<D>(bc, *ins)));
   // A Courant-chosen Δt is lowered to the structures' stable estimate (a time.dt above it was
   // refused by validate_structure, unless structure.dt_check = "allow").
   if (dt > extras.dt_max) {
@@ -133,9 +179,9 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   if (wants("errors")) {
     // p is p^{n+½}: compared at t − Δt/2 (both means removed); without flow.exact_p only u.
     const double tp = t - 0.5 * dt;
-    const auto u_exact = [&](const std::array<double, D>& x, int c) { return (*ue)(x, c, t); };
-    if (pe) {
-      exact_errors<D>(ctx, *ins, u_exact, [&](const std::array<double, D>& x) { return (*pe)(x, tp); });
+    const auto u_exact = [&](const std::array<double, D>& x, int c) { return exact.u(x, c, t); };
+    if (exact.p) {
+      exact_errors<D>(ctx, *ins, u_exact, [&](const std::array<double, D>& x) { return exact.p(x, tp); });
     } else {
       const FlowErrors e =
           flow_errors<D>(ins->hierarchy(), ins->fields(), ins->velocity_field(), ins->pressure_field(),
@@ -143,6 +189,7 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
       ctx.summary().set_error("u", {e.u.L1, e.u.L2, e.u.max});
     }
   }
+  for (const auto& [name, value] : exact.instruments) ctx.summary().set_instrument(name, value);
   if (wants("flux"))
     // The volume flux through every non-periodic side, along +axis (fluid/BoundaryFlux.h).
     for (int a = 0; a < D; ++a)
@@ -182,10 +229,11 @@ void validate_fluid(const Scene& scene) {
     check(std::integral_constant<int, 2>{});
   else
     check(std::integral_constant<int, 3>{});
-  if (scene.get_bool("flow.exact_boundary") && scene.get_strings("flow.exact_u").empty())
+  if (!scene.get_string("flow.exact").empty()) validate_closed_form(scene);
+  if (scene.get_bool("flow.exact_boundary") && !has_exact(scene))
     throw InputError(
-        fmt::format("{}: flow.exact_boundary = true takes the boundary velocity from flow.exact_u, "
-                    "which is not given",
+        fmt::format("{}: flow.exact_boundary = true takes the boundary velocity from flow.exact_u or "
+                    "flow.exact, neither of which is given",
                     scene.where("flow.exact_boundary")));
   if (!scene.get_string("flow.exact_p").empty() && scene.get_strings("flow.exact_u").empty())
     throw InputError(fmt::format("{}: flow.exact_p needs flow.exact_u (the errors are of u and p)",
@@ -198,9 +246,11 @@ void validate_fluid(const Scene& scene) {
                                    where, m, near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
                                    fmt::join(kDiagnostics, ", ")));
     }
-    if (m == "errors" && scene.get_strings("flow.exact_u").empty())
+    if (m == "errors" && !has_exact(scene))
       throw InputError(fmt::format(
-          "{}: flow.diagnostics asks for \"errors\", which need the exact solution flow.exact_u", where));
+          "{}: flow.diagnostics asks for \"errors\", which need the exact solution flow.exact_u or "
+          "flow.exact",
+          where));
     if (m == "ghia") {
       const auto lo = scene.get_doubles("domain.lo"), hi = scene.get_doubles("domain.hi");
       const auto per = scene.get_bools("domain.periodic");
@@ -242,7 +292,8 @@ RunnerInfo fluid_runner() {
   r.doc =
       "A flow composed in the scene file: the initial velocity `flow.u` (and pressure `flow.p`), a body "
       "force `flow.force` and an exact solution `flow.exact_u`, `flow.exact_p` are formulas in x, y, z and "
-      "t with the constants of the [constants] table (see *Formulas*). Periodic axes as domain.periodic "
+      "t with the constants of the [constants] table (see *Formulas*), or the exact solution is a closed "
+      "form written in C++ named by `flow.exact` (see *Closed forms*). Periodic axes as domain.periodic "
       "says; "
       "on the other sides the boundary.* regions (walls elsewhere), or with `flow.exact_boundary = true` the "
       "exact velocity. With an exact solution summary.json has the errors of u at time.end and of p at "
@@ -255,6 +306,9 @@ RunnerInfo fluid_runner() {
                   "body force per volume: dim formulas in x, y, z, t (dyn/cm^3); empty: none"),
       strings_key("flow.exact_u", {}, "exact velocity: dim formulas in x, y, z, t; empty: no errors"),
       string_key("flow.exact_p", "", "exact pressure formula in x, y, z, t; empty: no pressure error"),
+      string_key("flow.exact", "",
+                 "an exact solution written in C++ by name, in place of flow.exact_u and flow.exact_p "
+                 "(see *Closed forms*): duct; empty: none"),
       bool_key("flow.exact_boundary", false,
                "the velocity on every non-periodic side is flow.exact_u (instead of the boundary.* regions)"),
       double_key(

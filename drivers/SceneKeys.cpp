@@ -10,9 +10,11 @@
 #include <limits>
 
 #include "drivers/BoundaryKeys.h"
+#include "drivers/ClosedForms.h"
 #include "drivers/Expression.h"
 #include "drivers/Probes.h"
 #include "drivers/Run.h"
+#include "models/BoundaryModels.h"
 
 namespace valveflow::driver {
 
@@ -413,6 +415,23 @@ std::string keys_markdown() {
       "take any number of arguments). An unknown name or a syntax error in a formula is an input error\n"
       "naming the key.\n",
       fmt::join(expression_functions(), "`, `"));
+  md +=
+      "\n## Closed forms\n\n"
+      "Exact solutions that a formula cannot say are written in C++ (drivers/ClosedForms.h, where\n"
+      "`register_closed_form` adds one) and named by the `fluid` kind's key `flow.exact`, in place of\n"
+      "`flow.exact_u` and `flow.exact_p`; each checks that the scene is its flow:\n\n";
+  for (const ClosedFormInfo& c : closed_forms())
+    md += fmt::format("- `{}`{}: {}\n", c.name, c.dim ? fmt::format(" ({}D)", c.dim) : std::string(), c.doc);
+  md +=
+      "\n## Boundary models\n\n"
+      "`boundary.FACE.model` names a reduced model (models/BoundaryModels.h, where "
+      "`register_boundary_model`\n"
+      "adds one) that gives a region its pressure, or the factor of its inflow `speed`, at every step, and\n"
+      "is fed the flow rate out through the face after it (explicit, lagged by one step); its state is in\n"
+      "the checkpoints. `boundary.FACE.model_parameters` lists its parameters in this order:\n\n";
+  for (const models::BoundaryModelInfo& m : models::boundary_models())
+    md += fmt::format("- `{}` ({} regions; parameters {}): {}\n", m.name, m.regions,
+                      fmt::join(m.parameters, ", "), m.doc);
   for (const auto& r : runners()) {
     md += fmt::format("\n## Scene kind `{}`\n\n{}\n", r.name, r.doc);
     std::vector<const KeyDecl*> keys;

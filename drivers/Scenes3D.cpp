@@ -16,6 +16,7 @@
 #include "amr/Composite.h"
 #include "amr/PointSampler.h"
 #include "drivers/BoundaryKeys.h"
+#include "drivers/ClosedForms.h"
 #include "drivers/FluidOutputs.h"
 #include "drivers/FluidScene.h"
 #include "drivers/Runners.h"
@@ -100,45 +101,7 @@ class EthierSteinmanRunner : public SceneRunner {
 };
 
 // ------------------------------------------------------------------ poiseuille_pipe
-// Steady flow in the duct [0,b]×[0,c] (y, z) under the gradient G: μ∇²u = −G, u = 0 on the walls, as
-// the double sine series u = Σ_{m,n odd} 16G / (μπ² m n λ_mn) sin(mπy/b) sin(nπz/c),
-// λ_mn = (mπ/b)² + (nπ/c)², and its flux Q = Σ 64 G b c / (μ π⁴ m² n² λ_mn).
-struct Duct {
-  double G = 0, mu = 1, b = 1, c = 1;
-  static constexpr int kTerms = 199;  // odd m, n up to this: relative truncation below 1e-6
-  double u(double y, double z) const {
-    double s = 0;
-    for (int m = 1; m <= kTerms; m += 2)
-      for (int n = 1; n <= kTerms; n += 2) {
-        const double lam = std::pow(m * M_PI / b, 2) + std::pow(n * M_PI / c, 2);
-        s += 16 * G / (mu * M_PI * M_PI * m * n * lam) * std::sin(m * M_PI * y / b) *
-             std::sin(n * M_PI * z / c);
-      }
-    return s;
-  }
-  double flux() const {
-    double s = 0;
-    for (int m = 1; m <= kTerms; m += 2)
-      for (int n = 1; n <= kTerms; n += 2) {
-        const double lam = std::pow(m * M_PI / b, 2) + std::pow(n * M_PI / c, 2);
-        s += 64 * G * b * c / (mu * std::pow(M_PI, 4) * m * m * n * n * lam);
-      }
-    return s;
-  }
-};
-
-bool whole_pressure_duct(const Scene& scene) {
-  for (int a = 0; a < 3; ++a)
-    for (int s = 0; s < 2; ++s) {
-      const std::string f = "boundary." + face_name(a, s);
-      const std::string kind = scene.get_string(f + ".kind");
-      if (a == 0 && (kind != "pressure" || scene.get_string(f + ".region") != "whole" ||
-                     scene.get_string(f + ".waveform") != "constant"))
-        return false;
-      if (a > 0 && kind != "wall") return false;
-    }
-  return true;
-}
+// The duct and its exact series: ClosedForms.h (the `fluid` kind names it as flow.exact = "duct").
 
 class PoiseuillePipeRunner : public SceneRunner {
  public:

@@ -29,23 +29,4 @@ class BoundaryModel {
   virtual void set_state(const std::vector<double>& s) = 0;
 };
 
-// p = R·Q (the toy model of the tests, and a resistance outlet): the pressure of a traction region
-// proportional to the outflow through it, lagged by one step.
-class ResistanceModel : public BoundaryModel {
- public:
-  explicit ResistanceModel(double R, double p0 = 0.0) : R_(R), p_(p0) {}
-  double value(double /*t*/) const override { return p_; }
-  void advance(double /*t*/, double /*dt*/, double Q) override {
-    Q_ = Q;
-    p_ = R_ * Q;
-  }
-  std::vector<double> state() const override { return {p_, Q_}; }
-  void set_state(const std::vector<double>& s) override;
-  double resistance() const { return R_; }
-  double flux() const { return Q_; }
-
- private:
-  double R_, p_, Q_ = 0.0;
-};
-
 }  // namespace valveflow::fluid

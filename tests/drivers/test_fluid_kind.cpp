@@ -1,8 +1,10 @@
 // The `fluid` scene kind, a flow composed of formulas: the Taylor–Green scenes written as formulas give
-// the errors of their C++ kinds (periodic, and with the exact velocity on the walls); a forced flow
-// whose force is a formula converges at second order; the lid cavity composed of a velocity region and
-// the "ghia" diagnostic is the lid_cavity kind's run to the last bit; the "flux" diagnostic measures
-// the Poiseuille flux; bad formulas and diagnostics are input errors that name the key.
+// the errors of their C++ kinds (periodic, and with the exact velocity on the walls), and so does the
+// advected vortex; a forced flow whose force is a formula converges at second order; the lid cavity
+// composed of a velocity region and the "ghia" diagnostic is the lid_cavity kind's run to the last bit,
+// and so are the channel, the duct (its exact series named as a closed form) and the 3D Taylor–Green
+// vortex composed; the "flux" diagnostic measures the Poiseuille flux; bad formulas, diagnostics and
+// closed forms are input errors that name the key.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -126,4 +128,72 @@ TEST(FluidKind, TheFluxDiagnosticMeasuresThePoiseuilleFlux) {
   EXPECT_NEAR(json_number(s, "flux_x_hi"), json_number(s, "flux_x_lo"), 1e-6 * Q);
   EXPECT_NEAR(json_number(s, "flux_y_lo"), 0, 1e-12);
   EXPECT_NEAR(json_number(s, "flux_y_hi"), 0, 1e-12);
+}
+
+TEST(FluidKind, TheChannelComposedIsThePoiseuilleChannelKindsRunToTheBit) {
+  TempDir dir;
+  const std::string a = run_scene_summary("poiseuille_channel_2d", "--set grid.n=32", dir / "a"),
+                    b = run_scene_summary("fluid_poiseuille_channel_2d", "--set grid.n=32", dir / "b");
+  EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
+  // The exact pressure is linear, which the scheme reproduces to the solver tolerance; the parabola
+  // is second-order accurate (16 cells across: 0.78 % in the flux).
+  EXPECT_LT(json_error(b, "p", "max"), 1e-8);
+  EXPECT_GT(json_error(b, "u", "max"), 1e-5);
+  EXPECT_LT(json_error(b, "u", "max"), 1e-3);
+  EXPECT_NEAR(json_number(b, "flux_x_lo"), json_number(a, "flux"), 1e-9 * json_number(a, "flux"));
+}
+
+TEST(FluidKind, TheDuctNamedAsAClosedFormIsThePipeKindsRunToTheBit) {
+  TempDir dir;
+  const std::string a = run_scene_summary("poiseuille_pipe_3d", "--set grid.n=8", dir / "a"),
+                    b = run_scene_summary("fluid_duct_3d", "--set grid.n=8", dir / "b");
+  EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
+  for (const char* f : {"u", "p"})
+    for (const char* n : {"L1", "L2", "max"}) {
+      EXPECT_GT(json_error(b, f, n), 0) << f << " " << n;
+      EXPECT_EQ(json_error(a, f, n), json_error(b, f, n)) << f << " " << n;
+    }
+  EXPECT_EQ(json_number(a, "flux_exact"), json_number(b, "flux_exact"));
+  EXPECT_NEAR(json_number(b, "flux_x_lo"), json_number(a, "flux_mid"), 1e-6 * json_number(a, "flux_mid"));
+}
+
+TEST(FluidKind, TheTaylorGreen3DComposedIsItsKindsRunToTheBit) {
+  TempDir dir;
+  const std::string sets = "--set grid.n=16 --set time.end=0.5";
+  const std::string a = run_scene_summary("taylor_green_3d", sets, dir / "a"),
+                    b = run_scene_summary("fluid_taylor_green_3d", sets, dir / "b");
+  EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
+  EXPECT_GT(json_number(b, "kinetic_energy"), 0);
+  EXPECT_EQ(json_number(a, "kinetic_energy"), json_number(b, "kinetic_energy"));
+}
+
+TEST(FluidKind, TheAdvectedVortexAsFormulasGivesTheErrorsOfItsKind) {
+  TempDir dir;
+  same_errors(run_scene_summary("advected_vortex_2d", "--set grid.n=64", dir / "a"),
+              run_scene_summary("fluid_advected_vortex_2d", "--set grid.n=64", dir / "b"));
+}
+
+TEST(FluidKind, AClosedFormThatIsNotTheScenesFlowIsAnInputErrorNamingFlowExact) {
+  TempDir dir;
+  struct Case {
+    std::string scene, set, expect;
+  };
+  for (const Case& k :
+       {Case{"fluid_duct_3d", "flow.exact=dcut", "did you mean 'duct'"},
+        Case{"fluid_taylor_green_2d", "flow.exact=duct --set flow.exact_u=[] --set flow.exact_p=''",
+             "3D flow"},
+        Case{"fluid_duct_3d", "boundary.x_hi.kind=wall --set flow.speed=1", "walls on the others"},
+        Case{"fluid_duct_3d", "\"flow.exact_u=['0', '0', '0']\"", "one or the other"}}) {
+    const auto out = dir / "out";
+    std::string err;
+    for (const char* verb : {"check", "run"}) {
+      const int rc = run_err(valveflow_exe + " " + verb + " " + scenes + k.scene + ".toml --set " + k.set +
+                                 (std::string(verb) == "run" ? " --out " + out.string() : ""),
+                             dir / "err", err);
+      EXPECT_EQ(rc, 2) << verb << " " << k.set << ": " << err;
+      EXPECT_NE(err.find(k.expect), std::string::npos) << verb << " " << k.set << ": " << err;
+      EXPECT_NE(err.find("flow.exact"), std::string::npos) << verb << " " << k.set << ": " << err;
+    }
+    EXPECT_FALSE(std::filesystem::exists(out)) << k.set;
+  }
 }

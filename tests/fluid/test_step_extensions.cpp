@@ -1,8 +1,8 @@
 // The extension points of INSHierarchyIntegrator (fluid/StepExtensions.h, fluid/BoundaryModel.h), each
 // with a toy implementation: a manufactured body force converging at second order on 1 and 3 levels;
-// a resistance outlet whose pressure is R·Q; a regrid participant that adds levels around a point;
-// a checkpoint participant whose state survives a restart bit for bit; observers called in order and
-// a halt that stops the step with its message.
+// a resistance outlet whose pressure is R·Q; a velocity inlet whose flow rate a model sets; a regrid
+// participant that adds levels around a point; a checkpoint participant whose state survives a restart bit
+// for bit; observers called in order and a halt that stops the step with its message.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -407,6 +407,20 @@ namespace {
 // Q = p_in / (R + 12μL/H³).
 constexpr double kPin = 1.0, kMu = 1.0, kR = 12.0;
 
+// The toy model of this test: p = R·Q, lagged by one step (models/ has the production one).
+class ResistanceModel : public BoundaryModel {
+ public:
+  explicit ResistanceModel(double R) : R_(R) {}
+  double value(double) const override { return p_; }
+  void advance(double, double, double Q) override { p_ = R_ * (Q_ = Q); }
+  std::vector<double> state() const override { return {p_, Q_}; }
+  void set_state(const std::vector<double>& s) override { p_ = s.at(0), Q_ = s.at(1); }
+  double flux() const { return Q_; }
+
+ private:
+  double R_, p_ = 0.0, Q_ = 0.0;
+};
+
 struct ResistanceRun {
   std::unique_ptr<Hierarchy<2>> h;
   std::unique_ptr<INSHierarchyIntegrator<2>> ins;
@@ -499,4 +513,76 @@ TEST(StepExtensions, AResistanceOutletHasPressureRTimesItsFlowRateAndRestartsBit
   EXPECT_EQ(r.ins->state_digest(), a.ins->state_digest());
   EXPECT_EQ(r.model->value(0), a.model->value(0));
   std::filesystem::remove(path);
+}
+
+namespace {
+
+// A toy model of a prescribed-velocity region: it answers the factor a_k of the inflow profile during
+// step k, records the flux it is fed after the step and then sets a_{k+1} = a_k + 0.25 (a flow-rate
+// schedule driven by the model's own state).
+class InflowSchedule : public BoundaryModel {
+ public:
+  double value(double) const override { return a_; }
+  void advance(double, double, double Q) override {
+    used.push_back(a_);
+    fed.push_back(Q);
+    a_ += 0.25;
+  }
+  std::vector<double> state() const override { return {a_}; }
+  void set_state(const std::vector<double>& s) override { a_ = s.at(0); }
+  std::vector<double> used, fed;
+
+ private:
+  double a_ = 1.0;
+};
+
+}  // namespace
+
+TEST(StepExtensions, AModelOnAVelocityInletSetsItsFlowRateAndIsFedTheFluxThroughIt) {
+  // The channel of the resistance test, on 1 and 2 levels: a uniform inflow of speed 1 × the model's
+  // factor through x = 0, a traction outlet at x = 1. The flux through the inlet during step k is
+  // −a_k·H (into the domain), and the model is fed exactly that: the region's face velocities are the
+  // prescribed ones.
+  for (int levels : {1, 2}) {
+    Config<2> c;
+    c.n0 = 16;
+    if (levels == 2) {  // a finer level along the inlet
+      c.ratios = {2};
+      c.boxes = {amr::BoxList<2>{cbox<2>({0, 4, 0}, {7, 11, 0})}};
+    }
+    auto h = make_hierarchy(c, 1);
+    VelocityBoundary<2> bc(h->geometry(0));
+    auto model = std::make_shared<InflowSchedule>();
+    BoundaryRegion<2> in;
+    in.kind = BoundaryKind::velocity;
+    in.speed = 1.0;
+    in.model = model;
+    in.key = "inlet";
+    bc.add(0, 0, in);
+    BoundaryRegion<2> out;
+    out.kind = BoundaryKind::traction;
+    out.key = "outlet";
+    bc.add(0, 1, out);
+    INSOptions o;
+    o.scheme = AdvectionScheme::none;
+    INSHierarchyIntegrator<2> ins(*h, FluidProperties{1.0, kMu}, o, bc);
+    ins.initialize([](const auto&, int) { return 0.0; });
+    const double dt = 0.01;
+    for (int s = 0; s < 6; ++s) {
+      ins.step(s * dt, dt);
+      // After the step the face carries the model's new answer a_{k+1} (along +x: inflow).
+      EXPECT_NEAR(ins.boundary_flux(0, 0), model->value(ins.time()), 1e-12)
+          << levels << " levels, step " << s;
+      EXPECT_DOUBLE_EQ(model->value(ins.time()), model->used.back() + 0.25);
+    }
+    ASSERT_EQ(model->fed.size(), 6u);
+    for (int s = 0; s < 6; ++s) {
+      EXPECT_DOUBLE_EQ(model->used[s], 1.0 + 0.25 * s);
+      // Fed the flux out of the domain: the inflow with a minus sign.
+      EXPECT_NEAR(model->fed[s], -model->used[s], 1e-12) << levels << " levels, step " << s;
+    }
+    // The outlet carries the flux of the last step out: the cell-centred (approximate) projection
+    // leaves a divergence, measured 3.8e-6 of it on 1 and 2 levels.
+    EXPECT_NEAR(ins.boundary_flux(0, 1), model->used.back(), 2e-5 * model->used.back());
+  }
 }
