@@ -18,6 +18,7 @@
 #include "amr/Error.h"
 #include "amr/Transfer.h"
 #include "fluid/CompositeFAC.h"
+#include "fluid/CsrOperator.h"
 #include "fluid/Hypre.h"
 #include "fluid/Operators.h"
 
@@ -88,6 +89,7 @@ struct CompositePoisson<D>::Impl {
   HYPRE_IJVector vb = nullptr, vx = nullptr, vr = nullptr;
   HYPRE_ParVector parb = nullptr, parx = nullptr, parr = nullptr;
   std::unique_ptr<CompositeFAC<D>> fac;  // Preconditioner::fac
+  std::unique_ptr<CsrOperator> op;       // the product of the Krylov solvers and of fac's residuals
   HYPRE_Solver krylov = nullptr, amg = nullptr;
   bool jacobi = false;  // diagonal scaling instead of BoomerAMG (CompositePoissonOptions::preconditioner)
   std::unique_ptr<CellPoisson<D>> level_solver;  // one level with level_pfmg
@@ -377,6 +379,11 @@ HYPRE_Int CompositePoisson<D>::Impl::fac_solve(HYPRE_Solver solver, HYPRE_ParCSR
   const std::size_t n = s.vol.size();
   s.fac->apply(bd, xd, [&](const double*, double* out) {
     // out = b − A x: x is the correction being built (apply writes into x's data).
+    if (s.op) {
+      std::copy(bd, bd + n, out);
+      s.op->apply(-1.0, xd, 1.0, out);
+      return;
+    }
     HYPRE_ParVectorCopy(b, s.parr);
     HYPRE_ParCSRMatrixMatvec(-1.0, A, x, 1.0, s.parr);
     const double* rd = data(s.parr);
@@ -466,9 +473,11 @@ void CompositePoisson<D>::Impl::create_krylov(HYPRE_PtrToParSolverFcn pre_solve,
                                               HYPRE_PtrToParSolverFcn pre_setup) {
   using O = CompositePoissonOptions;
   HYPRE_Solver pre = jacobi ? nullptr : fac ? reinterpret_cast<HYPRE_Solver>(this) : amg;
+  // GMRES and BiCGSTAB multiply by the matrix through our own product (CsrOperator.h).
+  op = std::make_unique<CsrOperator>(parA);
   switch (opt.krylov) {
     case O::Krylov::gmres:
-      hypre_check(HYPRE_ParCSRGMRESCreate(comm.get(), &krylov), "HYPRE_ParCSRGMRESCreate");
+      krylov = CsrOperator::create_gmres();
       HYPRE_ParCSRGMRESSetKDim(krylov, opt.gmres_restart);
       HYPRE_ParCSRGMRESSetMaxIter(krylov, opt.max_iter);
       HYPRE_ParCSRGMRESSetTol(krylov, opt.rel_tol);
@@ -491,7 +500,7 @@ void CompositePoisson<D>::Impl::create_krylov(HYPRE_PtrToParSolverFcn pre_solve,
       hypre_check(HYPRE_ParCSRFlexGMRESSetup(krylov, parA, parb, parx), "HYPRE_ParCSRFlexGMRESSetup");
       break;
     case O::Krylov::bicgstab:
-      hypre_check(HYPRE_ParCSRBiCGSTABCreate(comm.get(), &krylov), "HYPRE_ParCSRBiCGSTABCreate");
+      krylov = CsrOperator::create_bicgstab();
       HYPRE_ParCSRBiCGSTABSetMaxIter(krylov, opt.max_iter);
       HYPRE_ParCSRBiCGSTABSetTol(krylov, opt.rel_tol);
       HYPRE_ParCSRBiCGSTABSetLogging(krylov, 1);
@@ -582,6 +591,7 @@ CompositePoisson<D>::~CompositePoisson() {
   if (s.vb) HYPRE_IJVectorDestroy(s.vb);
   if (s.vx) HYPRE_IJVectorDestroy(s.vx);
   if (s.vr) HYPRE_IJVectorDestroy(s.vr);
+  s.op.reset();  // before its matrix
   if (s.A) HYPRE_IJMatrixDestroy(s.A);
 }
 

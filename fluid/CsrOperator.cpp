@@ -1,0 +1,221 @@
+#include "fluid/CsrOperator.h"
+
+#include <_hypre_parcsr_ls.h>
+#include <_hypre_parcsr_mv.h>
+#include <krylov.h>
+
+#include <algorithm>
+#include <map>
+#include <mutex>
+#include <type_traits>
+#include <utility>
+
+#include "amr/Error.h"
+
+namespace valveflow::fluid {
+
+namespace {
+
+// The live operators by the address of their matrix, for the Krylov solvers' MatvecCreate(A, x).
+struct Registry {
+  std::mutex mutex;
+  std::map<const void*, const CsrOperator*> ops;
+};
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+double* local_data(void* v) {
+  return hypre_VectorData(hypre_ParVectorLocalVector(static_cast<hypre_ParVector*>(v)));
+}
+
+void* matvec_create(void* A, void* /*x*/) {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  const auto it = r.ops.find(A);
+  return it == r.ops.end() ? nullptr : const_cast<CsrOperator*>(it->second);
+}
+
+HYPRE_Int matvec(void* data, HYPRE_Complex alpha, void* A, void* x, HYPRE_Complex beta, void* y) {
+  if (!data) return hypre_ParKrylovMatvec(data, alpha, A, x, beta, y);
+  static_cast<const CsrOperator*>(data)->apply(alpha, local_data(x), beta, local_data(y));
+  return 0;
+}
+
+HYPRE_Int matvec_destroy(void*) { return 0; }
+
+}  // namespace
+
+CsrOperator::CsrOperator(HYPRE_ParCSRMatrix A) : A_(A) {
+  auto* M = reinterpret_cast<hypre_ParCSRMatrix*>(A);
+  const hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(M);
+  const hypre_CSRMatrix* o = hypre_ParCSRMatrixOffd(M);
+  n_ = static_cast<int>(hypre_CSRMatrixNumRows(d));
+  const auto copy = [&](const hypre_CSRMatrix* m, std::vector<int>& I, std::vector<int>& J,
+                        std::vector<double>& V) {
+    const HYPRE_Int* mi = hypre_CSRMatrixI(m);
+    const HYPRE_Int* mj = hypre_CSRMatrixJ(m);
+    const HYPRE_Complex* mv = hypre_CSRMatrixData(m);
+    I.assign(n_ + 1, 0);
+    if (!mi) return;  // an empty off-diagonal block
+    for (int r = 0; r <= n_; ++r) I[r] = static_cast<int>(mi[r]);
+    J.assign(mj, mj + I[n_]);
+    V.assign(mv, mv + I[n_]);
+  };
+  copy(d, di_, dj_, dv_);
+  copy(o, oi_, oj_, ov_);
+  find_runs();
+  const int ncols_offd = static_cast<int>(hypre_CSRMatrixNumCols(o));
+  if (ncols_offd > 0) {
+    if (!hypre_ParCSRMatrixCommPkg(M)) hypre_MatvecCommPkgCreate(M);
+    const hypre_ParCSRCommPkg* pkg = hypre_ParCSRMatrixCommPkg(M);
+    send_.resize(hypre_ParCSRCommPkgSendMapStart(pkg, hypre_ParCSRCommPkgNumSends(pkg)));
+    xo_.resize(ncols_offd);
+  }
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.ops[A_] = this;
+}
+
+void CsrOperator::find_runs() {
+  // The stencil of row r, if it is one: k symmetric pairs of offsets ±s_j (s_1 < s_2 < s_3) with equal
+  // coefficients around the diagonal, and no off-rank column.
+  const auto stencil = [&](int r, Run& w) {
+    const int m = di_[r + 1] - di_[r];
+    if (oi_[r + 1] != oi_[r] || (m != 5 && m != 7)) return false;
+    w.k = (m - 1) / 2;
+    std::pair<int, double> e[7];
+    for (int q = 0; q < m; ++q) e[q] = {dj_[di_[r] + q] - r, dv_[di_[r] + q]};
+    std::sort(e, e + m);
+    if (e[w.k].first != 0) return false;
+    w.c[0] = e[w.k].second;
+    for (int j = 1; j <= w.k; ++j) {
+      const auto &lo = e[w.k - j], &hi = e[w.k + j];
+      if (lo.first != -hi.first || lo.second != hi.second) return false;
+      w.s[j - 1] = hi.first;
+      w.c[j] = hi.second;
+    }
+    return true;
+  };
+  const auto same = [](const Run& a, const Run& b) {
+    if (a.k != b.k || a.c[0] != b.c[0]) return false;
+    for (int j = 0; j < a.k; ++j)
+      if (a.s[j] != b.s[j] || a.c[j + 1] != b.c[j + 1]) return false;
+    return true;
+  };
+  constexpr int kMinRun = 4;  // shorter runs go to the CSR loop
+  const auto close = [&](Run& w, int end) {
+    w.r1 = end;
+    if (w.r1 - w.r0 >= kMinRun) {
+      runs_.push_back(w);
+    } else {
+      for (int q = w.r0; q < w.r1; ++q) irregular_.push_back(q);
+    }
+  };
+  Run cur{};
+  bool open = false;
+  for (int r = 0; r < n_; ++r) {
+    Run w{};
+    w.r0 = r;
+    if (!stencil(r, w)) {
+      if (open) close(cur, r), open = false;
+      irregular_.push_back(r);
+      continue;
+    }
+    if (open && same(cur, w)) continue;
+    if (open) close(cur, r);
+    cur = w, open = true;
+  }
+  if (open) close(cur, n_);
+  std::sort(irregular_.begin(), irregular_.end());
+}
+
+CsrOperator::~CsrOperator() {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  const auto it = r.ops.find(A_);
+  if (it != r.ops.end() && it->second == this) r.ops.erase(it);
+}
+
+void CsrOperator::apply(double alpha, const double* x, double beta, double* y) const {
+  const bool offd = !xo_.empty();
+  if (offd) {
+    auto* M = reinterpret_cast<hypre_ParCSRMatrix*>(A_);
+    hypre_ParCSRCommPkg* pkg = hypre_ParCSRMatrixCommPkg(M);
+    const HYPRE_Int* elmts = hypre_ParCSRCommPkgSendMapElmts(pkg);
+    for (std::size_t j = 0; j < send_.size(); ++j) send_[j] = x[elmts[j]];
+    hypre_ParCSRCommHandle* handle = hypre_ParCSRCommHandleCreate(1, pkg, send_.data(), xo_.data());
+    hypre_ParCSRCommHandleDestroy(handle);
+  }
+  const int* di = di_.data();
+  const int* dj = dj_.data();
+  const double* dv = dv_.data();
+  // β = 0 must not read y (it may hold anything).
+  const auto stencils = [&](auto with_beta) {
+    for (const Run& w : runs_) {
+      const int s1 = w.s[0], s2 = w.s[1], s3 = w.k == 3 ? w.s[2] : 0;
+      const double c0 = w.c[0], c1 = w.c[1], c2 = w.c[2], c3 = w.k == 3 ? w.c[3] : 0.0;
+      const auto run = [&](auto three) {
+        for (int r = w.r0; r < w.r1; ++r) {
+          double s = c0 * x[r] + c1 * (x[r - s1] + x[r + s1]) + c2 * (x[r - s2] + x[r + s2]);
+          if constexpr (decltype(three)::value) s += c3 * (x[r - s3] + x[r + s3]);
+          if constexpr (decltype(with_beta)::value)
+            y[r] = alpha * s + beta * y[r];
+          else
+            y[r] = alpha * s;
+        }
+      };
+      if (w.k == 3)
+        run(std::true_type{});
+      else
+        run(std::false_type{});
+    }
+  };
+  const auto rows = [&](auto with_beta, auto with_offd) {
+    stencils(with_beta);
+    for (const int r : irregular_) {
+      double s = 0;
+      for (int k = di[r]; k < di[r + 1]; ++k) s += dv[k] * x[dj[k]];
+      if constexpr (decltype(with_offd)::value)
+        for (int k = oi_[r]; k < oi_[r + 1]; ++k) s += ov_[k] * xo_[oj_[k]];
+      if constexpr (decltype(with_beta)::value)
+        y[r] = alpha * s + beta * y[r];
+      else
+        y[r] = alpha * s;
+    }
+  };
+  using T = std::true_type;
+  using F = std::false_type;
+  if (beta != 0) {
+    if (offd)
+      rows(T{}, T{});
+    else
+      rows(T{}, F{});
+  } else {
+    if (offd)
+      rows(F{}, T{});
+    else
+      rows(F{}, F{});
+  }
+}
+
+HYPRE_Solver CsrOperator::create_gmres() {
+  hypre_GMRESFunctions* f = hypre_GMRESFunctionsCreate(
+      hypre_ParKrylovCAlloc, hypre_ParKrylovFree, hypre_ParKrylovCommInfo, hypre_ParKrylovCreateVector,
+      hypre_ParKrylovCreateVectorArray, hypre_ParKrylovDestroyVector, matvec_create, matvec, matvec_destroy,
+      hypre_ParKrylovInnerProd, hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector,
+      hypre_ParKrylovScaleVector, hypre_ParKrylovAxpy, hypre_ParKrylovIdentitySetup, hypre_ParKrylovIdentity);
+  return static_cast<HYPRE_Solver>(hypre_GMRESCreate(f));
+}
+
+HYPRE_Solver CsrOperator::create_bicgstab() {
+  hypre_BiCGSTABFunctions* f = hypre_BiCGSTABFunctionsCreate(
+      hypre_ParKrylovCreateVector, hypre_ParKrylovDestroyVector, matvec_create, matvec, matvec_destroy,
+      hypre_ParKrylovInnerProd, hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector,
+      hypre_ParKrylovScaleVector, hypre_ParKrylovAxpy, hypre_ParKrylovCommInfo, hypre_ParKrylovIdentitySetup,
+      hypre_ParKrylovIdentity);
+  return static_cast<HYPRE_Solver>(hypre_BiCGSTABCreate(f));
+}
+
+}  // namespace valveflow::fluid

@@ -1,0 +1,60 @@
+// CsrOperator: y = αAx + βy for an assembled hypre ParCSR matrix (the composite operators of
+// CompositePoisson), by our own loop over a copy of its local rows, and hypre's Krylov solvers (GMRES,
+// BiCGSTAB) that use it as their matrix–vector product through hypre's Krylov function tables
+// (krylov.h), everything else being hypre's ParCSR vector functions. hypre's host CSR product costs
+// about 46 instructions per row of the 2D composite matrices (2.26, callgrind: separate passes for β
+// and α and a generic multi-vector loop), which made it the largest single cost of a hierarchy step
+// (20 % of the instructions, docs/performance.md). This one finds the rows that are a constant-
+// coefficient stencil (most of them) and applies those as a stencil, the rest as CSR rows, in one pass
+// with α and β folded in.
+// Off-rank columns are fetched with the matrix's own communication package, as hypre's product does.
+#pragma once
+
+#include <HYPRE.h>
+#include <HYPRE_krylov.h>
+#include <HYPRE_parcsr_mv.h>
+
+#include <vector>
+
+namespace valveflow::fluid {
+
+class CsrOperator {
+ public:
+  // Copies A's local rows; hypre's Krylov solvers set up with A find this operator by A's address
+  // while it lives. A must outlive it and keep its values.
+  explicit CsrOperator(HYPRE_ParCSRMatrix A);
+  ~CsrOperator();
+  CsrOperator(const CsrOperator&) = delete;
+  CsrOperator& operator=(const CsrOperator&) = delete;
+
+  // y = αAx + βy on this rank's rows (x and y local arrays of A's row partition). Collective when A
+  // has off-rank columns.
+  void apply(double alpha, const double* x, double beta, double* y) const;
+
+  // A GMRES or BiCGSTAB solver (to be used with the HYPRE_ParCSRGMRES* / HYPRE_ParCSRBiCGSTAB*
+  // setters, Setup, Solve and Destroy) whose matrix–vector product is the CsrOperator of the matrix
+  // it is set up with, or hypre's when there is none.
+  static HYPRE_Solver create_gmres();
+  static HYPRE_Solver create_bicgstab();
+
+ private:
+  void find_runs();
+  // Rows [r0, r1) that are one constant-coefficient stencil: c[0] x_r + Σ_j c[j] (x_{r−s_j} + x_{r+s_j}),
+  // j = 1..k (k = 2 in 2D, 3 in 3D): the interior of every box region, run by a loop the compiler
+  // vectorises; the other rows (next to box edges, coarse–fine and physical boundaries, off-rank
+  // columns) by the CSR loop.
+  struct Run {
+    int r0, r1, k;
+    int s[3];
+    double c[4];
+  };
+  HYPRE_ParCSRMatrix A_;
+  int n_ = 0;
+  std::vector<Run> runs_;
+  std::vector<int> irregular_;  // rows not in a run, increasing
+  std::vector<int> di_, dj_, oi_, oj_;
+  std::vector<double> dv_, ov_;
+  mutable std::vector<double> send_, xo_;  // the values sent to other ranks; the off-rank columns
+};
+
+}  // namespace valveflow::fluid

@@ -1,0 +1,182 @@
+// The cases of test_csr_operator.cpp (1 rank) and mpi_test_csr_operator.cpp (2 ranks): CsrOperator's
+// y = αAx + βy against hypre's ParCSR product, for a matrix whose rows are partly constant-coefficient
+// stencils (runs, 5- and 7-point), partly irregular (other patterns, unequal pairs, short runs), with
+// columns on the other rank when there are two; and a GMRES and a BiCGSTAB solve through it that
+// reach their tolerance in hypre's own iteration counts (to one: the sums run in another order).
+#pragma once
+
+#include <HYPRE.h>
+#include <HYPRE_IJ_mv.h>
+#include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_mv.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "amr/Comm.h"
+#include "fluid/CsrOperator.h"
+#include "hypre_env.h"
+
+namespace valveflow::fluid::testing {
+
+struct TestMatrix {
+  HYPRE_IJMatrix A = nullptr;
+  HYPRE_IJVector x = nullptr, y = nullptr;
+  HYPRE_ParCSRMatrix parA = nullptr;
+  HYPRE_ParVector parx = nullptr, pary = nullptr;
+  int ilower = 0, n = 0;
+  ~TestMatrix() {
+    HYPRE_IJMatrixDestroy(A);
+    HYPRE_IJVectorDestroy(x);
+    HYPRE_IJVectorDestroy(y);
+  }
+};
+
+// N global rows over the ranks in equal blocks. Row r: in blocks of 3 of every 8 rows irregular
+// (random columns and values), else a stencil with strides 1, s1 (and s2 when k = 3); every row
+// diagonally dominant, whose coefficients change every 40 rows (so that runs end); out-of-range columns dropped
+// (those rows become irregular).
+inline void build(TestMatrix& m, int N, int k, int s1, int s2, const Comm& comm) {
+  const int per = N / comm.size();
+  m.ilower = comm.rank() * per;
+  m.n = comm.rank() == comm.size() - 1 ? N - m.ilower : per;
+  const int iupper = m.ilower + m.n - 1;
+  HYPRE_IJMatrixCreate(comm.get(), m.ilower, iupper, m.ilower, iupper, &m.A);
+  HYPRE_IJMatrixSetObjectType(m.A, HYPRE_PARCSR);
+  HYPRE_IJMatrixInitialize(m.A);
+  std::mt19937 rng(7 + comm.rank());
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<int> col(0, N - 1);
+  for (int r = m.ilower; r <= iupper; ++r) {
+    std::vector<HYPRE_BigInt> cols;
+    std::vector<double> vals;
+    if (r % 8 < 3) {
+      cols = {r, col(rng), col(rng), col(rng)};
+      std::sort(cols.begin() + 1, cols.end());
+      cols.erase(std::unique(cols.begin() + 1, cols.end()), cols.end());
+      cols.erase(std::remove(cols.begin() + 1, cols.end(), r), cols.end());
+      for (std::size_t q = 0; q < cols.size(); ++q) vals.push_back(q == 0 ? 8.0 : u(rng));
+    } else {
+      const double c = 1.0 + (r / 40) % 3;
+      const int s[3] = {1, s1, s2};
+      cols.push_back(r), vals.push_back(2.6 * k * c + 1);
+      for (int j = 0; j < k; ++j)
+        for (int sg : {-1, 1}) {
+          const int q = r + sg * s[j];
+          if (q >= 0 && q < N) cols.push_back(q), vals.push_back(-c * (1 + 0.1 * j));
+        }
+    }
+    HYPRE_Int nc = static_cast<HYPRE_Int>(cols.size());
+    HYPRE_BigInt row = r;
+    HYPRE_IJMatrixSetValues(m.A, 1, &nc, &row, cols.data(), vals.data());
+  }
+  HYPRE_IJMatrixAssemble(m.A);
+  HYPRE_IJMatrixGetObject(m.A, reinterpret_cast<void**>(&m.parA));
+  for (HYPRE_IJVector* v : {&m.x, &m.y}) {
+    HYPRE_IJVectorCreate(comm.get(), m.ilower, iupper, v);
+    HYPRE_IJVectorSetObjectType(*v, HYPRE_PARCSR);
+    HYPRE_IJVectorInitialize(*v);
+    HYPRE_IJVectorAssemble(*v);
+  }
+  HYPRE_IJVectorGetObject(m.x, reinterpret_cast<void**>(&m.parx));
+  HYPRE_IJVectorGetObject(m.y, reinterpret_cast<void**>(&m.pary));
+}
+
+inline double* local(HYPRE_ParVector v) {
+  return hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(v)));
+}
+
+inline void expect_same_product(int N, int k, int s1, int s2) {
+  const Comm comm;
+  TestMatrix m;
+  build(m, N, k, s1, s2, comm);
+  CsrOperator op(m.parA);
+  std::mt19937 rng(3 + comm.rank());
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> x(m.n), y0(m.n), mine(m.n);
+  for (auto& v : x) v = u(rng);
+  for (auto& v : y0) v = u(rng);
+  for (const auto& [alpha, beta] : {std::pair{1.0, 0.0}, std::pair{-1.0, 1.0}, std::pair{0.5, 2.0}}) {
+    std::copy(x.begin(), x.end(), local(m.parx));
+    std::copy(y0.begin(), y0.end(), local(m.pary));
+    HYPRE_ParCSRMatrixMatvec(alpha, m.parA, m.parx, beta, m.pary);
+    mine = y0;
+    if (beta == 0) std::fill(mine.begin(), mine.end(), NAN);  // β = 0 must not read y
+    op.apply(alpha, x.data(), beta, mine.data());
+    double err = 0, scale = 0;
+    for (int r = 0; r < m.n; ++r) {
+      err = std::max(err, std::abs(mine[r] - local(m.pary)[r]));
+      scale = std::max(scale, std::abs(local(m.pary)[r]));
+    }
+    EXPECT_LE(comm.max(err), 1e-14 * comm.max(scale)) << "alpha " << alpha << " beta " << beta << " k " << k;
+  }
+}
+
+// GMRES and BiCGSTAB with diagonal scaling through the operator and through hypre's own product: the
+// same iterations and solutions to round-off.
+inline void expect_same_solves(int N, int k, int s1, int s2) {
+  const Comm comm;
+  for (int method = 0; method < 2; ++method) {
+    std::vector<double> sol[2];
+    int its[2] = {0, 0};
+    for (int ours = 0; ours < 2; ++ours) {
+      TestMatrix m;
+      build(m, N, k, s1, s2, comm);
+      std::unique_ptr<CsrOperator> op;
+      if (ours) op = std::make_unique<CsrOperator>(m.parA);
+      HYPRE_Solver s = nullptr;
+      if (method == 0) {
+        if (ours)
+          s = CsrOperator::create_gmres();
+        else
+          HYPRE_ParCSRGMRESCreate(comm.get(), &s);
+        HYPRE_ParCSRGMRESSetTol(s, 1e-10);
+        HYPRE_ParCSRGMRESSetMaxIter(s, 200);
+        HYPRE_ParCSRGMRESSetKDim(s, 50);
+        HYPRE_ParCSRGMRESSetPrecond(s, HYPRE_ParCSRDiagScale, HYPRE_ParCSRDiagScaleSetup, nullptr);
+      } else {
+        if (ours)
+          s = CsrOperator::create_bicgstab();
+        else
+          HYPRE_ParCSRBiCGSTABCreate(comm.get(), &s);
+        HYPRE_ParCSRBiCGSTABSetTol(s, 1e-10);
+        HYPRE_ParCSRBiCGSTABSetMaxIter(s, 200);
+        HYPRE_ParCSRBiCGSTABSetPrecond(s, HYPRE_ParCSRDiagScale, HYPRE_ParCSRDiagScaleSetup, nullptr);
+      }
+      for (int r = 0; r < m.n; ++r) local(m.pary)[r] = std::sin(0.1 * (m.ilower + r));  // b
+      std::fill(local(m.parx), local(m.parx) + m.n, 0.0);
+      HYPRE_Int it = 0;
+      double res = 1;
+      if (method == 0) {
+        HYPRE_ParCSRGMRESSetup(s, m.parA, m.pary, m.parx);
+        HYPRE_ParCSRGMRESSolve(s, m.parA, m.pary, m.parx);
+        HYPRE_ParCSRGMRESGetNumIterations(s, &it);
+        HYPRE_ParCSRGMRESGetFinalRelativeResidualNorm(s, &res);
+        HYPRE_ParCSRGMRESDestroy(s);
+      } else {
+        HYPRE_ParCSRBiCGSTABSetup(s, m.parA, m.pary, m.parx);
+        HYPRE_ParCSRBiCGSTABSolve(s, m.parA, m.pary, m.parx);
+        HYPRE_ParCSRBiCGSTABGetNumIterations(s, &it);
+        HYPRE_ParCSRBiCGSTABGetFinalRelativeResidualNorm(s, &res);
+        HYPRE_ParCSRBiCGSTABDestroy(s);
+      }
+      EXPECT_LE(res, 1e-10) << (method == 0 ? "GMRES" : "BiCGSTAB") << (ours ? " ours" : " hypre's");
+      its[ours] = it;
+      sol[ours].assign(local(m.parx), local(m.parx) + m.n);
+    }
+    // The sums run in another order (the stencil rows), so round-off may move the last iteration.
+    EXPECT_LE(std::abs(its[0] - its[1]), 1) << (method == 0 ? "GMRES" : "BiCGSTAB");
+    EXPECT_GT(its[1], 3);
+    double d = 0, scale = 0;
+    for (int r = 0; r < static_cast<int>(sol[0].size()); ++r) {
+      d = std::max(d, std::abs(sol[0][r] - sol[1][r]));
+      scale = std::max(scale, std::abs(sol[0][r]));
+    }
+    EXPECT_LE(comm.max(d), 1e-9 * comm.max(scale)) << (method == 0 ? "GMRES" : "BiCGSTAB");
+  }
+}
+
+}  // namespace valveflow::fluid::testing

@@ -1,0 +1,14 @@
+// CsrOperator (fluid/CsrOperator.h) on two ranks (columns on the other rank): the product and the Krylov
+// solves through it are hypre's (csr_operator_cases.h).
+#include "csr_operator_cases.h"
+
+using namespace valveflow::fluid::testing;
+
+TEST(CsrOperatorTwoRanks, TheProductIsHypresIn2DAnd3DStencils) {
+  expect_same_product(4000, 2, 37, 0);
+  expect_same_product(6000, 3, 23, 23 * 19);
+}
+
+TEST(CsrOperatorTwoRanks, GmresAndBicgstabThroughItTakeHypresIterations) {
+  expect_same_solves(3000, 2, 41, 0);
+}
