@@ -9,8 +9,9 @@ namespace valveflow::fluid {
 
 template <int D>
 CompositeFAC<D>::CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc,
-                              double time, std::vector<Row> rows, bool singular)
-    : h_(&h), rows_(std::move(rows)), singular_(singular) {
+                              double time, std::vector<Row> rows, bool singular, int ratio4_passes)
+    : h_(&h), rows_(std::move(rows)), singular_(singular), ratio4_passes_(ratio4_passes) {
+  if (ratio4_passes < 1) throw Error("CompositeFAC: ratio4_passes must be at least 1");
   // Red–black Gauss–Seidel, no pre- and 3 post-smoothing sweeps per PFMG level (IBAMR's FAC
   // defaults): 10–11 GMRES iterations to 1e-10 on 2 and 3 levels, 2D and 3D, against 13–17 with one
   // Jacobi sweep each way (docs/performance.md, "Composite multigrid").
@@ -74,7 +75,7 @@ void CompositeFAC<D>::apply(const double* b, double* e, const Residual& residual
   std::fill(e, e + rows_.size(), 0.0);
   correct(0, b, e);
   for (int k = 1; k <= L; ++k)
-    for (int pass = 0; pass < (h_->ratio(k) == 4 ? 2 : 1); ++pass) {
+    for (int pass = 0; pass < (h_->ratio(k) == 4 ? ratio4_passes_ : 1); ++pass) {
       residual(e, res_.data());
       correct(k, res_.data(), e);
     }

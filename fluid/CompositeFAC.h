@@ -9,7 +9,10 @@
 //      below level 0 PFMG keeps coarsening, the level-0 correction is the coarse-grid solve),
 //   4. the correction added to the rows of level k and, interpolated (conservative quadratic), of
 //      every finer level;
-// a level refined by 4 from the one below takes steps 1–4 twice (11 instead of 15–17 iterations).
+// a level refined by 4 from the one below takes steps 1–4 `ratio4_passes` times: twice, 11 instead of
+// 15–17 GMRES iterations from a zero guess; but in the time step, warm-started, twice is 6 instead of 8
+// iterations of the MAC solve at 16 % more instructions for the whole step (2D 64² + ratio 4,
+// docs/performance.md), so the solves of the time step take it once.
 // Level k's solve sees a zero correction beyond its boxes; the composite residual of the next level
 // puts the coarse–fine coupling back. A second sweep from the finest level back down (a symmetric
 // cycle) was measured: 9 instead of 10–11 GMRES iterations at 1.4–1.9× the cost of each. Used as
@@ -43,7 +46,7 @@ class CompositeFAC {
   // rows: this rank's rows in the order of the composite vectors. `singular`: the composite problem
   // has a null space of constants (α = 0, no Dirichlet face). Collective.
   CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc, double time,
-               std::vector<Row> rows, bool singular);
+               std::vector<Row> rows, bool singular, int ratio4_passes = 1);
   ~CompositeFAC();
 
   // e = M⁻¹ b on this rank's rows (volume-scaled, as the composite matrix's rows). Collective.
@@ -55,6 +58,7 @@ class CompositeFAC {
   const amr::Hierarchy<D>* h_;
   std::vector<Row> rows_;
   bool singular_;
+  int ratio4_passes_;
   std::vector<std::unique_ptr<CellPoisson<D>>> level_;  // per level
   std::vector<amr::LevelData<D>> r_, p_;  // per level: restricted residual; correction (interpolated)
   std::vector<bool> covers_domain_;

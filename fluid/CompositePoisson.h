@@ -68,6 +68,10 @@ struct CompositePoissonOptions {
   double jacobi_max_condition = 8;
   Krylov jacobi_krylov = Krylov::bicgstab;
   bool composite_multigrid = true;  // what `automatic` takes where it does not take Jacobi
+  // fac: how many times a level refined by 4 takes its multigrid step per application (CompositeFAC.h):
+  // 1 for the warm-started solves of a time step (16 % fewer instructions per step than 2), 2 for
+  // solves from a zero guess (11 instead of 15–17 iterations).
+  int fac_ratio4_passes = 1;
   // A hierarchy of one level is a uniform grid: with `level_pfmg` its solve is CellPoisson's (hypre
   // Struct PCG with a PFMG V-cycle, or diagonal scaling when κ ≤ level_jacobi_max_condition), the
   // solver of a uniform grid, 3–8× cheaper per iteration than BoomerAMG on the same matrix; the

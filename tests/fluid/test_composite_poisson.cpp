@@ -342,9 +342,10 @@ TEST(CompositePoisson, NonConvergenceThrowsWithResidualHistory) {
 }
 
 namespace {
-CompositePoissonOptions fac_options() {
+CompositePoissonOptions fac_options(int ratio4_passes = 2) {
   CompositePoissonOptions o;
   o.preconditioner = CompositePoissonOptions::Preconditioner::fac;
+  o.fac_ratio4_passes = ratio4_passes;
   return o;
 }
 }  // namespace
@@ -352,7 +353,8 @@ CompositePoissonOptions fac_options() {
 TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests) {
   // 2 and 3 levels, ratios 2 and 4, Dirichlet and periodic (singular), 2D and 3D: the solution of the
   // FAC-preconditioned solve is the BoomerAMG one to the tolerance, satisfies the matrix-free operator,
-  // and takes at most 12 iterations (measured 8–11; BoomerAMG 7–8).
+  // and takes at most 12 iterations with two passes over a level of ratio 4 (measured 8–11; BoomerAMG
+  // 7–8), at most 18 with one (the time step's setting, measured 14–17).
   struct Case {
     int levels;
     std::vector<int> ratios;
@@ -369,6 +371,9 @@ TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests)
     EXPECT_NEAR(f.err, a.err, 1e-8 * a.err + 1e-12);
     EXPECT_LT(f.residual, 1e-10 * std::sqrt(static_cast<double>(f.unknowns)) * std::pow(16.0, 2));
     EXPECT_LE(f.iterations, 12);
+    const Result g = solve_manufactured(c, 2, fac_options(1));
+    EXPECT_NEAR(g.err, a.err, 1e-8 * a.err + 1e-12);
+    EXPECT_LE(g.iterations, k.ratios == std::vector<int>{2} ? 12 : 18);
   }
   for (const Case& k : {Case{2, {2}, false}, Case{2, {4}, true}}) {
     const Config<3> c = hierarchy_config<3>(k.levels, k.ratios, k.periodic);
@@ -377,6 +382,9 @@ TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests)
                 k.ratios[0], k.periodic ? "periodic" : "Dirichlet", a.iterations, f.iterations, a.err, f.err);
     EXPECT_NEAR(f.err, a.err, 1e-8 * a.err + 1e-12);
     EXPECT_LE(f.iterations, 12);
+    const Result g = solve_manufactured(c, 2, fac_options(1));
+    EXPECT_NEAR(g.err, a.err, 1e-8 * a.err + 1e-12);
+    EXPECT_LE(g.iterations, k.ratios == std::vector<int>{2} ? 12 : 18);
   }
 }
 
