@@ -28,11 +28,13 @@ std::vector<KeyDecl> structure_keys() {
       string_key(
           "structure.kind", "",
           "an immersed structure: ellipse (2D membrane), ellipsoid (3D membrane), thick_ellipse (2D shell "
-          "of finite thickness), fiber (a straight elastic fiber), ibamr_files, structure_file (valveflow's "
+          "of finite thickness), fiber (a straight elastic fiber), wall (2D: a channel wall y = f(x), "
+          "straight or curved, at rest in its shape), ibamr_files, structure_file (valveflow's "
           "HDF5 "
           "format); empty: none. "
           "[[structure]] tables give several")
-          .one_of({"", "ellipse", "ellipsoid", "thick_ellipse", "fiber", "ibamr_files", "structure_file"}),
+          .one_of({"", "ellipse", "ellipsoid", "thick_ellipse", "fiber", "wall", "ibamr_files",
+                   "structure_file"}),
       string_key("structure.name", "membrane",
                  "the structure's name (prefix of its time-series columns; unique in the scene)"),
       doubles_key("structure.center", {0.5, 0.5, 0.5}, "cm", "ellipse, ellipsoid, thick_ellipse: centre")
@@ -40,10 +42,9 @@ std::vector<KeyDecl> structure_keys() {
       doubles_key("structure.semi_axes", {0.25, 0.25, 0.25}, "cm",
                   "ellipse, ellipsoid, thick_ellipse: semi-axes along x, y (z) (of the mid-surface)")
           .axis(),
-      int_key(
-          "structure.nodes", 0, "-",
-          "ellipse, ellipsoid, thick_ellipse (per layer), fiber: number of nodes; 0: spaced half a finest "
-          "cell on the circle (sphere) of the same area (volume), or along the fiber")
+      int_key("structure.nodes", 0, "-",
+              "ellipse, ellipsoid, thick_ellipse (per layer), fiber, wall: number of nodes; 0: spaced half a "
+              "finest cell on the circle (sphere) of the same area (volume), or along the fiber or wall")
           .in(Range::at_least(0)),
       double_key(
           "structure.tension", 1.0, "dyn/cm",
@@ -57,15 +58,21 @@ std::vector<KeyDecl> structure_keys() {
       int_key("structure.layers", 4, "-",
               "thick_ellipse: rings across the thickness (tension density σ₀(1 + cos 2πρ/w)/2)")
           .in(Range::at_least(1)),
-      doubles_key("structure.start", {0.5, 0.0, 0.5}, "cm", "fiber: first node").axis(),
-      doubles_key("structure.end", {0.5, 0.5, 0.5}, "cm", "fiber: last node").axis(),
+      doubles_key("structure.start", {0.5, 0.0, 0.5}, "cm", "fiber: first node; wall: its x from start[0]")
+          .axis(),
+      doubles_key("structure.end", {0.5, 0.5, 0.5}, "cm", "fiber: last node; wall: its x to end[0]").axis(),
+      string_key(
+          "structure.wall", "",
+          "wall: the formula y(x) of the wall (in x and the [constants]), e.g. \"0.1 + 0.05*sin(pi*x)\"; "
+          "its nodes are equally spaced along the arc, its springs and beams at rest in that shape"),
       double_key("structure.stretch_stiffness", 1.0, "dyn",
-                 "fiber: K_s of ½K_s∫(|X′| − 1)² (linear springs, their spacing as rest length)")
+                 "fiber, wall: K_s of ½K_s∫(|X′| − 1)² (linear springs, their spacing as rest length)")
           .in(Range::above(0)),
-      double_key("structure.bend_stiffness", 0.0, "dyn cm²", "fiber: K_b of ½K_b∫|X″|² (beams); 0: none")
+      double_key("structure.bend_stiffness", 0.0, "dyn cm²",
+                 "fiber, wall: K_b of ½K_b∫|X″|² (beams); 0: none")
           .in(Range::at_least(0)),
       string_key("structure.anchor", "none",
-                 "fiber: anchored ends (they stay put and neither spread nor interpolate)")
+                 "fiber, wall: anchored ends (they stay put and neither spread nor interpolate)")
           .one_of({"none", "start", "end", "both"}),
       double_key("structure.target_stiffness", 0.0, "dyn/cm",
                  "every node not anchored is also a target point of this stiffness at its first position "
@@ -159,6 +166,36 @@ Structure<D> build(const Keys& k, double finest_dx) {
                           k.num("tension"));
       }
       s.families[0] = "membrane";
+    }
+  } else if (kind == "wall") {
+    if constexpr (D != 2) {
+      throw InputError(k.where("kind") + ": a wall y = f(x) is 2D; this scene is 3D");
+    } else {
+      if (k.str("wall").empty())
+        throw InputError(k.where("wall") +
+                         ": structure.kind = \"wall\" needs structure.wall, the formula y(x)");
+      const double x0 = k.nums("start")[0], x1 = k.nums("end")[0];
+      if (!(x1 > x0))
+        throw InputError(
+            fmt::format("{}: the wall runs in x from structure.start[0] = {} to structure.end[0] = {}, which "
+                        "must be larger",
+                        k.where("end"), x0, x1));
+      const auto f = std::make_shared<ScalarExpression<2>>(scalar_expression<2>(k.scene, k("wall")));
+      const auto y = [f](double x) { return (*f)({x, 0.0}, 0.0); };
+      int n = static_cast<int>(k.integer("nodes"));
+      if (n == 0) {
+        // half a finest cell apart along the arc
+        const auto P = graph_points(y, x0, x1, 256);
+        double L = 0;
+        for (std::size_t q = 1; q < P.size(); ++q)
+          L += std::hypot(P[q][0] - P[q - 1][0], P[q][1] - P[q - 1][1]);
+        n = 1 + static_cast<int>(std::ceil(L / (0.5 * finest_dx)));
+      }
+      if (n < 3) throw InputError(k.where("nodes") + ": a wall needs at least 3 nodes");
+      const std::string& a = k.str("anchor");
+      s = curved_fiber<2>(name, graph_points(y, x0, x1, n), k.num("stretch_stiffness"),
+                          k.num("bend_stiffness"), a == "start" || a == "both", a == "end" || a == "both");
+      s.families[0] = "wall";
     }
   } else if (kind == "fiber") {
     Vec<D> A{}, B{};

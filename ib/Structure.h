@@ -395,4 +395,60 @@ Structure<D> fiber(const std::string& name, Vec<D> A, Vec<D> B, int n, double Ks
   return s;
 }
 
+// A fiber through the given points (2D or 3D, at least 3), at rest in that shape: linear springs
+// between neighbours with their distance ℓ as rest length and stiffness K_s/ℓ, and beams about each
+// inner node of stiffness K_b/ℓ̄³ (ℓ̄ the mean of its two segments) whose reference curvature is the
+// points' own, X_next − 2X_mid + X_prev (3.71): a curved wall that resists stretching and bending
+// away from its shape. `anchor_start`, `anchor_end` anchor the end nodes.
+template <int D>
+Structure<D> curved_fiber(const std::string& name, const std::vector<Vec<D>>& X, double Ks, double Kb,
+                          bool anchor_start, bool anchor_end) {
+  Structure<D> s;
+  s.name = name;
+  s.X = X;
+  const int n = static_cast<int>(X.size());
+  const auto dist = [&](int a, int b) {
+    double L = 0;
+    for (int d = 0; d < D; ++d) L += (X[b][d] - X[a][d]) * (X[b][d] - X[a][d]);
+    return std::sqrt(L);
+  };
+  for (int q = 0; q + 1 < n; ++q) s.springs.push_back({q, q + 1, Ks / dist(q, q + 1), dist(q, q + 1)});
+  if (Kb > 0)
+    for (int q = 1; q + 1 < n; ++q) {
+      const double l = 0.5 * (dist(q - 1, q) + dist(q, q + 1));
+      Vec<D> C{};
+      for (int d = 0; d < D; ++d) C[d] = X[q + 1][d] - 2 * X[q][d] + X[q - 1][d];
+      s.beams.push_back({q - 1, q, q + 1, Kb / (l * l * l), C});
+    }
+  if (anchor_start) s.anchors.push_back(0);
+  if (anchor_end) s.anchors.push_back(n - 1);
+  return s;
+}
+
+// n points at equal arc length along the graph y = f(x), x from x0 to x1 (2D), found on a polyline of
+// 64 n segments: a channel wall.
+template <class F>
+std::vector<Vec<2>> graph_points(const F& f, double x0, double x1, int n) {
+  const int m = 64 * n;
+  std::vector<double> xs(m + 1), arc(m + 1, 0.0);
+  for (int i = 0; i <= m; ++i) xs[i] = x0 + (x1 - x0) * i / m;
+  double y_prev = f(xs[0]);
+  for (int i = 1; i <= m; ++i) {
+    const double y = f(xs[i]);
+    arc[i] = arc[i - 1] + std::hypot(xs[i] - xs[i - 1], y - y_prev);
+    y_prev = y;
+  }
+  std::vector<Vec<2>> X;
+  int i = 0;
+  for (int q = 0; q < n; ++q) {
+    const double target = arc[m] * q / (n - 1);
+    while (i + 1 < m && arc[i + 1] < target) ++i;
+    const double a =
+        arc[i + 1] > arc[i] ? std::clamp((target - arc[i]) / (arc[i + 1] - arc[i]), 0.0, 1.0) : 0.0;
+    const double x = q == n - 1 ? x1 : xs[i] + a * (xs[i + 1] - xs[i]);
+    X.push_back({x, f(x)});
+  }
+  return X;
+}
+
 }  // namespace valveflow::ib

@@ -71,7 +71,13 @@ TEST(IBScenes, BadStructureKeysAreInputErrorsNamingTheKey) {
         Case{"\"structure.semi_axes=[0.35]\"", "structure.semi_axes"},
         Case{"\"domain.periodic=[false,false]\" --set \"structure.center=[0.2, 0.5]\"", "outside the domain"},
         Case{"structure.kind=ibamr_files", "structure.files"},
-        Case{"structure.kind=ibamr_files --set structure.files=nothere", "nothere.vertex"}}) {
+        Case{"structure.kind=ibamr_files --set structure.files=nothere", "nothere.vertex"},
+        Case{"structure.kind=wall", "needs structure.wall"},
+        Case{"structure.kind=wall --set structure.wall=0.5 --set \"structure.end=[0.0, 0.5]\"",
+             "must be larger"},
+        Case{"structure.kind=wall --set \"structure.wall=0.5+sin(x\" --set \"structure.start=[0.1, 0]\" "
+             "--set \"structure.end=[0.9, 0]\"",
+             "structure.wall"}}) {
     for (const char* verb : {"check", "run"}) {
       std::string err;
       const std::string out = std::string(verb) == "run" ? " --out " + (dir / "out").string() : "";
@@ -475,4 +481,41 @@ TEST(IBScenes, TheExampleOfDocsIbMdRuns) {
   for (const char* k : {"flap_fiber_stretch_max", "body_area", "flux_plane_0"})
     EXPECT_FALSE(std::isnan(json_number(s, k))) << k;
   EXPECT_TRUE(std::filesystem::exists(dir / "a" / "structures" / "flap.h5"));
+}
+
+TEST(IBScenes, ACurvedWallNarrowsTheChannelAndCutsOffTheFluidUnderIt) {
+  // curved_channel_2d: the stenosis y = 0.3 sin²(πx/2) anchored at both ends and held by
+  // targets, against the same channel without it. At t = 0.3 the wall is where it was built
+  // (centroid to 1e-3 of a cell) and its elastic energy is small: it is at rest in its curved shape.
+  // Under it at x = 1 the flow is below 2 % of the flow over it (the fluid under it is closed in);
+  // the channel passes less than the open one, the same through both ends.
+  TempDir dir;
+  const std::string sets = "--set time.end=0.3 --set grid.n=32";
+  const std::string s = run_scene_summary("curved_channel_2d", sets, dir / "wall");
+  const std::string open =
+      run_scene_summary("curved_channel_2d", sets + " --set structure.kind=''", dir / "open");
+  const double h = 2.0 / 64;
+  // The centroid of the nodes of y = 0.3 sin²(πx/2), equally spaced along the arc on [0, 2]: x = 1
+  // by symmetry, y near the graph's mean 0.15 (measured 0.1478; flux under 9.3e-4 against 8.4e-2 over,
+  // out 0.0873 against 0.1237 open, energy 6.7e-5: the flow presses the wall into its targets).
+  const double cx = json_number(s, "wall_centroid_x"), cy = json_number(s, "wall_centroid_y");
+  std::printf("wall centroid (%.6f, %.6f), energy %.3e; flux under %.3e, over %.3e, out %.4f (open %.4f)\n",
+              cx, cy, json_number(s, "wall_energy"), json_number(s, "flux_plane_0"),
+              json_number(s, "flux_plane_1"), json_number(s, "flux_x_hi"), json_number(open, "flux_x_hi"));
+  EXPECT_NEAR(cx, 1.0, 1e-3 * h);  // symmetric about x = 1
+  EXPECT_GT(cy, 0.14);
+  EXPECT_LT(cy, 0.16);
+  EXPECT_LT(json_number(s, "wall_energy"), 1e-3);
+  EXPECT_LT(std::abs(json_number(s, "flux_plane_0")), 0.02 * json_number(s, "flux_plane_1"));
+  EXPECT_LT(json_number(s, "flux_x_hi"), 0.9 * json_number(open, "flux_x_hi"));
+  EXPECT_NEAR(json_number(s, "flux_x_lo"), json_number(s, "flux_x_hi"), 0.01 * json_number(s, "flux_x_hi"));
+  // A wall above the channel is refused before anything is written.
+  std::string err;
+  EXPECT_EQ(run_err(valveflow_exe + " run " + scenes +
+                        "curved_channel_2d.toml --set structure.wall=1.5 --out " + (dir / "bad").string(),
+                    dir / "e", err),
+            2)
+      << err;
+  EXPECT_NE(err.find("outside the domain"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
 }

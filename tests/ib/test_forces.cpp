@@ -4,6 +4,7 @@
 // by index works through IBAMR's files; the stretch records are per family.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -202,4 +203,33 @@ TEST(Forces, IbamrFilesCarryLawsBeamsAndDamping) {
   EXPECT_EQ(s.beams[1].C[1], -0.01);
   EXPECT_EQ(s.targets[0].damping, 0.1);
   expect_forces_are_minus_the_energy_gradient(s, 0.0);
+}
+
+TEST(Forces, ACurvedWallIsAtRestInItsShapeAndResistsLeavingIt) {
+  // The wall y = 0.3 + 0.1 sin 2πx on [0, 1]: equally spaced along the arc, no force and no energy
+  // in its own shape however stiff; displaced, its force is −∂E/∂X and pulls it back.
+  const auto f = [](double x) { return 0.3 + 0.1 * std::sin(2 * M_PI * x); };
+  const auto P = graph_points(f, 0.0, 1.0, 41);
+  ASSERT_EQ(P.size(), 41u);
+  EXPECT_EQ(P.front()[0], 0.0);
+  EXPECT_EQ(P.back()[0], 1.0);
+  std::vector<double> seg;
+  for (std::size_t q = 1; q < P.size(); ++q) {
+    EXPECT_NEAR(P[q][1], f(P[q][0]), 1e-15);
+    seg.push_back(std::hypot(P[q][0] - P[q - 1][0], P[q][1] - P[q - 1][1]));
+  }
+  const auto [lo, hi] = std::minmax_element(seg.begin(), seg.end());
+  EXPECT_LT(*hi / *lo - 1, 2e-3);  // equal arc length, to the resolution of the 64n-segment polyline
+  const Structure<2> s = curved_fiber<2>("wall", P, 50.0, 0.5, true, true);
+  s.check();
+  EXPECT_EQ(s.anchors.size(), 2u);
+  EXPECT_EQ(s.beams.size(), 39u);
+  double fmax = 0;
+  for (const auto& F : s.forces(s.X)) fmax = std::max({fmax, std::abs(F[0]), std::abs(F[1])});
+  EXPECT_LT(fmax, 1e-10);
+  EXPECT_LT(s.energy(s.X), 1e-20);
+  Structure<2> moved = s;
+  moved.X[20][1] += 0.01;
+  expect_forces_are_minus_the_energy_gradient(moved, 0.0);
+  EXPECT_LT(moved.forces(moved.X)[20][1], 0);  // back down
 }
