@@ -559,8 +559,10 @@ void INSHierarchyIntegrator<D>::mac_project(double t) {
     axpby(-1.0, div, 0, 0.0, div, 0, div, 0, 1);
   }
   // φ = 0 on traction faces; the face velocity on Dirichlet faces is the boundary velocity again after.
+  // Warm start: φ from the last MAC projection (in the checkpoints; the first step's from the initial
+  // projection), one GMRES or PCG iteration fewer than from zero (5 → 4.1 on a 2D hierarchy, 6 → 5.1
+  // on 256², docs/performance.md).
   bs_->set_phi_data(BoundaryState<D>::PhiData::zero, 0.0);
-  for (int l = 0; l < nl; ++l) fields_(phi_, l).fill(0.0);
   poisson().set_abs_tol(div_tol_);
   stats_.mac_iterations = poisson().solve(F(phi_), F(div_), t).iterations;
   {
