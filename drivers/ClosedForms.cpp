@@ -4,10 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
 
 #include "amr/Error.h"
+#include "amr/Registry.h"
 #include "drivers/BoundaryKeys.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneKeys.h"
@@ -94,30 +93,15 @@ ClosedFormInfo duct_info() {
   return c;
 }
 
-struct Registry {
-  std::mutex mutex;
-  std::map<std::string, ClosedFormInfo> forms;
-  Registry() { forms["duct"] = duct_info(); }
-};
-
-Registry& registry() {
-  static Registry r;
+Registry<ClosedFormInfo>& registry() {
+  static Registry<ClosedFormInfo> r([](auto& m) { m["duct"] = duct_info(); });
   return r;
 }
 
 const ClosedFormInfo& find_form(const Scene& scene, ClosedFormInfo& copy) {
   const std::string name = scene.get_string("flow.exact");
-  std::vector<std::string> names;
-  {
-    Registry& r = registry();
-    std::lock_guard<std::mutex> lock(r.mutex);
-    const auto it = r.forms.find(name);
-    if (it != r.forms.end()) {
-      copy = it->second;
-      return copy;
-    }
-    for (const auto& [n, i] : r.forms) names.push_back(n);
-  }
+  if (registry().find(name, copy)) return copy;
+  const std::vector<std::string> names = registry().names();
   const std::string near = suggest(name, names);
   throw InputError(fmt::format(
       "{}: flow.exact names '{}', which is no closed form{}; they are: {}", scene.where("flow.exact"), name,
@@ -126,19 +110,11 @@ const ClosedFormInfo& find_form(const Scene& scene, ClosedFormInfo& copy) {
 
 }  // namespace
 
-std::vector<ClosedFormInfo> closed_forms() {
-  Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  std::vector<ClosedFormInfo> v;
-  for (const auto& [n, i] : r.forms) v.push_back(i);
-  return v;
-}
+std::vector<ClosedFormInfo> closed_forms() { return registry().all(); }
 
 void register_closed_form(ClosedFormInfo info) {
-  Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
   const std::string name = info.name;
-  r.forms[name] = std::move(info);
+  registry().add(name, std::move(info));
 }
 
 void validate_closed_form(const Scene& scene) {

@@ -1,9 +1,7 @@
 #include "models/BoundaryModels.h"
 
-#include <map>
-#include <mutex>
-
 #include "amr/Error.h"
+#include "amr/Registry.h"
 
 namespace valveflow::models {
 
@@ -30,41 +28,22 @@ BoundaryModelInfo resistance_info() {
   return m;
 }
 
-struct Registry {
-  std::mutex mutex;
-  std::map<std::string, BoundaryModelInfo> models;
-  Registry() { models["resistance"] = resistance_info(); }
-};
-
-Registry& registry() {
-  static Registry r;
+Registry<BoundaryModelInfo>& registry() {
+  static Registry<BoundaryModelInfo> r([](auto& m) { m["resistance"] = resistance_info(); });
   return r;
 }
 
 }  // namespace
 
-std::vector<BoundaryModelInfo> boundary_models() {
-  Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  std::vector<BoundaryModelInfo> v;
-  for (const auto& [n, m] : r.models) v.push_back(m);
-  return v;
-}
+std::vector<BoundaryModelInfo> boundary_models() { return registry().all(); }
 
 bool find_boundary_model(const std::string& name, BoundaryModelInfo& out) {
-  Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  const auto it = r.models.find(name);
-  if (it == r.models.end()) return false;
-  out = it->second;
-  return true;
+  return registry().find(name, out);
 }
 
 void register_boundary_model(BoundaryModelInfo info) {
-  Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
   const std::string name = info.name;
-  r.models[name] = std::move(info);
+  registry().add(name, std::move(info));
 }
 
 }  // namespace valveflow::models
