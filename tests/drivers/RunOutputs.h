@@ -11,6 +11,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace valveflow::driver::testing {
 
@@ -83,6 +84,24 @@ inline int run_err(const std::string& command, const std::filesystem::path& err_
   const int rc = std::system((command + " > /dev/null 2> " + err_file.string()).c_str());
   err = slurp(err_file);
   return WEXITSTATUS(rc);
+}
+
+// `valveflow check` and `valveflow run` of drivers/scenes/SCENE.toml with `sets` (--set arguments,
+// the first --set included) both refuse it: exit code 2, a message containing every string of
+// `expect`, and no run directory (work/out) written.
+inline void expect_refused(const std::string& scene, const std::string& sets,
+                           const std::vector<std::string>& expect, const std::filesystem::path& work) {
+  const auto out = work / "out";
+  for (const char* verb : {"check", "run"}) {
+    std::string err;
+    const int rc = run_err(valveflow_exe + " " + verb + " " VALVEFLOW_SOURCE_DIR "/drivers/scenes/" + scene +
+                               ".toml " + sets + (std::string(verb) == "run" ? " --out " + out.string() : ""),
+                           work / "err", err);
+    EXPECT_EQ(rc, 2) << verb << " " << scene << " " << sets << ": " << err;
+    for (const std::string& e : expect)
+      EXPECT_NE(err.find(e), std::string::npos) << verb << " " << scene << " " << sets << ": " << err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out)) << scene << " " << sets;
 }
 
 }  // namespace valveflow::driver::testing

@@ -12,7 +12,6 @@
 
 namespace {
 using namespace valveflow::driver::testing;
-const std::string scenes = VALVEFLOW_SOURCE_DIR "/drivers/scenes/";
 }  // namespace
 
 TEST(BoundaryModelKeys, AResistanceOutletHasPressureRTimesItsOutflowAndRestartsBitForBit) {
@@ -47,16 +46,6 @@ TEST(BoundaryModelKeys, MisusedModelKeysAreInputErrorsNamingTheKeyAndNothingIsWr
         Case{"boundary.x_hi.pressure=3", "drop 'boundary.x_hi.pressure'"},
         Case{"boundary.x_lo.model_parameters=[1]", "names no model"},
         Case{"boundary.x_hi.kind=velocity --set boundary.x_hi.speed=1", "not \"velocity\""}}) {
-    const auto out = dir / "out";
-    std::string err;
-    for (const char* verb : {"check", "run"}) {
-      const int rc =
-          run_err(valveflow_exe + " " + verb + " " + scenes + "fluid_resistance_outlet_2d.toml --set " +
-                      k.set + (std::string(verb) == "run" ? " --out " + out.string() : ""),
-                  dir / "err", err);
-      EXPECT_EQ(rc, 2) << verb << " " << k.set << ": " << err;
-      EXPECT_NE(err.find(k.expect), std::string::npos) << verb << " " << k.set << ": " << err;
-    }
-    EXPECT_FALSE(std::filesystem::exists(out)) << k.set;
+    expect_refused("fluid_resistance_outlet_2d", "--set " + k.set, {k.expect}, dir.path());
   }
 }

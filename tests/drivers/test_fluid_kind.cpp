@@ -15,7 +15,6 @@
 
 namespace {
 using namespace valveflow::driver::testing;
-const std::string scenes = VALVEFLOW_SOURCE_DIR "/drivers/scenes/";
 
 void same_errors(const std::string& a, const std::string& b) {
   for (const char* f : {"u", "p"})
@@ -81,16 +80,7 @@ TEST(FluidKind, BadFormulasAreInputErrorsNamingTheKeyAndNothingIsWritten) {
         Case{"\"flow.diagnostics=['ghia']\"", "square cavity"},
         Case{"\"flow.diagnostics=['ghia']\" --set domain.periodic=[false,false] --set flow.speed=2.5",
              "Reynolds number"}}) {
-    const auto out = dir / "out";
-    std::string err;
-    for (const char* verb : {"check", "run"}) {
-      const int rc = run_err(valveflow_exe + " " + verb + " " + scenes + "fluid_taylor_green_2d.toml --set " +
-                                 k.set + (std::string(verb) == "run" ? " --out " + out.string() : ""),
-                             dir / "err", err);
-      EXPECT_EQ(rc, 2) << verb << " " << k.set << ": " << err;
-      EXPECT_NE(err.find(k.expect), std::string::npos) << verb << " " << k.set << ": " << err;
-    }
-    EXPECT_FALSE(std::filesystem::exists(out)) << k.set;
+    expect_refused("fluid_taylor_green_2d", "--set " + k.set, {k.expect}, dir.path());
   }
 }
 
@@ -175,25 +165,11 @@ TEST(FluidKind, TheAdvectedVortexAsFormulasGivesTheErrorsOfItsKind) {
 
 TEST(FluidKind, AClosedFormThatIsNotTheScenesFlowIsAnInputErrorNamingFlowExact) {
   TempDir dir;
-  struct Case {
-    std::string scene, set, expect;
-  };
-  for (const Case& k :
-       {Case{"fluid_duct_3d", "flow.exact=dcut", "did you mean 'duct'"},
-        Case{"fluid_taylor_green_2d", "flow.exact=duct --set flow.exact_u=[] --set flow.exact_p=''",
-             "3D flow"},
-        Case{"fluid_duct_3d", "boundary.x_hi.kind=wall --set flow.speed=1", "walls on the others"},
-        Case{"fluid_duct_3d", "\"flow.exact_u=['0', '0', '0']\"", "one or the other"}}) {
-    const auto out = dir / "out";
-    std::string err;
-    for (const char* verb : {"check", "run"}) {
-      const int rc = run_err(valveflow_exe + " " + verb + " " + scenes + k.scene + ".toml --set " + k.set +
-                                 (std::string(verb) == "run" ? " --out " + out.string() : ""),
-                             dir / "err", err);
-      EXPECT_EQ(rc, 2) << verb << " " << k.set << ": " << err;
-      EXPECT_NE(err.find(k.expect), std::string::npos) << verb << " " << k.set << ": " << err;
-      EXPECT_NE(err.find("flow.exact"), std::string::npos) << verb << " " << k.set << ": " << err;
-    }
-    EXPECT_FALSE(std::filesystem::exists(out)) << k.set;
-  }
+  expect_refused("fluid_duct_3d", "--set flow.exact=dcut", {"did you mean 'duct'", "flow.exact"}, dir.path());
+  expect_refused("fluid_taylor_green_2d", "--set flow.exact=duct --set flow.exact_u=[] --set flow.exact_p=''",
+                 {"3D flow", "flow.exact"}, dir.path());
+  expect_refused("fluid_duct_3d", "--set boundary.x_hi.kind=wall --set flow.speed=1",
+                 {"walls on the others", "flow.exact"}, dir.path());
+  expect_refused("fluid_duct_3d", "--set \"flow.exact_u=['0', '0', '0']\"",
+                 {"one or the other", "flow.exact"}, dir.path());
 }
