@@ -519,3 +519,21 @@ TEST(IBScenes, ACurvedWallNarrowsTheChannelAndCutsOffTheFluidUnderIt) {
   EXPECT_NE(err.find("outside the domain"), std::string::npos) << err;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
 }
+
+TEST(IBScenes, AFlapReadFromIbamrFilesWithBeamsAndAnchorsIsTheBuiltInFibersRunToTheBit) {
+  // regression_data/ibamr/flap14.{vertex,spring,beam,anchor}: the flap of flap_channel_2d written in
+  // IBAMR's formats (springs with law index 0, straight beams, the foot as an anchor point), values
+  // to 17 digits. Read back, it is the same structure: the same run, state_digest and all.
+  TempDir dir;
+  const std::string sets = "--set time.end=0.05";
+  const std::string a = run_scene_summary("flap_channel_2d", sets, dir / "a");
+  const std::string b =
+      run_scene_summary("flap_channel_2d",
+                        sets + " --set structure.kind=ibamr_files --set structure.files=" VALVEFLOW_SOURCE_DIR
+                               "/regression_data/ibamr/flap14",
+                        dir / "b");
+  EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
+  for (const char* k : {"flap_centroid_x", "flap_centroid_y", "flap_energy", "flux_plane_0"})
+    EXPECT_EQ(json_number(a, k), json_number(b, k)) << k;
+  EXPECT_GT(json_number(a, "flap_energy"), 0);
+}
