@@ -98,9 +98,10 @@ Registry<ClosedFormInfo>& registry() {
   return r;
 }
 
-const ClosedFormInfo& find_form(const Scene& scene, ClosedFormInfo& copy) {
+ClosedFormInfo find_form(const Scene& scene) {
   const std::string name = scene.get_string("flow.exact");
-  if (registry().find(name, copy)) return copy;
+  ClosedFormInfo found;
+  if (registry().find(name, found)) return found;
   const std::vector<std::string> names = registry().names();
   const std::string near = suggest(name, names);
   throw InputError(fmt::format(
@@ -118,8 +119,7 @@ void register_closed_form(ClosedFormInfo info) {
 }
 
 void validate_closed_form(const Scene& scene) {
-  ClosedFormInfo copy;
-  const ClosedFormInfo& c = find_form(scene, copy);
+  const ClosedFormInfo c = find_form(scene);
   if (c.dim != 0 && c.dim != scene.dim())
     throw InputError(fmt::format("{}: flow.exact = \"{}\" is a {}D flow; this scene has dim = {}",
                                  scene.where("flow.exact"), c.name, c.dim, scene.dim()));
@@ -134,8 +134,7 @@ void validate_closed_form(const Scene& scene) {
 template <int D>
 ClosedForm<D> scene_closed_form(const Scene& scene) {
   validate_closed_form(scene);
-  ClosedFormInfo copy;
-  const ClosedFormInfo& c = find_form(scene, copy);
+  const ClosedFormInfo c = find_form(scene);
   if constexpr (D == 2)
     return c.make2(scene);
   else
