@@ -11,9 +11,11 @@
 //   many     3D ellipsoid membranes of 10⁴ and 10⁵ nodes on 64³ (the IB share of a large structure).
 // Under mpiexec the rows are the slowest rank's.
 //
-//   bench_ib_step [steps]      default 8 timed steps, after 40 (2D), 4 (sphere) or 10 (3D shells)
-//                              untimed ones: from rest the first steps' solves need more iterations
-//                              (the change of u is large against u), which is not the cost of a run
+//   bench_ib_step [steps [case]]  default 8 timed steps, after 40 (2D), 4 (sphere) or 10 (3D shells)
+//                                 untimed ones: from rest the first steps' solves need more iterations
+//                                 (the change of u is large against u), which is not the cost of a run;
+//                                 case: ellipse64, ellipse256, ellipse_amr, sphere, shell1e4, shell1e5
+//                                 (default: all, in this order)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -103,6 +105,8 @@ int main(int argc, char** argv) {
   HypreSession hypre;
   const Comm comm;
   const int steps = argc > 1 ? std::atoi(argv[1]) : 8;
+  const std::string only = argc > 2 ? argv[2] : "";
+  const auto wanted = [&](const char* c) { return only.empty() || only == c; };
   if (comm.rank() == 0) {
     std::printf(
         "| case | ranks | grid | nodes | cells | Δt | ms per step | IB ms | IB share | its MAC / Helmholtz / "
@@ -111,13 +115,16 @@ int main(int argc, char** argv) {
     std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   }
   const auto ex1 = [] { return ellipse("membrane", {0.5, 0.5}, 0.35, 0.178571, 304, 1.0); };
-  row<2>("ellipse", 64, 1, 2, ex1(), 40, steps, comm);
-  row<2>("ellipse", 256, 1, 2, ex1(), 40, steps, comm);
-  row<2>("ellipse", 32, 3, 2, ex1(), 40, steps, comm);
-  row<3>("sphere", 8, 3, 4, ellipsoid("sphere", {0.5, 0.5, 0.5}, {0.25, 0.25, 0.25}, 362, 0.01), 4, steps,
-         comm);
-  row<3>("many", 64, 1, 2, ellipsoid("shell", {0.5, 0.5, 0.5}, {0.3, 0.25, 0.2}, 10000, 1.0), 10, steps,
-         comm);
-  row<3>("many", 64, 1, 2, ellipsoid("shell", {0.5, 0.5, 0.5}, {0.3, 0.25, 0.2}, 100000, 1.0), 10, steps,
-         comm);
+  if (wanted("ellipse64")) row<2>("ellipse", 64, 1, 2, ex1(), 40, steps, comm);
+  if (wanted("ellipse256")) row<2>("ellipse", 256, 1, 2, ex1(), 40, steps, comm);
+  if (wanted("ellipse_amr")) row<2>("ellipse", 32, 3, 2, ex1(), 40, steps, comm);
+  if (wanted("sphere"))
+    row<3>("sphere", 8, 3, 4, ellipsoid("sphere", {0.5, 0.5, 0.5}, {0.25, 0.25, 0.25}, 362, 0.01), 4, steps,
+           comm);
+  if (wanted("shell1e4"))
+    row<3>("shell", 64, 1, 2, ellipsoid("shell", {0.5, 0.5, 0.5}, {0.3, 0.25, 0.2}, 10000, 1.0), 10, steps,
+           comm);
+  if (wanted("shell1e5"))
+    row<3>("shell", 64, 1, 2, ellipsoid("shell", {0.5, 0.5, 0.5}, {0.3, 0.25, 0.2}, 100000, 1.0), 10, steps,
+           comm);
 }

@@ -223,14 +223,35 @@ VectorExpression<D>::VectorExpression(const std::vector<std::string>& texts,
     components_.emplace_back(texts[c], constants, fmt::format("{}[{}]", key, c), where);
 }
 
+std::map<std::string, double> formula_constants(const Scene& scene) {
+  std::map<std::string, double> c = scene.constants();
+  if (scene.get_string("scene") != "fluid") return c;
+  for (const std::string& name : fluid_constant_names())
+    if (c.count(name))
+      throw InputError(fmt::format(
+          "{}: constant '{}' is the fluid's own in every formula of a fluid scene (rho = fluid.rho, mu = "
+          "fluid.mu, nu = mu/rho); remove it and set fluid.{} instead",
+          scene.where("constants." + name), name, name == "nu" ? "mu" : name));
+  const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
+  c["rho"] = rho;
+  c["mu"] = mu;
+  c["nu"] = mu / rho;
+  return c;
+}
+
+const std::vector<std::string>& fluid_constant_names() {
+  static const std::vector<std::string> names = {"rho", "mu", "nu"};
+  return names;
+}
+
 template <int D>
 ScalarExpression<D> scalar_expression(const Scene& scene, const std::string& key) {
-  return ScalarExpression<D>(scene.get_string(key), scene.constants(), key, scene.where(key));
+  return ScalarExpression<D>(scene.get_string(key), formula_constants(scene), key, scene.where(key));
 }
 
 template <int D>
 VectorExpression<D> vector_expression(const Scene& scene, const std::string& key) {
-  return VectorExpression<D>(scene.get_strings(key), scene.constants(), key, scene.where(key));
+  return VectorExpression<D>(scene.get_strings(key), formula_constants(scene), key, scene.where(key));
 }
 
 template class ScalarExpression<2>;

@@ -73,7 +73,13 @@ class VectorExpression {
   std::vector<ScalarExpression<D>> components_;
 };
 
-// The formula of a string key of `scene`, with the scene's constants and the key's place.
+// The constants of the formulas of `scene`: its [constants] table and, in a scene of kind `fluid`, the
+// fluid's own rho = fluid.rho, mu = fluid.mu and nu = mu/rho, so that --set fluid.mu changes an exact
+// solution with the flow. A fluid scene whose [constants] names one of them is an InputError naming it.
+std::map<std::string, double> formula_constants(const Scene& scene);
+const std::vector<std::string>& fluid_constant_names();  // rho, mu, nu
+
+// The formula of a string key of `scene`, with formula_constants(scene) and the key's place.
 template <int D>
 ScalarExpression<D> scalar_expression(const Scene& scene, const std::string& key);
 // The formulas of an array-of-strings key of `scene` (D entries).

@@ -90,7 +90,8 @@ bool has_exact(const Scene& scene) {
 }
 
 // The modules of flow.diagnostics; without the key, "errors" when an exact solution is given.
-const std::vector<std::string> kDiagnostics = {"errors", "flux", "ghia", "kinetic_energy", "divergence"};
+const std::vector<std::string> kDiagnostics = {"errors",         "flux",       "ghia",    "centre_lines",
+                                               "kinetic_energy", "divergence", "z_mirror"};
 std::vector<std::string> diagnostics(const Scene& scene) {
   if (scene.is_set("flow.diagnostics")) return scene.get_strings("flow.diagnostics");
   if (has_exact(scene)) return {"errors"};
@@ -196,7 +197,13 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
       for (int side = 0; side < 2 && !S.geom.periodic[a]; ++side)
         ctx.summary().set_instrument("flux_" + face_name(a, side), ins->boundary_flux(a, side));
   if constexpr (D == 2)
-    if (wants("ghia")) ghia_comparison(ctx, *ins, reynolds(scene));
+    if (wants("ghia")) ghia_comparison(ctx, *ins, reynolds(scene), t);
+  if (wants("centre_lines")) {
+    const CentreLines cl = centre_lines<D>(ctx, *ins, t);
+    ctx.summary().set_instrument("centerline_u_min", *std::min_element(cl.uc.begin(), cl.uc.end()));
+  }
+  if constexpr (D == 3)
+    if (wants("z_mirror")) ctx.summary().set_instrument("z_mirror_asymmetry", z_mirror_asymmetry(*ins));
   if (wants("kinetic_energy")) ctx.summary().set_instrument("kinetic_energy", kinetic_energy<D>(*ins));
   if (scene.get_double("flow.steady_tol") > 0)
     ctx.summary().set_instrument("steady", change < scene.get_double("flow.steady_tol") ? 1.0 : 0.0);
@@ -251,10 +258,17 @@ void validate_fluid(const Scene& scene) {
           "{}: flow.diagnostics asks for \"errors\", which need the exact solution flow.exact_u or "
           "flow.exact",
           where));
+    const auto per = scene.get_bools("domain.periodic");
+    const bool walled = std::none_of(per.begin(), per.end(), [](auto p) { return p != 0; });
+    if (m == "centre_lines" && !walled)
+      throw InputError(fmt::format(
+          "{}: \"centre_lines\" samples the centre lines of a box with no periodic axis; this domain has one",
+          where));
+    if (m == "z_mirror" && scene.dim() != 3)
+      throw InputError(fmt::format(
+          "{}: \"z_mirror\" measures the symmetry about z = ½ of a 3D flow; dim is {}", where, scene.dim()));
     if (m == "ghia") {
       const auto lo = scene.get_doubles("domain.lo"), hi = scene.get_doubles("domain.hi");
-      const auto per = scene.get_bools("domain.periodic");
-      const bool walled = std::none_of(per.begin(), per.end(), [](auto p) { return p != 0; });
       if (scene.dim() != 2 || !walled ||
           std::abs((hi[0] - lo[0]) - (hi[1] - lo[1])) > 1e-12 * (hi[0] - lo[0]))
         throw InputError(fmt::format(
@@ -315,11 +329,15 @@ RunnerInfo fluid_runner() {
           "flow.speed", 0.0, "cm/s",
           "velocity scale of the time step from time.cfl; 0: max|flow.u| at t = 0 over the level-0 cells")
           .in(Range::at_least(0)),
-      strings_key("flow.diagnostics", {},
-                  "what summary.json reports: errors (against flow.exact_u, flow.exact_p), flux (through "
-                  "every non-periodic side: flux_x_lo, ...), ghia (2D square lid cavity at Re 100, 400 or "
-                  "1000: ghia_max_dev_u, ...), kinetic_energy, divergence (max_div_u, always reported); "
-                  "empty: errors when flow.exact_u is given"),
+      strings_key(
+          "flow.diagnostics", {},
+          "what summary.json reports: errors (against flow.exact_u, flow.exact_p), flux (through "
+          "every non-periodic side: flux_x_lo, ...), ghia (2D square lid cavity at Re 100, 400 or "
+          "1000: ghia_max_dev_u, ...), centre_lines (u along y and v along x through the middle of a walled "
+          "box: probe_u_vertical.csv, probe_v_horizontal.csv, centerline_u_min), kinetic_energy, "
+          "divergence (max_div_u, always reported), z_mirror (3D: z_mirror_asymmetry, the largest "
+          "departure from mirror symmetry about z = ½ relative to max|u|); "
+          "empty: errors when flow.exact_u is given"),
       double_key("flow.steady_tol", 0.0, "cm/s^2",
                  "stop when max|Δu|/Δt falls below this (0: run to time.end)")
           .in(Range::at_least(0)),

@@ -105,19 +105,17 @@ std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy(
 void validate_fluid_levels(const Scene& scene) {
   const std::int64_t levels = scene.get_int("amr.levels");
   if (levels <= 1) return;
-  const std::string own = scene.kind() + ".tag_vorticity";
   // Tags of the scene: vorticity, or an immersed structure (a fluid scene's structure.kind).
   const bool structure = scene.kind() == "fluid" && !scene.get_string("structure.kind").empty();
-  const bool tags =
-      scene.get_double("amr.tag_vorticity") > 0 || (find_key(own) && scene.get_double(own) > 0) || structure;
+  const bool tags = scene.get_double("amr.tag_vorticity") > 0 || structure;
   if (tags) return;
   int finest = 0;
   for (const RefineRegion& r : scene.refine_regions()) finest = std::max(finest, r.level);
   if (finest == 0)
     throw InputError(fmt::format(
-        "{}: amr.levels = {} needs the regions of amr.refine_boxes or vorticity tags (amr.tag_vorticity{}) "
+        "{}: amr.levels = {} needs the regions of amr.refine_boxes or vorticity tags (amr.tag_vorticity) "
         "to make its finer levels; neither is given",
-        scene.where("amr.levels"), levels, find_key(own) ? " or " + own : std::string()));
+        scene.where("amr.levels"), levels));
   if (finest < levels - 1)
     throw InputError(fmt::format(
         "{}: amr.levels = {} asks for levels up to {}, but amr.refine_boxes ({}) names regions up to "
@@ -210,8 +208,9 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   else
     run.plan_fixed(t_end, dt);
   const std::int64_t regrid_every = scene.get_int("amr.regrid_interval");
-  std::vector<std::string> columns = {"max_du_dt", "max_div_u", "kinetic_energy",
-                                      "levels",    "cells",     "step_wall_s"};
+  // iterations: the step's solver iterations, all stages (MAC, Helmholtz, projection, pressure).
+  std::vector<std::string> columns = {"max_du_dt", "max_div_u",   "kinetic_energy", "levels",
+                                      "cells",     "step_wall_s", "iterations"};
   columns.insert(columns.end(), extras.columns.begin(), extras.columns.end());
   TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, columns);
   const auto extra_values = [&] {
@@ -252,6 +251,7 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
         });
     change = ctx.comm().max(c) / run.dt();
     if (run.step() % ts_every == 0) {
+      const fluid::HierarchyStepStats& st = ins.stats();
       std::vector<double> row = {static_cast<double>(run.step()),
                                  run.t(),
                                  run.dt(),
@@ -260,7 +260,9 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
                                  kinetic_energy(ins),
                                  static_cast<double>(h.num_levels()),
                                  static_cast<double>(h.num_cells()),
-                                 wall};
+                                 wall,
+                                 static_cast<double>(st.mac_iterations + st.helmholtz_iterations +
+                                                     st.projection_iterations + st.pressure_iterations)};
       for (double v : extra_values()) row.push_back(v);
       ts.row(row);
     }

@@ -1,4 +1,4 @@
-// What the fluid scenes share (BoundaryScenes.cpp, Scenes3D.cpp, PeriodicFlow.h): the hierarchy — one
+// What the fluid scenes share (FluidKind.cpp, the fluid kind with or without structures): the hierarchy — one
 // level, or with amr.levels > 1 levels over amr.refine_boxes or vorticity tags — and the one
 // Navier–Stokes integrator on it (INSHierarchyIntegrator), the integrator options from the scene keys,
 // the time step, the stepping loop with its time series and summary, and error norms against an exact
@@ -47,7 +47,7 @@ std::unique_ptr<fluid::INSHierarchyIntegrator<D>> make_fluid_hierarchy(
 // The validation of amr.levels that every fluid kind shares (RunnerInfo::validate, so `valveflow
 // check` makes it too): with more than one level, each finer level comes from amr.refine_boxes (a
 // region names the finest level that must cover it; the coarser ones follow) or from vorticity tags
-// (amr.tag_vorticity, or the kind's own KIND.tag_vorticity); a level that neither gives is an
+// (amr.tag_vorticity) or from an immersed structure's tags; a level that neither gives is an
 // InputError naming amr.levels, never a level dropped in silence.
 void validate_fluid_levels(const Scene& scene);
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -11,6 +12,7 @@
 
 #include "amr/Error.h"
 #include "amr/PointSampler.h"
+#include "drivers/FluidScene.h"
 
 namespace valveflow::driver {
 
@@ -63,42 +65,76 @@ int ghia_column(double Re) {
   return -1;
 }
 
-void ghia_comparison(RunContext& ctx, const INSHierarchyIntegrator<2>& ins, double Re) {
-  const Geometry<2>& g = ins.hierarchy().geometry(0);
-  const double side = g.prob_hi[0] - g.prob_lo[0];
-  // Centre lines: u on x = ½ and v on y = ½, as the mean of the two cell columns/rows beside them
-  // (n even), with the wall values at the ends.
-  std::vector<double> yu{0.0}, uc{0.0}, xv{0.0}, vc{0.0};
-  // Sampled on the finest level there (PointSampler: linear between the two cells beside the
-  // line, their mean) at the cell centres of the finest spacing.
-  const Hierarchy<2>& h = ins.hierarchy();
-  const int nf = h.geometry(h.max_levels() - 1).domain.size(0);
-  std::vector<PointSampler<2>::Point> pts;
-  for (int k = 0; k < nf; ++k) {
-    const double s = (k + 0.5) / nf;
-    pts.push_back({g.prob_lo[0] + 0.5 * side, g.prob_lo[1] + s * side});
-    pts.push_back({g.prob_lo[0] + s * side, g.prob_lo[1] + 0.5 * side});
+template <int D>
+CentreLines centre_lines(RunContext& ctx, const INSHierarchyIntegrator<D>& ins, double t) {
+  const Geometry<D>& g = ins.hierarchy().geometry(0);
+  std::array<double, D> mid{};
+  for (int d = 0; d < D; ++d) mid[d] = g.prob_lo[d] + 0.5 * (g.prob_hi[d] - g.prob_lo[d]);
+  const double side_y = g.prob_hi[1] - g.prob_lo[1], side_x = g.prob_hi[0] - g.prob_lo[0];
+  const Hierarchy<D>& h = ins.hierarchy();
+  const IntVect<D> nf = h.geometry(h.max_levels() - 1).domain.sizes();
+  std::vector<typename PointSampler<D>::Point> pts;
+  for (int k = 0; k < nf[1]; ++k) {
+    std::array<double, D> p = mid;
+    p[1] = g.prob_lo[1] + (k + 0.5) / nf[1] * side_y;
+    pts.push_back(p);
   }
-  std::vector<const Level<2>*> levels;
-  std::vector<const LevelData<2>*> data;
+  for (int k = 0; k < nf[0]; ++k) {
+    std::array<double, D> p = mid;
+    p[0] = g.prob_lo[0] + (k + 0.5) / nf[0] * side_x;
+    pts.push_back(p);
+  }
+  std::vector<const Level<D>*> levels;
+  std::vector<const LevelData<D>*> data;
   for (int l = 0; l < h.num_levels(); ++l) {
     levels.push_back(&h.level(l));
     data.push_back(&ins.fields()(ins.velocity_field(), l));
   }
-  const std::vector<double> val = PointSampler<2>(levels, pts).sample(data, 0, 2);
-  for (int k = 0; k < nf; ++k) {
-    yu.push_back((k + 0.5) / nf), uc.push_back(val[(2 * k) * 2 + 0]);
-    xv.push_back((k + 0.5) / nf), vc.push_back(val[(2 * k + 1) * 2 + 1]);
-  }
-  yu.push_back(1.0), uc.push_back(1.0);
-  xv.push_back(1.0), vc.push_back(0.0);
+  const std::vector<double> val = PointSampler<D>(levels, pts).sample(data, 0, 2);
+  const auto wall = [&](int axis, int side, int c) {
+    std::array<double, D> x = mid;
+    x[axis] = side ? g.prob_hi[axis] : g.prob_lo[axis];
+    return ins.boundary().velocity(axis, side, x, c, t);
+  };
+  CentreLines cl;
+  cl.yu.push_back(0.0), cl.uc.push_back(wall(1, 0, 0));
+  for (int k = 0; k < nf[1]; ++k) cl.yu.push_back((k + 0.5) / nf[1]), cl.uc.push_back(val[2 * k]);
+  cl.yu.push_back(1.0), cl.uc.push_back(wall(1, 1, 0));
+  cl.xv.push_back(0.0), cl.vc.push_back(wall(0, 0, 1));
+  for (int k = 0; k < nf[0]; ++k)
+    cl.xv.push_back((k + 0.5) / nf[0]), cl.vc.push_back(val[2 * (nf[1] + k) + 1]);
+  cl.xv.push_back(1.0), cl.vc.push_back(wall(0, 1, 1));
   if (ctx.is_root()) {
     std::ofstream pu(ctx.out_dir() / "probe_u_vertical.csv"), pv(ctx.out_dir() / "probe_v_horizontal.csv");
     pu << "y,u\n";
-    for (std::size_t k = 0; k < yu.size(); ++k) pu << fmt::format("{:.6f},{:.8e}\n", yu[k], uc[k]);
+    for (std::size_t k = 0; k < cl.yu.size(); ++k) pu << fmt::format("{:.6f},{:.8e}\n", cl.yu[k], cl.uc[k]);
     pv << "x,v\n";
-    for (std::size_t k = 0; k < xv.size(); ++k) pv << fmt::format("{:.6f},{:.8e}\n", xv[k], vc[k]);
+    for (std::size_t k = 0; k < cl.xv.size(); ++k) pv << fmt::format("{:.6f},{:.8e}\n", cl.xv[k], cl.vc[k]);
   }
+  return cl;
+}
+
+double z_mirror_asymmetry(const INSHierarchyIntegrator<3>& ins) {
+  const Level<3>& level0 = ins.hierarchy().level(0);
+  const LevelData<3>& u0 = ins.fields()(ins.velocity_field(), 0);
+  const std::vector<double> u = gather_cells<3>(u0, 0, level0), v = gather_cells<3>(u0, 1, level0),
+                            w = gather_cells<3>(u0, 2, level0);
+  const IntVect<3> n = level0.geom.domain.sizes();
+  const auto idx = [&](int i, int j, int k) { return static_cast<std::size_t>((k * n[1] + j) * n[0] + i); };
+  double asym = 0, umax = 0;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        const std::size_t a = idx(i, j, k), b = idx(i, j, n[2] - 1 - k);
+        asym = std::max({asym, std::abs(u[a] - u[b]), std::abs(v[a] - v[b]), std::abs(w[a] + w[b])});
+        umax = std::max(umax, std::abs(u[a]));
+      }
+  return asym / std::max(umax, 1e-300);
+}
+
+void ghia_comparison(RunContext& ctx, const INSHierarchyIntegrator<2>& ins, double Re, double t) {
+  const CentreLines cl = centre_lines<2>(ctx, ins, t);
+  const std::vector<double>&yu = cl.yu, &uc = cl.uc, &xv = cl.xv, &vc = cl.vc;
   const int col = ghia_column(Re);
   if (col >= 0) {
     const GhiaTable gu = read_ghia("ghia1982_u_vertical_centerline.csv"),
@@ -129,5 +165,8 @@ void ghia_comparison(RunContext& ctx, const INSHierarchyIntegrator<2>& ins, doub
               du[0], du[1], dv[0], dv[1]);
   }
 }
+
+template CentreLines centre_lines<2>(RunContext&, const INSHierarchyIntegrator<2>&, double);
+template CentreLines centre_lines<3>(RunContext&, const INSHierarchyIntegrator<3>&, double);
 
 }  // namespace valveflow::driver

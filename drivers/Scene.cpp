@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <variant>
 
 #include "amr/Error.h"
 #include "drivers/BoundaryKeys.h"
@@ -307,6 +309,22 @@ void Scene::fill_defaults_and_validate() {
   if (!values_.count("scene")) {
     throw InputError(fmt::format("{}: missing key 'scene' (the scene kind, one of: {})", source_,
                                  fmt::join(kind_decl.choices, ", ")));
+  }
+  // The kinds that became scene files of the fluid kind: a file of one says where it went.
+  if (const Value& v = values_.at("scene").value; std::holds_alternative<std::string>(v)) {
+    static const std::map<std::string, std::string> retired = {
+        {"taylor_green", "taylor_green_2d.toml, taylor_green_2d_amr.toml or taylor_green_3d.toml"},
+        {"taylor_green_dirichlet", "taylor_green_dirichlet_2d.toml"},
+        {"advected_vortex", "advected_vortex_2d.toml"},
+        {"lid_cavity", "lid_cavity_2d.toml or lid_cavity_3d.toml"},
+        {"poiseuille_channel", "poiseuille_channel_2d.toml"},
+        {"poiseuille_pipe", "poiseuille_pipe_3d.toml"},
+        {"ethier_steinman", "ethier_steinman_3d.toml"}};
+    if (const auto it = retired.find(std::get<std::string>(v)); it != retired.end())
+      throw InputError(fmt::format(
+          "{}: scene kind '{}' is now a scene file of kind \"fluid\": start from drivers/scenes/{} (its "
+          "own keys became formulas and [constants]; docs/scenes.md, \"Former scene kinds\")",
+          at("scene"), it->first, it->second));
   }
   if (!values_.count("dim")) values_["dim"] = Entry{*find_key("dim")->def, ""};
   // Every key by its name in this scene: a repeated table's keys once per instance.

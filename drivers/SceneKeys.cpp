@@ -171,7 +171,7 @@ std::vector<KeyDecl> common_keys() {
           .in(Range::at_least(0)),
       double_key("amr.tag_vorticity", 0.0, "1/s",
                  "refine the cells where |vorticity| exceeds this (0: none), at the start and every "
-                 "amr.regrid_interval steps; the fluid scenes (taylor_green.tag_vorticity, when set, wins)")
+                 "amr.regrid_interval steps")
           .in(Range::at_least(0)),
       doubles_key("amr.refine_boxes", {}, "cm",
                   "fixed refined regions, flat: per region `level, lo..., hi...` (1 + 2*dim numbers)"),
@@ -404,8 +404,10 @@ std::string keys_markdown() {
       "defines one; the names are the scene's own, declared nowhere else, and `--set constants.NAME=VALUE`\n"
       "sets one or adds a new one. A name starts with a letter or `_` and holds only letters, digits and\n"
       "`_`; it may not be a variable of the formulas (`x`, `y`, `z`, `t`), a built-in constant (`pi`,\n"
-      "`_pi`, `_e`) or a function.\n\n"
-      "```toml\n[constants]\nnu = 0.01\nk = 6.283185307179586   # 2 pi\n```\n\n"
+      "`_pi`, `_e`) or a function. In a scene of kind `fluid` every formula also has the fluid's own\n"
+      "`rho` (fluid.rho), `mu` (fluid.mu) and `nu` (mu/rho), so that `--set fluid.mu=...` changes an exact\n"
+      "solution with the flow; the [constants] of a fluid scene may not name them.\n\n"
+      "```toml\n[constants]\nk = 6.283185307179586   # 2 pi\nU = 1.0\n```\n\n"
       "A formula is a string in muParser's syntax (muParser 2.3) of the variables `x`, `y`, `z` (3D only)\n"
       "and `t`, the constants and numbers, e.g. the Taylor–Green velocity\n"
       "`\"-cos(k*x)*sin(k*y)*exp(-2*k^2*nu*t)\"`: `+ - * / ^` (`^` binds tighter than a sign: `-k^2` is\n"
@@ -432,6 +434,27 @@ std::string keys_markdown() {
   for (const models::BoundaryModelInfo& m : models::boundary_models())
     md += fmt::format("- `{}` ({} regions; parameters {}): {}\n", m.name, m.regions,
                       fmt::join(m.parameters, ", "), m.doc);
+  md +=
+      "\n## Former scene kinds\n\n"
+      "The kinds `taylor_green`, `taylor_green_dirichlet`, `advected_vortex`, `lid_cavity`,\n"
+      "`poiseuille_channel`, `poiseuille_pipe` and `ethier_steinman` were C++ runners; their scene files in\n"
+      "drivers/scenes/ are now of kind `fluid`, with the same runs (the same state_digest, checked against\n"
+      "the numbers they gave in regression_data/scenes/). Their keys became:\n\n"
+      "| former key | now |\n|---|---|\n"
+      "| `taylor_green.wavenumber` | `constants.k` = 2π·wavenumber/side |\n"
+      "| `taylor_green.amplitude` | a factor in `flow.u`, `flow.exact_u` (and its square in `flow.exact_p`) "
+      "|\n"
+      "| `taylor_green.tag_vorticity`, `advected_vortex.tag_vorticity` | `amr.tag_vorticity` |\n"
+      "| `advected_vortex.swirl`, `.core`, `.center`, `.background` | `constants.W`, `s0`, `cx` and `cy`, "
+      "`Ux` and `Uy` |\n"
+      "| `cavity.reynolds` | `fluid.mu` = ρ·flow.speed·side/Re |\n"
+      "| `cavity.steady_tol`, `channel.steady_tol`, `pipe.steady_tol` | `flow.steady_tol` |\n"
+      "| `channel.pressure_drop` | `boundary.x_lo.pressure` (and `constants.G` = drop/length) |\n"
+      "| `ethier.a`, `ethier.d` | `constants.a`, `constants.d` |\n\n"
+      "and their instruments: `flux` → `flux_x_lo`; `flux_in`, `flux_out` → `flux_x_lo`, `flux_x_hi`;\n"
+      "`flux_rel_error` → |flux_x_lo − flux_exact| / flux_exact; `peak_velocity` and `flux_mid` → the\n"
+      "errors of u. A file that still names one of the\n"
+      "kinds is an input error that points to its scene file.\n";
   for (const auto& r : runners()) {
     md += fmt::format("\n## Scene kind `{}`\n\n{}\n", r.name, r.doc);
     std::vector<const KeyDecl*> keys;

@@ -92,14 +92,14 @@ inline StabilityResult taylor_green_at_cfl(int n, double cfl, std::int64_t steps
 inline StabilityResult cavity_at_cfl(int n, double cfl, std::int64_t steps) {
   return run_stability("lid_cavity_2d", steps,
                        "--set grid.n=" + std::to_string(n) + " --set time.cfl=" + std::to_string(cfl) +
-                           " --set time.end=1e6 --set cavity.reynolds=1000 --set cavity.steady_tol=1e-300");
+                           " --set time.end=1e6 --set fluid.mu=0.001 --set flow.steady_tol=1e-300");
 }
 
 inline void expect_taylor_green_stable(const StabilityResult& r, std::int64_t steps) {
   ASSERT_EQ(r.status, 0);
-  EXPECT_EQ(r.rows, static_cast<std::size_t>(steps) + 1);  // the initial row and one per step
+  EXPECT_EQ(r.rows, static_cast<std::size_t>(steps));  // one row per step
   EXPECT_TRUE(r.finite);
-  // The vortex only decays: its energy never exceeds the initial energy (to round-off).
+  // The vortex only decays: its energy never exceeds that after the first step (to round-off).
   EXPECT_LE(r.ke_max, r.ke0 * (1 + 1e-12));
   EXPECT_GT(r.ke_min, 0.0);
   // max|D·u| of the approximate projection (of cell-centred u, not the MAC-projected face velocity) is

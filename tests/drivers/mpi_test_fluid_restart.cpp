@@ -135,13 +135,13 @@ TEST(FluidRestart, TwoRankRestartOfTheCenteredCavityIsBitForBit) {
 TEST(FluidRestart, TwoRankRestartOfARegriddedHierarchyIsBitForBit) {
   expect_two_rank_restart_bit_for_bit(
       "taylor_green_2d_amr",
-      {"grid.n=16", "amr.refine_boxes=[]", "taylor_green.tag_vorticity=5", "amr.regrid_interval=3"});
+      {"grid.n=16", "amr.refine_boxes=[]", "amr.tag_vorticity=5", "amr.regrid_interval=3"});
 }
 
 TEST(FluidRestart, OneRankCheckpointContinuesOnTwoRanksWithinSolverTolerance) {
   // Measured relative differences: kinetic energy 0 and flux 0 (to 16 digits), max|Δu|/Δt 4.2e-16.
   expect_one_rank_checkpoint_continues("taylor_green_2d", tg, "kinetic_energy", 1e-12);
-  expect_one_rank_checkpoint_continues("poiseuille_channel_2d", channel, "flux", 1e-12);
+  expect_one_rank_checkpoint_continues("poiseuille_channel_2d", channel, "flux_x_lo", 1e-12);
   expect_one_rank_checkpoint_continues("lid_cavity_2d", cavity, "max_du_dt", 1e-12);
 }
 

@@ -17,8 +17,8 @@ using namespace valveflow::driver::testing;
 
 const std::string scene_file = VALVEFLOW_SOURCE_DIR "/drivers/scenes/advected_vortex_2d.toml";
 const std::string unit_box =
-    " --set domain.hi=[1,1] --set advected_vortex.center=[0.5,0.5] --set time.end=0.25";
-const std::string follow = " --set advected_vortex.tag_vorticity=1 --set amr.regrid_interval=4";
+    " --set domain.hi=[1,1] --set constants.cx=0.5 --set constants.cy=0.5 --set time.end=0.25";
+const std::string follow = " --set amr.tag_vorticity=1 --set amr.regrid_interval=4";
 
 struct Result {
   double L1 = NAN, L2 = NAN, cells = NAN;
@@ -89,7 +89,8 @@ TEST(AdvectedVortexScene, CflViolationOnAHierarchyStopsOrReduces) {
   TempDir dir;
   // Δt = 0.02 with max|u| ≈ 1.9 on the finest spacing 1/64: max|u|Δt/h ≈ 2.4.
   const std::string base = valveflow_exe + " run " + scene_file + unit_box + follow +
-                           " --set grid.n=32 --set amr.levels=2 --set time.end=0.1 --set time.dt=0.02";
+                           " --set grid.n=32 --set amr.levels=2 --set time.end=0.1 --set time.dt=0.02"
+                           " --set flow.speed=0.7";  // passes the check before the run (U Δt/h = 0.9)
   const auto log = dir.path() / "log";
   EXPECT_EQ(run_logged(base + " --out " + (dir.path() / "s").string(), log), 2 << 8);
   const std::string text = slurp(log);
@@ -102,9 +103,9 @@ TEST(AdvectedVortexScene, CflViolationOnAHierarchyStopsOrReduces) {
   const std::string s = slurp(out / "summary.json");
   EXPECT_EQ(json_number(s, "cfl_reductions"), 1.0);
   EXPECT_NEAR(json_number(s, "t_end"), 0.1, 1e-12);
-  // time.cfl = 0.5: Δt = 0.5 h/max|u⁰| at most, refitted to end at 0.1.
+  // time.cfl = 0.5: Δt = 0.5 h/max|u⁰| at most (the last step shortened to end at 0.1).
   const auto dt = read_timeseries(out / "timeseries.csv")["dt"];
   ASSERT_FALSE(dt.empty());
-  EXPECT_LT(dt.back(), 0.5 / 64 / 1.5);
-  EXPECT_GT(dt.back(), 0.4 / 64 / 2.2);
+  EXPECT_LT(dt.front(), 0.5 / 64 / 1.5);
+  EXPECT_GT(dt.front(), 0.4 / 64 / 2.2);
 }

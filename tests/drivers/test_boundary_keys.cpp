@@ -20,7 +20,7 @@ using valveflow::testing::input_error;
 
 // A 3D box [0,2]×[0,1]×[0,1] taking boundary keys, with `extra` appended.
 std::string box3(const std::string& extra, int n = 32) {
-  return "scene = \"poiseuille_pipe\"\ndim = 3\n[domain]\nlo = [0.0, 0.0, 0.0]\nhi = [2.0, 1.0, 1.0]\n"
+  return "scene = \"fluid\"\ndim = 3\n[domain]\nlo = [0.0, 0.0, 0.0]\nhi = [2.0, 1.0, 1.0]\n"
          "periodic = [false, false, false]\n[grid]\nn = " +
          std::to_string(n) + "\n" + extra;
 }
@@ -129,7 +129,7 @@ TEST(BoundaryKeys, UnknownFaceNameIsAnErrorWithASuggestion) {
 
 TEST(BoundaryKeys, ZFaceInTwoDimensionsIsAnError) {
   const std::string text =
-      "scene = \"lid_cavity\"\n[domain]\nperiodic = [false, false]\n[boundary.z_hi]\nkind = \"velocity\"\n";
+      "scene = \"fluid\"\n[domain]\nperiodic = [false, false]\n[boundary.z_hi]\nkind = \"velocity\"\n";
   const std::string m = error_of(text);
   EXPECT_TRUE(has(m, "scene.toml:5: key 'boundary.z_hi.kind': face z_hi does not exist in 2D")) << m;
 }
@@ -161,10 +161,9 @@ TEST(BoundaryKeys, KeysThatDoNotApplyAreErrors) {
       box3("[boundary.x_lo]\nkind = \"pressure\"\nregion = \"disc\"\ncenter = [0.5]\nradius = 0.2\n"));
   EXPECT_TRUE(has(m, "scene.toml:12: key 'boundary.x_lo.center' must have 2 entries")) << m;
   // A scene kind that builds its own boundaries takes no boundary keys.
-  m = error_of("scene = \"taylor_green_dirichlet\"\n[boundary.x_lo]\nkind = \"pressure\"\n");
-  EXPECT_TRUE(has(m,
-                  "scene.toml:3: key 'boundary.x_lo.kind': scene kind 'taylor_green_dirichlet' sets its own "
-                  "boundaries"))
+  m = error_of("scene = \"demo_blob\"\n[boundary.x_lo]\nkind = \"pressure\"\n");
+  EXPECT_TRUE(
+      has(m, "scene.toml:3: key 'boundary.x_lo.kind': scene kind 'demo_blob' sets its own boundaries"))
       << m;
 }
 

@@ -56,9 +56,15 @@ TEST(PoiseuilleChannelScene, SteadyWithSecondOrderFluxAndPeakAtRoundOffLevel) {
   const std::string a = slurp(dir.path() / "32" / "summary.json"),
                     b = slurp(dir.path() / "64" / "summary.json");
   EXPECT_EQ(json_number(b, "steady"), 1.0);
-  EXPECT_GE(std::log2(json_number(a, "flux_rel_error") / json_number(b, "flux_rel_error")), 1.9);
-  EXPECT_LT(json_number(b, "peak_rel_error"),
-            1e-5);  // the centre-cell mean is exact for the discrete parabola
+  // The exact flux G H³/12μ = 1/12 through both ends.
+  const double Q = 1.0 / 12;
+  const auto flux_error = [&](const std::string& s) { return std::abs(json_number(s, "flux_x_lo") - Q) / Q; };
+  std::printf("channel flux error 32: %.3e  64: %.3e; u max error %.3e -> %.3e, p max %.3e\n", flux_error(a),
+              flux_error(b), json_error(a, "u", "max"), json_error(b, "u", "max"), json_error(b, "p", "max"));
+  EXPECT_GE(std::log2(flux_error(a) / flux_error(b)), 1.9);
+  EXPECT_NEAR(json_number(b, "flux_x_hi"), json_number(b, "flux_x_lo"), 1e-6 * Q);
+  EXPECT_GE(std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), 1.9);
+  EXPECT_LT(json_error(b, "p", "max"), 1e-6);  // the linear pressure, to the steady tolerance (1.3e-7)
 }
 
 TEST(TaylorGreenDirichletScene, VelocityAndPressureFallAtSecondOrder) {
@@ -107,11 +113,10 @@ TEST(TaylorGreenDirichletScene, OnTwoLevelsAtTheWallsVelocityFallsAtSecondOrder)
 TEST(LidCavityScene, Re400On32CellsIsSteadyAndWithinGhiaDeviationMeasured) {
   valveflow::driver::testing::TempDir dir;
   ASSERT_EQ(
-      run_quiet(
-          valveflow_exe + " run " + scene("lid_cavity_2d") +
-              " --set cavity.reynolds=400 --set grid.n=32 --set time.cfl=0.5 --set time.end=100 --out " +
-              (dir.path() / "a").string(),
-          dir.path() / "log"),
+      run_quiet(valveflow_exe + " run " + scene("lid_cavity_2d") +
+                    " --set fluid.mu=0.0025 --set grid.n=32 --set time.cfl=0.5 --set time.end=100 --out " +
+                    (dir.path() / "a").string(),
+                dir.path() / "log"),
       0);
   const std::string s = slurp(dir.path() / "a" / "summary.json");
   EXPECT_EQ(json_number(s, "steady"), 1.0);
@@ -126,9 +131,11 @@ TEST(LidCavityScene, Re400On32CellsIsSteadyAndWithinGhiaDeviationMeasured) {
 TEST(CflViolation, StopEndsTheRunWithAnInputErrorNamingTimeDtBeforeAnyNan) {
   valveflow::driver::testing::TempDir dir;
   const auto log = dir.path() / "log";
-  // Δt = 0.05 on 32² cells: max|u|Δt/h ≈ 1.6 at the first step of the vortex.
+  // Δt = 0.05 on 32² cells: max|u|Δt/h ≈ 1.6 at the first step of the vortex. The velocity scale
+  // flow.speed = 0.5 passes the check before the run (0.8), so the step's own check stops it.
   EXPECT_EQ(run_quiet(valveflow_exe + " run " + scene("taylor_green_2d") +
-                          " --set grid.n=32 --set time.dt=0.05 --out " + (dir.path() / "a").string(),
+                          " --set grid.n=32 --set time.dt=0.05 --set flow.speed=0.5 --out " +
+                          (dir.path() / "a").string(),
                       log),
             2 << 8);  // exit status 2: an input error
   const std::string text = slurp(log);
@@ -153,8 +160,9 @@ TEST(CflViolation, ReduceLowersDtToTimeCflOverMaxUAndCountsIt) {
   // time.cfl = 0.5 of the scene: Δt ≤ 0.5 h / max|u⁰| with max|u⁰| < 1, and not much smaller.
   const auto dt = read_timeseries(out / "timeseries.csv")["dt"];
   ASSERT_FALSE(dt.empty());
-  EXPECT_GT(dt.back(), 0.45 / 32);
-  EXPECT_LE(dt.back() * 32 * 0.999, 0.5 / 0.99);
+  // (The last step is shortened to land on time.end.)
+  EXPECT_GT(dt.front(), 0.45 / 32);
+  EXPECT_LE(dt.front() * 32 * 0.999, 0.5 / 0.99);
   EXPECT_NE(slurp(out / "log.txt").find("dt reduced"), std::string::npos);
   // The lid cavity checks every step: u = 0 passes the first, the flow it starts fails a later one.
   const auto cav = dir.path() / "cav";
@@ -178,7 +186,8 @@ TEST(LidCavityScene, ImplicitPredictorKeepsTheTimeStepAtViscousNumber25) {
   valveflow::driver::testing::TempDir dir;
   auto final_dt = [&](const std::string& above, const std::string& name) {
     EXPECT_EQ(run_quiet(valveflow_exe + " run " + scene("lid_cavity_2d") +
-                            " --set grid.n=32 --set cavity.reynolds=1 --set time.max_steps=50"
+                            " --set grid.n=32 --set fluid.mu=1 --set time.max_steps=50"
+                            " --set \"flow.diagnostics=['centre_lines']\""  // Ghia has no Re 1
                             " --set time.cfl_violation=reduce --set fluid.implicit_predictor_above=" +
                             above + " --out " + (dir.path() / name).string(),
                         dir.path() / "log"),
@@ -193,7 +202,7 @@ TEST(LidCavityScene, ImplicitPredictorKeepsTheTimeStepAtViscousNumber25) {
 TEST(LidCavityScene, VorticityTagsUnderTheLidOn16CellsStayWithinTheUniform32GhiaDeviation) {
   // Re 100, base 16² with a second level (ratio 2) where |ω| > 7 (amr.tag_vorticity), regridded every
   // 10 steps, against the uniform grid of the fine spacing, both to t = 30 (CFL 0.8 on the finest
-  // spacing; neither falls below cavity.steady_tol there: the bounded xsPPM7 oscillation).
+  // spacing; neither falls below flow.steady_tol there: the bounded xsPPM7 oscillation).
   valveflow::driver::testing::TempDir dir;
   ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene("lid_cavity_2d") +
                           " --set grid.n=16 --set amr.levels=2 --set amr.tag_vorticity=7 --set "

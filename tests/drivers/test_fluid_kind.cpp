@@ -1,10 +1,8 @@
-// The `fluid` scene kind, a flow composed of formulas: the Taylor–Green scenes written as formulas give
-// the errors of their C++ kinds (periodic, and with the exact velocity on the walls), and so does the
-// advected vortex; a forced flow whose force is a formula converges at second order; the lid cavity
-// composed of a velocity region and the "ghia" diagnostic is the lid_cavity kind's run to the last bit,
-// and so are the channel, the duct (its exact series named as a closed form) and the 3D Taylor–Green
-// vortex composed; the "flux" diagnostic measures the Poiseuille flux; bad formulas, diagnostics and
-// closed forms are input errors that name the key.
+// The `fluid` scene kind, a flow composed of formulas (the scenes that were C++ kinds give those kinds'
+// numbers: test_scene_regression.cpp): a forced flow whose force is a formula converges at second
+// order; the formulas see the fluid's rho, mu and nu, so that --set fluid.mu changes the exact solution
+// with the flow; the "flux" diagnostic measures the Poiseuille flux; bad formulas, diagnostics, fluid
+// constants and closed forms are input errors that name the key.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,33 +14,7 @@
 namespace {
 using namespace valveflow::driver::testing;
 
-void same_errors(const std::string& a, const std::string& b) {
-  for (const char* f : {"u", "p"})
-    for (const char* n : {"L1", "L2", "max"}) {
-      const double x = json_error(a, f, n), y = json_error(b, f, n);
-      EXPECT_GT(x, 0) << f << " " << n;
-      EXPECT_NEAR(x, y, 1e-9 * x) << f << " " << n;
-    }
-}
 }  // namespace
-
-TEST(FluidKind, TaylorGreenAsFormulasGivesTheErrorsOfTheTaylorGreenKind) {
-  TempDir dir;
-  same_errors(run_scene_summary("taylor_green_2d", "--set grid.n=32", dir / "a"),
-              run_scene_summary("fluid_taylor_green_2d", "--set grid.n=32", dir / "b"));
-}
-
-TEST(FluidKind, DirichletTaylorGreenAsFormulasGivesTheErrorsOfItsKind) {
-  TempDir dir;
-  same_errors(run_scene_summary("taylor_green_dirichlet_2d", "--set grid.n=32", dir / "a"),
-              run_scene_summary("fluid_taylor_green_dirichlet_2d", "--set grid.n=32", dir / "b"));
-}
-
-TEST(FluidKind, EthierSteinmanAsFormulasGivesTheErrorsOfItsKind) {
-  TempDir dir;
-  same_errors(run_scene_summary("ethier_steinman_3d", "--set grid.n=8", dir / "a"),
-              run_scene_summary("fluid_ethier_steinman_3d", "--set grid.n=8", dir / "b"));
-}
 
 TEST(FluidKind, AForceGivenAsAFormulaConvergesAtSecondOrder) {
   TempDir dir;
@@ -79,23 +51,13 @@ TEST(FluidKind, BadFormulasAreInputErrorsNamingTheKeyAndNothingIsWritten) {
              "need the exact solution"},
         Case{"\"flow.diagnostics=['ghia']\"", "square cavity"},
         Case{"\"flow.diagnostics=['ghia']\" --set domain.periodic=[false,false] --set flow.speed=2.5",
-             "Reynolds number"}}) {
-    expect_refused("fluid_taylor_green_2d", "--set " + k.set, {k.expect}, dir.path());
+             "Reynolds number"},
+        Case{"\"flow.diagnostics=['centre_lines']\"", "no periodic axis"},
+        Case{"\"flow.diagnostics=['z_mirror']\"", "3D flow"},
+        Case{"constants.nu=0.01", "constant 'nu' is the fluid's own"},
+        Case{"constants.rho=2", "set fluid.rho instead"}}) {
+    expect_refused("taylor_green_2d", "--set " + k.set, {k.expect}, dir.path());
   }
-}
-
-TEST(FluidKind, LidCavityComposedOfModulesIsTheLidCavityKindsRunToTheBit) {
-  TempDir dir;
-  const std::string sets = "--set grid.n=32 --set time.end=2";
-  const std::string a = run_scene_summary("lid_cavity_2d", sets, dir / "a"),
-                    b = run_scene_summary("fluid_lid_cavity_2d", sets, dir / "b");
-  EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
-  for (const char* k : {"ghia_max_dev_u", "ghia_max_dev_v", "ghia_rms_dev_u", "ghia_rms_dev_v"}) {
-    EXPECT_GT(json_number(b, k), 0) << k;
-    EXPECT_EQ(json_number(a, k), json_number(b, k)) << k;
-  }
-  EXPECT_EQ(slurp(dir / "a" / "probe_u_vertical.csv"), slurp(dir / "b" / "probe_u_vertical.csv"));
-  EXPECT_GT(json_number(b, "kinetic_energy"), 0);
 }
 
 TEST(FluidKind, TheFluxDiagnosticMeasuresThePoiseuilleFlux) {
@@ -120,56 +82,28 @@ TEST(FluidKind, TheFluxDiagnosticMeasuresThePoiseuilleFlux) {
   EXPECT_NEAR(json_number(s, "flux_y_hi"), 0, 1e-12);
 }
 
-TEST(FluidKind, TheChannelComposedIsThePoiseuilleChannelKindsRunToTheBit) {
-  TempDir dir;
-  const std::string a = run_scene_summary("poiseuille_channel_2d", "--set grid.n=32", dir / "a"),
-                    b = run_scene_summary("fluid_poiseuille_channel_2d", "--set grid.n=32", dir / "b");
-  EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
-  // The exact pressure is linear, which the scheme reproduces to the solver tolerance; the parabola
-  // is second-order accurate (16 cells across: 0.78 % in the flux).
-  EXPECT_LT(json_error(b, "p", "max"), 1e-8);
-  EXPECT_GT(json_error(b, "u", "max"), 1e-5);
-  EXPECT_LT(json_error(b, "u", "max"), 1e-3);
-  EXPECT_NEAR(json_number(b, "flux_x_lo"), json_number(a, "flux"), 1e-9 * json_number(a, "flux"));
-}
-
-TEST(FluidKind, TheDuctNamedAsAClosedFormIsThePipeKindsRunToTheBit) {
-  TempDir dir;
-  const std::string a = run_scene_summary("poiseuille_pipe_3d", "--set grid.n=8", dir / "a"),
-                    b = run_scene_summary("fluid_duct_3d", "--set grid.n=8", dir / "b");
-  EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
-  for (const char* f : {"u", "p"})
-    for (const char* n : {"L1", "L2", "max"}) {
-      EXPECT_GT(json_error(b, f, n), 0) << f << " " << n;
-      EXPECT_EQ(json_error(a, f, n), json_error(b, f, n)) << f << " " << n;
-    }
-  EXPECT_EQ(json_number(a, "flux_exact"), json_number(b, "flux_exact"));
-  EXPECT_NEAR(json_number(b, "flux_x_lo"), json_number(a, "flux_mid"), 1e-6 * json_number(a, "flux_mid"));
-}
-
-TEST(FluidKind, TheTaylorGreen3DComposedIsItsKindsRunToTheBit) {
-  TempDir dir;
-  const std::string sets = "--set grid.n=16 --set time.end=0.5";
-  const std::string a = run_scene_summary("taylor_green_3d", sets, dir / "a"),
-                    b = run_scene_summary("fluid_taylor_green_3d", sets, dir / "b");
-  EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
-  EXPECT_GT(json_number(b, "kinetic_energy"), 0);
-  EXPECT_EQ(json_number(a, "kinetic_energy"), json_number(b, "kinetic_energy"));
-}
-
-TEST(FluidKind, TheAdvectedVortexAsFormulasGivesTheErrorsOfItsKind) {
-  TempDir dir;
-  same_errors(run_scene_summary("advected_vortex_2d", "--set grid.n=64", dir / "a"),
-              run_scene_summary("fluid_advected_vortex_2d", "--set grid.n=64", dir / "b"));
-}
-
 TEST(FluidKind, AClosedFormThatIsNotTheScenesFlowIsAnInputErrorNamingFlowExact) {
   TempDir dir;
-  expect_refused("fluid_duct_3d", "--set flow.exact=dcut", {"did you mean 'duct'", "flow.exact"}, dir.path());
-  expect_refused("fluid_taylor_green_2d", "--set flow.exact=duct --set flow.exact_u=[] --set flow.exact_p=''",
+  expect_refused("poiseuille_pipe_3d", "--set flow.exact=dcut", {"did you mean 'duct'", "flow.exact"},
+                 dir.path());
+  expect_refused("taylor_green_2d", "--set flow.exact=duct --set flow.exact_u=[] --set flow.exact_p=''",
                  {"3D flow", "flow.exact"}, dir.path());
-  expect_refused("fluid_duct_3d", "--set boundary.x_hi.kind=wall --set flow.speed=1",
+  expect_refused("poiseuille_pipe_3d", "--set boundary.x_hi.kind=wall --set flow.speed=1",
                  {"walls on the others", "flow.exact"}, dir.path());
-  expect_refused("fluid_duct_3d", "--set \"flow.exact_u=['0', '0', '0']\"",
+  expect_refused("poiseuille_pipe_3d", "--set \"flow.exact_u=['0', '0', '0']\"",
                  {"one or the other", "flow.exact"}, dir.path());
+}
+
+TEST(FluidKind, FormulasSeeTheFluidsViscositySoAnotherMuKeepsTheExactSolutionExact) {
+  // The Taylor–Green vortex decays as exp(−2k²νt) with nu = fluid.mu/fluid.rho: at μ = 0.05 (and ρ = 2,
+  // so ν = 0.025) the errors stay those of a consistent exact solution, second order under refinement,
+  // and far below the decay that a stale ν = 0.01 would miss (e^{−2k²·0.015·0.25} = 0.74).
+  TempDir dir;
+  const std::string sets = "--set fluid.mu=0.05 --set fluid.rho=2 ";
+  const std::string a = run_scene_summary("taylor_green_2d", sets + "--set grid.n=32", dir / "a"),
+                    b = run_scene_summary("taylor_green_2d", sets + "--set grid.n=64", dir / "b");
+  std::printf("Taylor–Green at nu = 0.025: u L2 %.3e -> %.3e\n", json_error(a, "u", "L2"),
+              json_error(b, "u", "L2"));
+  EXPECT_LT(json_error(a, "u", "max"), 0.02);
+  EXPECT_GE(std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), 1.9);
 }

@@ -62,7 +62,7 @@ TEST(FluidRestart, TaylorGreenXsppm7OnOneLevelIsBitForBit) {
 TEST(FluidRestart, TaylorGreenOnARegriddedHierarchyIsBitForBit) {
   // Regrids at steps 3, 6 and 9: after the checkpoint at step 5, and one at the restart step itself.
   expect_restart_bit_for_bit("taylor_green_2d_amr",
-                             "--set grid.n=16 --set amr.refine_boxes=[] --set taylor_green.tag_vorticity=5 "
+                             "--set grid.n=16 --set amr.refine_boxes=[] --set amr.tag_vorticity=5 "
                              "--set amr.regrid_interval=3",
                              5);
 }
@@ -91,7 +91,7 @@ TEST(FluidRestart, EthierSteinman3dIsBitForBit) {
 TEST(FluidRestart, RegriddingAtTheRestartStepMatchesToo) {
   // The checkpoint at step 6 is followed at once by the regrid of step 6.
   expect_restart_bit_for_bit("taylor_green_2d_amr",
-                             "--set grid.n=16 --set amr.refine_boxes=[] --set taylor_green.tag_vorticity=5 "
+                             "--set grid.n=16 --set amr.refine_boxes=[] --set amr.tag_vorticity=5 "
                              "--set amr.regrid_interval=3",
                              6);
 }
@@ -103,11 +103,15 @@ TEST(FluidRestart, CheckpointOfAnotherSceneKindDimensionOrGridIsAnInputErrorNami
   const std::string chk = (a / "checkpoints" / "chk_00000002.h5").string();
   ASSERT_TRUE(fs::exists(chk));
   std::string err;
-  // Another scene kind on the same grid.
+  // Another scene on the same grid: walled where the checkpoint's box is periodic.
   EXPECT_EQ(
       run_err(cmd("lid_cavity_2d", "--set grid.n=16", dir / "b") + " --restart " + chk, dir / "e1", err), 2);
   EXPECT_NE(err.find(chk), std::string::npos) << err;
-  EXPECT_NE(err.find("scene kind 'taylor_green'"), std::string::npos) << err;
+  EXPECT_NE(err.find("(periodic [true, true])"), std::string::npos) << err;
+  // Another scene kind.
+  EXPECT_EQ(
+      run_err(cmd("demo_blob_2d", "--set grid.n=16", dir / "b2") + " --restart " + chk, dir / "e1b", err), 2);
+  EXPECT_NE(err.find("scene kind 'fluid'"), std::string::npos) << err;
   // Another dimension.
   EXPECT_EQ(
       run_err(cmd("taylor_green_3d", "--set grid.n=8", dir / "c") + " --restart " + chk, dir / "e2", err), 2);
@@ -195,7 +199,7 @@ TEST(FluidRestart, InterruptWritesACheckpointThatContinuesTheRun) {
   const auto a = dir / "a", b = dir / "b";
   // Far too long to finish; SIGINT half a second into stepping: exit 3, "interrupted", a checkpoint
   // that restarts.
-  const std::string sets = "--set grid.n=64 --set time.end=1e6 --set channel.steady_tol=1e-300";
+  const std::string sets = "--set grid.n=64 --set time.end=1e6 --set flow.steady_tol=1e-300";
   const int rc = interrupt_run(cmd("poiseuille_channel_2d", sets, a), a / "timeseries.csv", 0.5);
   ASSERT_EQ(WEXITSTATUS(rc), 3);
   EXPECT_EQ(json_string(slurp(a / "summary.json"), "status"), "interrupted");

@@ -147,8 +147,8 @@ TEST(RunDirectory, ANewRunIntoAnEarlierRunsDirectoryNeedsForceAndThenReplacesIt)
   EXPECT_FALSE(fs::exists(a / "checkpoints" / "chk_00000010.h5"));
   EXPECT_FALSE(fs::exists(a / "checkpoints" / "chk_00000016.h5"));
   EXPECT_TRUE(fs::exists(a / "checkpoints" / "chk_00000008.h5"));
-  EXPECT_EQ(read_timeseries(a / "timeseries.csv").at("step").size(), 9u);
-  EXPECT_EQ(slurp(a / "notes.txt"), "mine");  // not a run output: left alone
+  EXPECT_EQ(read_timeseries(a / "timeseries.csv").at("step").size(), 8u);  // one row per step
+  EXPECT_EQ(slurp(a / "notes.txt"), "mine");                               // not a run output: left alone
 }
 
 TEST(RunDirectory, ACourantStopMidRunIsAFailedRunWithItsSummaryAndLastCheckpoint) {

@@ -99,9 +99,12 @@ TEST(Scene, OutOfRangeAndChoicesAreErrors) {
   EXPECT_EQ(parse_error("scene = \"selftest\"\ndim = 4\n"),
             "scene.toml:2: key 'dim' must be one of 2, 3, got 4");
   EXPECT_EQ(parse_error("scene = \"nosuch\"\n"),
-            "scene.toml:1: key 'scene' must be one of demo_blob, taylor_green, advected_vortex, "
-            "taylor_green_dirichlet, lid_cavity, poiseuille_channel, ethier_steinman, poiseuille_pipe, "
-            "fluid, selftest, got \"nosuch\"");
+            "scene.toml:1: key 'scene' must be one of demo_blob, fluid, selftest, got \"nosuch\"");
+  // A kind that became a scene file of the fluid kind says which.
+  EXPECT_EQ(parse_error("scene = \"lid_cavity\"\n"),
+            "scene.toml:1: scene kind 'lid_cavity' is now a scene file of kind \"fluid\": start from "
+            "drivers/scenes/lid_cavity_2d.toml or lid_cavity_3d.toml (its own keys became formulas and "
+            "[constants]; docs/scenes.md, \"Former scene kinds\")");
 }
 
 TEST(Scene, InfiniteAndNanNumbersAreErrorsNamingTheKey) {

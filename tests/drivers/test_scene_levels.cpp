@@ -30,7 +30,7 @@ void both_refuse(const std::string& scene, const std::string& sets, const std::s
 
 TEST(SceneLevels, MoreLevelsWithoutRefineRegionsOrTagsAreRefusedByCheckAndRun) {
   for (const char* scene : {"taylor_green_2d", "lid_cavity_2d", "advected_vortex_2d", "ethier_steinman_3d",
-                            "fluid_taylor_green_2d"})
+                            "poiseuille_channel_2d"})
     both_refuse(scene, "--set amr.levels=2", "neither is given");
 }
 

@@ -29,6 +29,14 @@ std::string run_scene(const valveflow::driver::testing::TempDir& dir, const std:
 }
 }  // namespace
 
+namespace {
+// The duct's flux through x = 0 against the exact series' (instrument flux_exact).
+double flux_rel_error(const std::string& s) {
+  using valveflow::driver::testing::json_number;
+  return std::abs(json_number(s, "flux_x_lo") - json_number(s, "flux_exact")) / json_number(s, "flux_exact");
+}
+}  // namespace
+
 TEST(EthierSteinmanScene, SecondOrderVelocityAndPressureOn8To32Cubed) {
   valveflow::driver::testing::TempDir dir;
   std::vector<std::string> s;
@@ -75,16 +83,16 @@ TEST(PoiseuillePipeScene, SquareDuctMatchesTheExactSeriesAtSecondOrder) {
   valveflow::driver::testing::TempDir dir;
   const std::string a = run_scene(dir, "poiseuille_pipe_3d", "--set grid.n=16", "16");
   const std::string b = run_scene(dir, "poiseuille_pipe_3d", "--set grid.n=32", "32");
-  std::printf("duct flux rel error %.3e %.3e  u L2 %.3e %.3e  p max %.3e %.3e\n",
-              json_number(a, "flux_rel_error"), json_number(b, "flux_rel_error"), json_error(a, "u", "L2"),
-              json_error(b, "u", "L2"), json_error(a, "p", "max"), json_error(b, "p", "max"));
-  EXPECT_GE(std::log2(json_number(a, "flux_rel_error") / json_number(b, "flux_rel_error")), 1.8);
+  std::printf("duct flux rel error %.3e %.3e  u L2 %.3e %.3e  p max %.3e %.3e\n", flux_rel_error(a),
+              flux_rel_error(b), json_error(a, "u", "L2"), json_error(b, "u", "L2"),
+              json_error(a, "p", "max"), json_error(b, "p", "max"));
+  EXPECT_GE(std::log2(flux_rel_error(a) / flux_rel_error(b)), 1.8);
   EXPECT_GE(std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), 1.8);
-  EXPECT_LT(json_number(b, "flux_rel_error"), 0.02);
+  EXPECT_LT(flux_rel_error(b), 0.02);
   // What enters leaves: the fluxes through the two x faces agree (measured 1.7e-5 relative at t = 0.5,
   // the remaining transient).
-  EXPECT_NEAR(json_number(b, "flux_in"), json_number(b, "flux_out"),
-              1e-4 * std::abs(json_number(b, "flux_in")));
+  EXPECT_NEAR(json_number(b, "flux_x_lo"), json_number(b, "flux_x_hi"),
+              1e-4 * std::abs(json_number(b, "flux_x_lo")));
 }
 
 TEST(LidCavityScene, CubeFlowIsMirrorSymmetricAboutMidZAndReturnsUnderTheLid) {
@@ -134,18 +142,17 @@ TEST(PoiseuillePipeScene, SquareDuctOnTwoLevelsFluxFallsAtSecondOrder) {
   const std::string b = run_scene(dir, "poiseuille_pipe_3d", amr + "--set grid.n=16", "16");
   std::printf(
       "2 levels: duct flux rel error %.3e %.3e order %.2f  u L2 %.3e %.3e order %.2f  in/out %.6e %.6e\n",
-      json_number(a, "flux_rel_error"), json_number(b, "flux_rel_error"),
-      std::log2(json_number(a, "flux_rel_error") / json_number(b, "flux_rel_error")),
+      flux_rel_error(a), flux_rel_error(b), std::log2(flux_rel_error(a) / flux_rel_error(b)),
       json_error(a, "u", "L2"), json_error(b, "u", "L2"),
-      std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), json_number(b, "flux_in"),
-      json_number(b, "flux_out"));
+      std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), json_number(b, "flux_x_lo"),
+      json_number(b, "flux_x_hi"));
   EXPECT_EQ(json_number(b, "levels"), 2.0);
-  EXPECT_GE(std::log2(json_number(a, "flux_rel_error") / json_number(b, "flux_rel_error")), 1.8);
+  EXPECT_GE(std::log2(flux_rel_error(a) / flux_rel_error(b)), 1.8);
   EXPECT_GE(std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), 1.8);
   // What enters leaves, through end faces that are half fine, half coarse (measured 9e-6 relative at
   // t = 0.5, the remaining transient, as on one level).
-  EXPECT_NEAR(json_number(b, "flux_in"), json_number(b, "flux_out"),
-              1e-4 * std::abs(json_number(b, "flux_in")));
+  EXPECT_NEAR(json_number(b, "flux_x_lo"), json_number(b, "flux_x_hi"),
+              1e-4 * std::abs(json_number(b, "flux_x_lo")));
 }
 
 TEST(LidCavityScene, CubeOnTwoAndThreeLevelsUnderTheLidStaysMirrorSymmetric) {

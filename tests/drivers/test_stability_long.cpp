@@ -49,15 +49,16 @@ TEST(LidCavityLong, Re400On64AndRe1000On128AreSteadyAndWithinGhiaDeviationMeasur
   SKIP_UNLESS_LONG();
   struct Case {
     const char* re;
+    const char* mu;  // 1/Re: the lid speed and the side are 1
     const char* n;
     double u_max, v_max, u_rms, v_rms;  // measured
   };
-  for (const Case& c : {Case{"400", "64", 0.0095, 0.0081, 0.0054, 0.0049},
-                        Case{"1000", "128", 0.0061, 0.0078, 0.0031, 0.0040}}) {
+  for (const Case& c : {Case{"400", "0.0025", "64", 0.0095, 0.0081, 0.0054, 0.0049},
+                        Case{"1000", "0.001", "128", 0.0061, 0.0078, 0.0031, 0.0040}}) {
     TempDir dir;
     const auto out = dir.path() / "out";
     ASSERT_EQ(run_quiet(valveflow_exe + " run " VALVEFLOW_SOURCE_DIR "/drivers/scenes/lid_cavity_2d.toml" +
-                        " --set cavity.reynolds=" + c.re + " --set grid.n=" + c.n +
+                        " --set fluid.mu=" + c.mu + " --set grid.n=" + c.n +
                         " --set time.end=150 --set output.progress_interval=0 --out " + out.string()),
               0);
     const std::string s = slurp(out / "summary.json");

@@ -48,12 +48,8 @@ TEST(TaylorGreenScene, TwoRanksAgreeWithOneToSolverTolerance) {
   EXPECT_NEAR(ea, eb, 1e-8 * ea + 1e-12);
 }
 
-TEST(TaylorGreenScene, NonPeriodicDomainAndBadViscosityAreInputErrors) {
+TEST(TaylorGreenScene, BadViscosityIsAnInputErrorAndNothingIsWritten) {
   valveflow::driver::testing::TempDir dir;
-  EXPECT_EQ(
-      WEXITSTATUS(run_quiet(valveflow_exe + " run " + scene + " --set domain.periodic=[true,false] --out " +
-                            (dir.path() / "a").string())),
-      2);
   EXPECT_EQ(WEXITSTATUS(run_quiet(valveflow_exe + " run " + scene + " --set fluid.mu=-1 --out " +
                                   (dir.path() / "b").string())),
             2);
