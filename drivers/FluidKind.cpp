@@ -107,7 +107,7 @@ double reynolds(const Scene& scene) {
 
 template <int D>
 void run_fluid(const Scene& scene, RunContext& ctx) {
-  FluidSetup<D> S = make_fluid_setup<D>(scene, ctx, "fluid", true);
+  FluidSetup<D> S = make_fluid_setup<D>(scene, ctx);
   const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
   const VectorExpression<D> u0 = vector_expression<D>(scene, "flow.u");
   std::optional<ScalarExpression<D>> p0;

@@ -63,26 +63,20 @@ FluidExtras merge_extras(FluidExtras a, FluidExtras b) {
 }
 
 template <int D>
-FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx, const std::string& kind,
-                               bool periodic_ok) {
-  if (scene.dim() != D)
-    throw InputError(fmt::format("{}: {} is a {}D scene (dim = {})", scene.where("dim"), kind, D, D));
+FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx) {
   FluidSetup<D> s;
   s.geom = scene_geometry<D>(scene);
-  for (int d = 0; d < D && !periodic_ok; ++d)
-    if (s.geom.periodic[d])
-      throw InputError(fmt::format("{}: {} has physical boundaries on every side; make no axis periodic",
-                                   scene.where("domain.periodic"), kind));
   const auto params = scene_hierarchy_params<D>(scene);
   s.h = std::make_unique<Hierarchy<D>>(s.geom, params, ctx.comm());
   const Geometry<D>& gf = s.h->geometry(params.max_levels - 1);
   s.finest_dx = gf.dx(0);
   for (int d = 1; d < D; ++d) s.finest_dx = std::min(s.finest_dx, gf.dx(d));
   s.tag_vorticity = scene.get_double("amr.tag_vorticity");
-  const bool structure = scene.kind() == "fluid" && !scene.get_string("structure.kind").empty();
+  const bool structure = !scene.get_string("structure.kind").empty();
   if (params.max_levels > 1 && params.fixed_boxes.empty() && !(s.tag_vorticity > 0) && !structure)
-    throw InputError(scene.where("amr.levels") + ": " + kind +
-                     " on more than one level needs amr.refine_boxes or amr.tag_vorticity > 0");
+    throw InputError(scene.where("amr.levels") +
+                     ": a fluid scene on more than one level needs amr.refine_boxes, amr.tag_vorticity > 0 "
+                     "or a structure");
   return s;
 }
 
@@ -338,7 +332,7 @@ void set_run_summary(Summary& s, INSHierarchyIntegrator<D>& ins, std::int64_t st
       RunContext&, INSHierarchyIntegrator<D>&,                                                             \
       const std::function<double(const std::array<double, D>&, int)>&,                                     \
       const std::function<double(const std::array<double, D>&)>&);                                         \
-  template FluidSetup<D> make_fluid_setup<D>(const Scene&, RunContext&, const std::string&, bool);         \
+  template FluidSetup<D> make_fluid_setup<D>(const Scene&, RunContext&);                                   \
   template void set_run_summary<D>(Summary&, INSHierarchyIntegrator<D>&, std::int64_t, double);            \
   template double kinetic_energy<D>(const INSHierarchyIntegrator<D>&);                                     \
   template std::vector<double> gather_cells<D>(const LevelData<D>&, int, const Level<D>&);

@@ -29,13 +29,10 @@ struct FluidSetup {
   double tag_vorticity = 0;  // amr.tag_vorticity: refine where |ω| exceeds it (0: no tags)
 };
 
-// The empty hierarchy of a `kind` scene in D dimensions with every axis non-periodic (or any axes
-// periodic when periodic_ok): one level, or (amr.levels > 1) levels from amr.refine_boxes or from the
-// cells where |ω| exceeds amr.tag_vorticity, made by init_from_scratch (see advance_fluid);
-// InputError naming dim, amr.levels or domain.periodic otherwise.
+// The empty hierarchy of a fluid scene: one level, or (amr.levels > 1) levels from amr.refine_boxes or
+// from the cells where |ω| exceeds amr.tag_vorticity, made by init_from_scratch (see advance_fluid).
 template <int D>
-FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx, const std::string& kind,
-                               bool periodic_ok = false);
+FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx);
 
 // The integrator of a setup with the boundary bc, initialised with u0, tagging by s.tag_vorticity
 // when positive (fluid/VorticityTags.h); advance_fluid makes its levels.
