@@ -8,7 +8,7 @@
 //   sphere   362 nodes on a sphere of radius 0.25 (Fibonacci points, 6 nearest, T = 0.01: its nodes are
 //            5 finest cells apart, so a stiffer one lets the fluid through at high speed), 8³ + 2 levels
 //            of ratio 4 (finest ≙ 128³);
-//   many     3D ellipsoid membranes of 10⁴ and 10⁵ nodes on 64³ (the IB share of a large structure).
+//   shell    3D ellipsoid membranes of 10⁴ and 10⁵ nodes on 64³ (the IB share of a large structure).
 // Under mpiexec the rows are the slowest rank's.
 //
 //   bench_ib_step [steps [case]]  default 8 timed steps, after 40 (2D), 4 (sphere) or 10 (3D shells)

@@ -1,10 +1,10 @@
-// Expression: a formula from a scene file — initial data, a force, boundary values, an exact solution —
+// Expression: a formula from a scene file — initial data, a force, an exact solution, a wall's shape —
 // in x, y, z (3D only) and t with named constants, e.g. "-cos(k*x)*sin(k*y)*exp(-2*k^2*nu*t)".
 // The parsing and the bytecode are muParser's (2.3, Debian's libmuparser-dev); this file adds what a
 // scene needs around it: every mistake is an InputError at construction (not at the first evaluation)
 // naming the where-string, the key, the text and what is wrong, with "did you mean" for an unknown name.
 // The constants come from the scene's [constants] table (Scene::constants()), plus `pi` and muParser's
-// own `_pi` and `_e`.
+// own `_pi` and `_e`, and in a fluid scene the fluid's rho, mu and nu (formula_constants below).
 #pragma once
 
 #include <array>

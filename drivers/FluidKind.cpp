@@ -311,7 +311,8 @@ RunnerInfo fluid_runner() {
       "says; "
       "on the other sides the boundary.* regions (walls elsewhere), or with `flow.exact_boundary = true` the "
       "exact velocity. With an exact solution summary.json has the errors of u at time.end and of p at "
-      "time.end − Δt/2 (means removed). The time series has max|Δu|/Δt, max|D·u| and the kinetic energy.";
+      "time.end − Δt/2 (means removed). The time series has max|Δu|/Δt, max|D·u|, the kinetic energy and "
+      "the step's solver iterations (`iterations`, all stages), one row per step.";
   r.keys = {
       strings_key("flow.u", {"0", "0", "0"}, "initial velocity: dim formulas in x, y, z (cm/s)").axis(),
       string_key("flow.p", "",

@@ -27,7 +27,7 @@ struct GhiaTable {
 GhiaTable read_ghia(const std::string& file) {
   const std::string path = std::string(VALVEFLOW_SOURCE_DIR) + "/regression_data/" + file;
   std::ifstream in(path);
-  if (!in) throw Error("lid_cavity: cannot read the reference data " + path);
+  if (!in) throw Error("ghia: cannot read the reference data " + path);
   GhiaTable t;
   t.col.resize(3);
   std::string line;
@@ -161,8 +161,8 @@ void ghia_comparison(RunContext& ctx, const INSHierarchyIntegrator<2>& ins, doub
     ctx.summary().set_instrument("ghia_max_dev_v", dv[0]);
     ctx.summary().set_instrument("ghia_rms_dev_u", du[1]);
     ctx.summary().set_instrument("ghia_rms_dev_v", dv[1]);
-    ctx.log()("lid_cavity Re {}: deviation from Ghia u max {:.4f} rms {:.4f}, v max {:.4f} rms {:.4f}", Re,
-              du[0], du[1], dv[0], dv[1]);
+    ctx.log()("ghia, Re {}: deviation from Ghia u max {:.4f} rms {:.4f}, v max {:.4f} rms {:.4f}", Re, du[0],
+              du[1], dv[0], dv[1]);
   }
 }
 

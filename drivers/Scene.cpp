@@ -266,7 +266,7 @@ void Scene::apply_override(std::string_view assignment) {
   const std::string name = trim(assignment.substr(0, eq));
   const std::string text = trim(assignment.substr(eq + 1));
   if (name == kConstantsTable)
-    throw InputError(fmt::format("{}: set one constant at a time, e.g. --set constants.nu=0.01", where));
+    throw InputError(fmt::format("{}: set one constant at a time, e.g. --set constants.k=6.28", where));
   const KeyDecl* k = find_key(name);
   if (!k && !is_constant_key(name)) unknown_key(where, name);
   if (k && declared_name(name) != name) {

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Centre-line profiles of the 2D lid-driven cavity against Ghia, Ghia & Shin (1982).
 
-The runs are `valveflow run drivers/scenes/lid_cavity_2d.toml --set cavity.reynolds=RE --set grid.n=N
+The runs are `valveflow run drivers/scenes/lid_cavity_2d.toml --set fluid.mu=1/RE --set grid.n=N
 --set time.end=150 --out DIR/cav_ReRE_nN`. `--collect DIR...` gathers their probe_u_vertical.csv and
 probe_v_horizontal.csv into lid_cavity_profiles.csv (beside this script); then the script computes,
 from that file, the largest and RMS deviation from Ghia's Table I (u on x = 1/2) and Table II (v on

@@ -1,6 +1,7 @@
 // Stability runs shared by test_stability.cpp (short) and test_stability_long.cpp (10⁴ steps): a scene
 // stepped a fixed number of steps at a given CFL number, its time series read back, and the properties
-// checked — kinetic energy never above its initial value (Taylor–Green) or bounded (lid cavity),
+// checked — kinetic energy never above that of the first step and below the initial one (Taylor–Green)
+// or bounded (lid cavity),
 // max|D·u| not growing, every value finite.
 #pragma once
 
@@ -99,8 +100,10 @@ inline void expect_taylor_green_stable(const StabilityResult& r, std::int64_t st
   ASSERT_EQ(r.status, 0);
   EXPECT_EQ(r.rows, static_cast<std::size_t>(steps));  // one row per step
   EXPECT_TRUE(r.finite);
-  // The vortex only decays: its energy never exceeds that after the first step (to round-off).
+  // The vortex only decays: its energy never exceeds that after the first step (to round-off), nor the
+  // initial one, ¼ρ|Ω| = 0.25 (the discrete energy of the sampled vortex, by discrete orthogonality).
   EXPECT_LE(r.ke_max, r.ke0 * (1 + 1e-12));
+  EXPECT_LT(r.ke0, 0.25);
   EXPECT_GT(r.ke_min, 0.0);
   // max|D·u| of the approximate projection (of cell-centred u, not the MAC-projected face velocity) is
   // O(h²), 0.034 on 32² at ν = 0.001, and must not grow.

@@ -1,12 +1,17 @@
 // The exact solution of the advected_vortex scene (drivers/AdvectedVortex.h) satisfies the
 // incompressible Navier–Stokes equations: the residuals of continuity and momentum by centred
 // differences fall at second order in the difference step and are far below the size of each term.
+// The formulas of drivers/scenes/advected_vortex_2d.toml are that solution: the same u and p at points
+// over the whole box (across its periodic sides too), at ρ ≠ 1, on a box of other sides.
 #include "drivers/AdvectedVortex.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include "drivers/Expression.h"
+#include "drivers/Scene.h"
 
 namespace {
 
@@ -77,4 +82,42 @@ TEST(AdvectedVortex, SwirlPeaksAtTheCoreRadiusAndVanishesFarAway) {
   EXPECT_LT(at(1.01 * v.core), v.swirl);
   EXPECT_LT(std::abs(at(0.45)), 1e-15);
   EXPECT_NEAR(v.vorticity(v.center, 0.0), 2 * v.amplitude() / (v.core * v.core), 1e-12);
+}
+
+TEST(AdvectedVortex, TheScenesFormulasAreThisSolutionAcrossThePeriodicSides) {
+  // The vortex of vortex() (ν = 2e-3 = fluid.mu/fluid.rho) in the box [0, 1.2] × [0, 0.9], its centre
+  // carried by (0.7, −0.3) across the side x = 1.2 (to x = 1.31 ≡ 0.11 at t = 1.3, 0.25 at t = 1.5)
+  // while its core (σ₀ = 0.05) reaches across y = 0 (y = 0.16, then 0.10).
+  using valveflow::driver::Scene;
+  const AdvectedVortex<2> v = [] {
+    AdvectedVortex<2> w = vortex();
+    w.length = {1.2, 0.9};
+    return w;
+  }();
+  const Scene s = Scene::load(VALVEFLOW_SOURCE_DIR "/drivers/scenes/advected_vortex_2d.toml",
+                              {"fluid.rho=1.3", "fluid.mu=0.0026", "domain.hi=[1.2, 0.9]", "constants.Lx=1.2",
+                               "constants.Ly=0.9", "constants.W=0.8", "constants.s0=0.05", "constants.cx=0.4",
+                               "constants.cy=0.55", "constants.Ux=0.7", "constants.Uy=-0.3"});
+  const auto u = valveflow::driver::vector_expression<2>(s, "flow.exact_u");
+  const auto p = valveflow::driver::scalar_expression<2>(s, "flow.exact_p");
+  const auto u0 = valveflow::driver::vector_expression<2>(s, "flow.u");
+  double du = 0, dp = 0, umax = 0, pmax = 0;
+  for (double t : {0.0, 0.9, 1.3, 1.5})
+    for (double x = 0.005; x < 1.2; x += 0.01)
+      for (double y = 0.005; y < 0.9; y += 0.01) {
+        const std::array<double, 2> X{x, y};
+        for (int c = 0; c < 2; ++c) {
+          du = std::max(du, std::abs(u(X, c, t) - v.u(X, c, t)));
+          umax = std::max(umax, std::abs(v.u(X, c, t) - v.background[c]));
+          if (t == 0.0) du = std::max(du, std::abs(u0(X, c, t) - v.u(X, c, 0.0)));
+        }
+        dp = std::max(dp, std::abs(p(X, t) - v.p(X, t)));
+        pmax = std::max(pmax, std::abs(v.p(X, t)));
+      }
+  std::printf(
+      "scene formulas against AdvectedVortex.h: max |du| %.2e (swirl %.2f), max |dp| %.2e (of %.2f)\n", du,
+      umax, dp, pmax);
+  EXPECT_GT(umax, 0.5);  // the vortex was sampled
+  EXPECT_LT(du, 1e-13);
+  EXPECT_LT(dp, 1e-13 * pmax);
 }

@@ -64,7 +64,10 @@ TEST(PoiseuilleChannelScene, SteadyWithSecondOrderFluxAndPeakAtRoundOffLevel) {
   EXPECT_GE(std::log2(flux_error(a) / flux_error(b)), 1.9);
   EXPECT_NEAR(json_number(b, "flux_x_hi"), json_number(b, "flux_x_lo"), 1e-6 * Q);
   EXPECT_GE(std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), 1.9);
-  EXPECT_LT(json_error(b, "p", "max"), 1e-6);  // the linear pressure, to the steady tolerance (1.3e-7)
+  // The linear pressure to the solver tolerance (2.4e-11 on 32 cells across), and to the remaining
+  // transient where the steady tolerance stops the run (1.3e-7 on 64).
+  EXPECT_LT(json_error(a, "p", "max"), 1e-8);
+  EXPECT_LT(json_error(b, "p", "max"), 1e-6);
 }
 
 TEST(TaylorGreenDirichletScene, VelocityAndPressureFallAtSecondOrder) {

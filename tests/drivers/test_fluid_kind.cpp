@@ -94,7 +94,7 @@ TEST(FluidKind, AClosedFormThatIsNotTheScenesFlowIsAnInputErrorNamingFlowExact) 
                  {"one or the other", "flow.exact"}, dir.path());
 }
 
-TEST(FluidKind, FormulasSeeTheFluidsViscositySoAnotherMuKeepsTheExactSolutionExact) {
+TEST(FluidKind, FormulasSeeTheFluidsRhoAndNuSoAnotherFluidKeepsTheExactSolutionExact) {
   // The Taylor–Green vortex decays as exp(−2k²νt) with nu = fluid.mu/fluid.rho: at μ = 0.05 (and ρ = 2,
   // so ν = 0.025) the errors stay those of a consistent exact solution, second order under refinement,
   // and far below the decay that a stale ν = 0.01 would miss (e^{−2k²·0.015·0.25} = 0.74).
@@ -102,8 +102,13 @@ TEST(FluidKind, FormulasSeeTheFluidsViscositySoAnotherMuKeepsTheExactSolutionExa
   const std::string sets = "--set fluid.mu=0.05 --set fluid.rho=2 ";
   const std::string a = run_scene_summary("taylor_green_2d", sets + "--set grid.n=32", dir / "a"),
                     b = run_scene_summary("taylor_green_2d", sets + "--set grid.n=64", dir / "b");
-  std::printf("Taylor–Green at nu = 0.025: u L2 %.3e -> %.3e\n", json_error(a, "u", "L2"),
-              json_error(b, "u", "L2"));
+  std::printf("Taylor–Green at nu = 0.025, rho = 2: u L2 %.3e -> %.3e, p L2 %.3e -> %.3e\n",
+              json_error(a, "u", "L2"), json_error(b, "u", "L2"), json_error(a, "p", "L2"),
+              json_error(b, "p", "L2"));
   EXPECT_LT(json_error(a, "u", "max"), 0.02);
   EXPECT_GE(std::log2(json_error(a, "u", "L2") / json_error(b, "u", "L2")), 1.9);
+  // The pressure −¼ρ(cos 2kx + cos 2ky) e^{−4k²νt} has amplitude ½ρ = 1: without its ρ the error would
+  // be half of that; it falls at second order instead.
+  EXPECT_LT(json_error(a, "p", "max"), 0.05);
+  EXPECT_GE(std::log2(json_error(a, "p", "L2") / json_error(b, "p", "L2")), 1.8);
 }

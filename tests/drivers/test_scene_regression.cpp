@@ -77,6 +77,7 @@ TEST(SceneRegression, TaylorGreen3DGivesTheKineticEnergyOfItsFormerKind) {
   ASSERT_GT(json_number(then, "kinetic_energy"), 0);
   expect_close(json_number(now, "kinetic_energy"), json_number(then, "kinetic_energy"), "kinetic_energy");
   expect_close(json_number(now, "max_div_u"), json_number(then, "max_div_u"), "max_div_u");
+  EXPECT_EQ(json_number(now, "steps"), json_number(then, "steps"));
 }
 
 TEST(SceneRegression, DirichletTaylorGreenGivesTheErrorsOfItsFormerKind) {
@@ -101,7 +102,8 @@ TEST(SceneRegression, PoiseuilleChannelGivesTheFluxOfItsFormerKind) {
   TempDir dir;
   const std::string now = run_scene_summary("poiseuille_channel_2d", "--set grid.n=32", dir / "a"),
                     then = recorded("poiseuille_channel_2d");
-  // The kind reported no error norms: its "flux" was the flux through x = 0, the fluid kind's flux_x_lo.
+  // The kind reported no error norms; its "flux" was the mean flux over the length, which at the steady
+  // state is the flux through x = 0, the fluid kind's flux_x_lo (equal to 1e-9 here).
   ASSERT_GT(json_number(then, "flux"), 0);
   expect_close(json_number(now, "flux_x_lo"), json_number(then, "flux"), "flux");
   EXPECT_EQ(json_number(now, "steps"), json_number(then, "steps"));
@@ -113,8 +115,8 @@ TEST(SceneRegression, SquareDuctGivesTheErrorsAndFluxOfItsFormerKind) {
                     then = recorded("poiseuille_pipe_3d");
   same_errors(now, then);
   expect_close(json_number(now, "flux_exact"), json_number(then, "flux_exact"), "flux_exact");
-  // The kind's flux_in was the flux through x = 0; its flux_mid, through x = 1, differs from it by the
-  // steady residual (1e-10 relative here).
+  // The kind's flux_in was the flux through x = 0 (its flux_mid the mean over the length, equal to it but
+  // for the remaining transient).
   expect_close(json_number(now, "flux_x_lo"), json_number(then, "flux_in"), "flux_in");
 }
 
