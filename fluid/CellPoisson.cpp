@@ -227,6 +227,7 @@ CellPoisson<D>::Impl::Impl(const amr::Level<D>& lev, double a, double bt, Scalar
     HYPRE_StructPFMGSetRelaxType(pfmg, opt.relax_type);
     HYPRE_StructPFMGSetNumPreRelax(pfmg, opt.num_pre_relax);
     HYPRE_StructPFMGSetNumPostRelax(pfmg, opt.num_post_relax);
+    if (opt.pfmg_max_levels > 0) HYPRE_StructPFMGSetMaxLevels(pfmg, opt.pfmg_max_levels);
     HYPRE_StructPCGSetPrecond(pcg, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, pfmg);
   } else {
     HYPRE_StructPCGSetPrecond(pcg, HYPRE_StructDiagScale, HYPRE_StructDiagScaleSetup, nullptr);

@@ -34,7 +34,8 @@ struct PoissonOptions {
   int relax_type = 1;
   int num_pre_relax = 1;
   int num_post_relax = 1;
-  int print_level = 0;  // hypre's PCG printing (2: one line per iteration, on rank 0)
+  int pfmg_max_levels = 0;  // PFMG's levels (0: as many as it coarsens to; 1: relaxation alone)
+  int print_level = 0;      // hypre's PCG printing (2: one line per iteration, on rank 0)
   // Preconditioner of PCG: one PFMG V-cycle, or diagonal scaling (Jacobi), which costs a fraction of a
   // V-cycle and is enough when the operator is well conditioned, as the Crank–Nicolson momentum solve
   // is at advective time steps (ρ/Δt ≫ μ/h²). `automatic` takes diagonal scaling when the bound

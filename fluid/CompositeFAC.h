@@ -6,7 +6,11 @@
 //   2. restricted to every cell of level k — an uncovered cell takes its own row, a covered one the
 //      average of the finer level's (the fine flux balance of the composite rows over it),
 //   3. one PFMG V-cycle of level k's own operator (α − βL_k) over level k's boxes (CellPoisson::vcycle;
-//      below level 0 PFMG keeps coarsening, the level-0 correction is the coarse-grid solve),
+//      below level 0 PFMG keeps coarsening, the level-0 correction is the coarse-grid solve) — on a
+//      level refined by 2 only its relaxation (`ratio2_smoothing_only`: the coarser levels' correction
+//      is its coarse grid; 9–12 GMRES iterations from a zero guess instead of 10–11, at 9 % fewer
+//      instructions per solve, and 9 % fewer per time step of a 2D hierarchy; a level refined by 4 so
+//      corrected takes 28 instead of 10 iterations, the wavelengths between 2h and 8h left untouched),
 //   4. the correction added to the rows of level k and, interpolated (conservative quadratic), of
 //      every finer level;
 // a level refined by 4 from the one below takes steps 1–4 `ratio4_passes` times: twice, 11 instead of
@@ -46,7 +50,8 @@ class CompositeFAC {
   // rows: this rank's rows in the order of the composite vectors. `singular`: the composite problem
   // has a null space of constants (α = 0, no Dirichlet face). Collective.
   CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc, double time,
-               std::vector<Row> rows, bool singular, int ratio4_passes = 1);
+               std::vector<Row> rows, bool singular, int ratio4_passes = 1,
+               bool ratio2_smoothing_only = true);
   ~CompositeFAC();
 
   // e = M⁻¹ b on this rank's rows (volume-scaled, as the composite matrix's rows). Collective.

@@ -72,6 +72,9 @@ struct CompositePoissonOptions {
   // 1 for the warm-started solves of a time step (16 % fewer instructions per step than 2), 2 for
   // solves from a zero guess (11 instead of 15–17 iterations).
   int fac_ratio4_passes = 1;
+  // fac: a level refined by 2 is corrected by PFMG's relaxation alone, not a whole V-cycle of its own
+  // (CompositeFAC.h): fewer instructions per solve, about as many iterations.
+  bool fac_ratio2_smoothing_only = true;
   // A hierarchy of one level is a uniform grid: with `level_pfmg` its solve is CellPoisson's (hypre
   // Struct PCG with a PFMG V-cycle, or diagonal scaling when κ ≤ level_jacobi_max_condition), the
   // solver of a uniform grid, 3–8× cheaper per iteration than BoomerAMG on the same matrix; the

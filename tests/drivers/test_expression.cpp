@@ -238,7 +238,7 @@ TEST(SceneConstants, ANonNumberValueNamesFileLineAndKey) {
   EXPECT_EQ(parse_error(kConstantsScene, {"constants.nu=abc"}),
             "--set constants.nu=abc: key 'constants.nu' must be a number, got \"abc\"");
   EXPECT_EQ(parse_error(kConstantsScene, {"constants=3"}),
-            "--set constants=3: set one constant at a time, e.g. --set constants.nu=0.01");
+            "--set constants=3: set one constant at a time, e.g. --set constants.k=6.28");
 }
 
 TEST(SceneConstants, ABadNameNamesFileLineKeyAndReason) {

@@ -3,8 +3,10 @@
 // the numbers its C++ kind gave, kept in regression_data/scenes/ (the summary.json and centre-line
 // profiles of the C++ kinds' runs at commit c3e6c34, with the settings below). When the files were
 // converted, each run gave its kind's state_digest to the last bit (the advected vortex to round-off:
-// its formulas round differently); here the errors and instruments are compared to 1e-9, which another
-// compiler's rounding does not reach and a change of the scheme does.
+// its formulas round differently); here the errors and instruments are compared to 1e-6 relative: a
+// change of a solver within its tolerance (relative residual 1e-10) moves them far less (the composite
+// multigrid's relaxation-only correction of levels refined by 2 moved the 2-level Taylor–Green errors
+// by 7.7e-9 to 1.5e-8), a change of the scheme by 1e-3 and more.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +25,7 @@ const std::string kData = VALVEFLOW_SOURCE_DIR "/regression_data/scenes/";
 std::string recorded(const std::string& name) { return slurp(kData + name + ".summary.json"); }
 
 void expect_close(double now, double then, const std::string& what) {
-  EXPECT_NEAR(now, then, 1e-9 * std::abs(then) + 1e-300) << what;
+  EXPECT_NEAR(now, then, 1e-6 * std::abs(then) + 1e-300) << what;
 }
 
 void same_errors(const std::string& now, const std::string& then) {
@@ -50,7 +52,7 @@ void same_profile(const std::string& now, const std::string& then) {
     const double sa = std::stod(la), sb = std::stod(lb);
     const double va = std::stod(la.substr(la.find(',') + 1)), vb = std::stod(lb.substr(lb.find(',') + 1));
     EXPECT_EQ(sa, sb) << "row " << rows;
-    EXPECT_NEAR(va, vb, 1e-9 * std::abs(vb) + 1e-12) << "row " << rows;
+    EXPECT_NEAR(va, vb, 1e-6 * std::abs(vb) + 1e-12) << "row " << rows;
   }
   EXPECT_FALSE(std::getline(a, la)) << "more rows than recorded";
   EXPECT_GT(rows, 4);

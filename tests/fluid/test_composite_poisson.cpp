@@ -342,10 +342,11 @@ TEST(CompositePoisson, NonConvergenceThrowsWithResidualHistory) {
 }
 
 namespace {
-CompositePoissonOptions fac_options(int ratio4_passes = 2) {
+CompositePoissonOptions fac_options(int ratio4_passes = 2, bool ratio2_smoothing_only = true) {
   CompositePoissonOptions o;
   o.preconditioner = CompositePoissonOptions::Preconditioner::fac;
   o.fac_ratio4_passes = ratio4_passes;
+  o.fac_ratio2_smoothing_only = ratio2_smoothing_only;
   return o;
 }
 }  // namespace
@@ -354,7 +355,8 @@ TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests)
   // 2 and 3 levels, ratios 2 and 4, Dirichlet and periodic (singular), 2D and 3D: the solution of the
   // FAC-preconditioned solve is the BoomerAMG one to the tolerance, satisfies the matrix-free operator,
   // and takes at most 12 iterations with two passes over a level of ratio 4 (measured 8–11; BoomerAMG
-  // 7–8), at most 18 with one (the time step's setting, measured 14–17).
+  // 7–8), at most 18 with one (the time step's setting, measured 14–17); the same with a whole PFMG
+  // V-cycle on the levels refined by 2 instead of their relaxation alone (measured 8–11 either way).
   struct Case {
     int levels;
     std::vector<int> ratios;
@@ -374,6 +376,9 @@ TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests)
     const Result g = solve_manufactured(c, 2, fac_options(1));
     EXPECT_NEAR(g.err, a.err, 1e-8 * a.err + 1e-12);
     EXPECT_LE(g.iterations, k.ratios == std::vector<int>{2} ? 12 : 18);
+    const Result v = solve_manufactured(c, 2, fac_options(2, false));
+    EXPECT_NEAR(v.err, a.err, 1e-8 * a.err + 1e-12);
+    EXPECT_LE(v.iterations, 12);
   }
   for (const Case& k : {Case{2, {2}, false}, Case{2, {4}, true}}) {
     const Config<3> c = hierarchy_config<3>(k.levels, k.ratios, k.periodic);
@@ -385,6 +390,9 @@ TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests)
     const Result g = solve_manufactured(c, 2, fac_options(1));
     EXPECT_NEAR(g.err, a.err, 1e-8 * a.err + 1e-12);
     EXPECT_LE(g.iterations, k.ratios == std::vector<int>{2} ? 12 : 18);
+    const Result v = solve_manufactured(c, 2, fac_options(2, false));
+    EXPECT_NEAR(v.err, a.err, 1e-8 * a.err + 1e-12);
+    EXPECT_LE(v.iterations, 12);
   }
 }
 
