@@ -226,21 +226,30 @@ VectorExpression<D>::VectorExpression(const std::vector<std::string>& texts,
 std::map<std::string, double> formula_constants(const Scene& scene) {
   std::map<std::string, double> c = scene.constants();
   if (scene.get_string("scene") != "fluid") return c;
-  for (const std::string& name : fluid_constant_names())
-    if (c.count(name))
-      throw InputError(fmt::format(
-          "{}: constant '{}' is the fluid's own in every formula of a fluid scene (rho = fluid.rho, mu = "
-          "fluid.mu, nu = mu/rho); remove it and set fluid.{} instead",
-          scene.where("constants." + name), name, name == "nu" ? "mu" : name));
+  for (const std::string& name : fluid_constant_names()) {
+    if (!c.count(name)) continue;
+    const bool side = name[0] == 'L';
+    throw InputError(fmt::format(
+        "{}: constant '{}' is the scene's own in every formula of a fluid scene (rho = fluid.rho, mu = "
+        "fluid.mu, nu = mu/rho, Lx, Ly, Lz the sides domain.hi − domain.lo); remove it and set {} instead",
+        scene.where("constants." + name), name,
+        side           ? "domain.hi"
+        : name == "nu" ? "fluid.mu"
+                       : "fluid." + name));
+  }
   const double rho = scene.get_double("fluid.rho"), mu = scene.get_double("fluid.mu");
   c["rho"] = rho;
   c["mu"] = mu;
   c["nu"] = mu / rho;
+  const std::vector<double> lo = scene.get_doubles("domain.lo"), hi = scene.get_doubles("domain.hi");
+  for (int d = 0; d < scene.dim(); ++d)
+    c[fluid_constant_names()[3 + static_cast<std::size_t>(d)]] =
+        hi[static_cast<std::size_t>(d)] - lo[static_cast<std::size_t>(d)];
   return c;
 }
 
 const std::vector<std::string>& fluid_constant_names() {
-  static const std::vector<std::string> names = {"rho", "mu", "nu"};
+  static const std::vector<std::string> names = {"rho", "mu", "nu", "Lx", "Ly", "Lz"};
   return names;
 }
 

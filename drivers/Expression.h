@@ -4,7 +4,8 @@
 // scene needs around it: every mistake is an InputError at construction (not at the first evaluation)
 // naming the where-string, the key, the text and what is wrong, with "did you mean" for an unknown name.
 // The constants come from the scene's [constants] table (Scene::constants()), plus `pi` and muParser's
-// own `_pi` and `_e`, and in a fluid scene the fluid's rho, mu and nu (formula_constants below).
+// own `_pi` and `_e`, and in a fluid scene the fluid's rho, mu, nu and the box's sides Lx, Ly, Lz
+// (formula_constants below).
 #pragma once
 
 #include <array>
@@ -74,10 +75,11 @@ class VectorExpression {
 };
 
 // The constants of the formulas of `scene`: its [constants] table and, in a scene of kind `fluid`, the
-// fluid's own rho = fluid.rho, mu = fluid.mu and nu = mu/rho, so that --set fluid.mu changes an exact
-// solution with the flow. A fluid scene whose [constants] names one of them is an InputError naming it.
+// fluid's own rho = fluid.rho, mu = fluid.mu and nu = mu/rho and the box's sides Lx, Ly (and Lz in 3D)
+// = domain.hi − domain.lo, so that --set fluid.mu or domain.hi changes an exact solution with the flow.
+// A fluid scene whose [constants] names one of them is an InputError naming it.
 std::map<std::string, double> formula_constants(const Scene& scene);
-const std::vector<std::string>& fluid_constant_names();  // rho, mu, nu
+const std::vector<std::string>& fluid_constant_names();  // rho, mu, nu, Lx, Ly, Lz
 
 // The formula of a string key of `scene`, with formula_constants(scene) and the key's place.
 template <int D>

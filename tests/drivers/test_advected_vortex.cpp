@@ -94,10 +94,10 @@ TEST(AdvectedVortex, TheScenesFormulasAreThisSolutionAcrossThePeriodicSides) {
     w.length = {1.2, 0.9};
     return w;
   }();
-  const Scene s = Scene::load(VALVEFLOW_SOURCE_DIR "/drivers/scenes/advected_vortex_2d.toml",
-                              {"fluid.rho=1.3", "fluid.mu=0.0026", "domain.hi=[1.2, 0.9]", "constants.Lx=1.2",
-                               "constants.Ly=0.9", "constants.W=0.8", "constants.s0=0.05", "constants.cx=0.4",
-                               "constants.cy=0.55", "constants.Ux=0.7", "constants.Uy=-0.3"});
+  const Scene s = Scene::load(
+      VALVEFLOW_SOURCE_DIR "/drivers/scenes/advected_vortex_2d.toml",
+      {"fluid.rho=1.3", "fluid.mu=0.0026", "domain.hi=[1.2, 0.9]", "constants.W=0.8", "constants.s0=0.05",
+       "constants.cx=0.4", "constants.cy=0.55", "constants.Ux=0.7", "constants.Uy=-0.3"});
   const auto u = valveflow::driver::vector_expression<2>(s, "flow.exact_u");
   const auto p = valveflow::driver::scalar_expression<2>(s, "flow.exact_p");
   const auto u0 = valveflow::driver::vector_expression<2>(s, "flow.u");

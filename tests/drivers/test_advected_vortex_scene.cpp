@@ -17,8 +17,7 @@ using namespace valveflow::driver::testing;
 
 const std::string scene_file = VALVEFLOW_SOURCE_DIR "/drivers/scenes/advected_vortex_2d.toml";
 const std::string unit_box =
-    " --set domain.hi=[1,1] --set constants.Lx=1 --set constants.Ly=1 --set constants.cx=0.5"
-    " --set constants.cy=0.5 --set time.end=0.25";
+    " --set domain.hi=[1,1] --set constants.cx=0.5 --set constants.cy=0.5 --set time.end=0.25";
 const std::string follow = " --set amr.tag_vorticity=1 --set amr.regrid_interval=4";
 
 struct Result {

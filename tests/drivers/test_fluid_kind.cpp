@@ -54,8 +54,8 @@ TEST(FluidKind, BadFormulasAreInputErrorsNamingTheKeyAndNothingIsWritten) {
              "Reynolds number"},
         Case{"\"flow.diagnostics=['centre_lines']\"", "no periodic axis"},
         Case{"\"flow.diagnostics=['z_mirror']\"", "3D flow"},
-        Case{"constants.nu=0.01", "constant 'nu' is the fluid's own"},
-        Case{"constants.rho=2", "set fluid.rho instead"}}) {
+        Case{"constants.nu=0.01", "constant 'nu' is the scene's own"},
+        Case{"constants.rho=2", "set fluid.rho instead"}, Case{"constants.Lx=2", "set domain.hi instead"}}) {
     expect_refused("taylor_green_2d", "--set " + k.set, {k.expect}, dir.path());
   }
 }
