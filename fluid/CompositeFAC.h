@@ -9,8 +9,9 @@
 //      below level 0 PFMG keeps coarsening, the level-0 correction is the coarse-grid solve) — on a
 //      level refined by 2 only its relaxation (`ratio2_smoothing_only`: the coarser levels' correction
 //      is its coarse grid; 9–12 GMRES iterations from a zero guess instead of 10–11, at 9 % fewer
-//      instructions per solve, and 9 % fewer per time step of a 2D hierarchy; a level refined by 4 so
-//      corrected takes 28 instead of 10 iterations, the wavelengths between 2h and 8h left untouched),
+//      instructions per solve, and 8.7 % fewer for a 2D hierarchy benchmark run, its uniform steps
+//      included; a level refined by 4 so corrected takes 28 instead of 10 iterations, the wavelengths
+//      between 2h and 8h left untouched),
 //   4. the correction added to the rows of level k and, interpolated (conservative quadratic), of
 //      every finer level;
 // a level refined by 4 from the one below takes steps 1–4 `ratio4_passes` times: twice, 11 instead of
@@ -21,8 +22,9 @@
 // puts the coarse–fine coupling back. A second sweep from the finest level back down (a symmetric
 // cycle) was measured: 9 instead of 10–11 GMRES iterations at 1.4–1.9× the cost of each. Used as
 // the preconditioner of hypre's Krylov methods on the composite matrix (not symmetric: GMRES or
-// BiCGSTAB). Iterations to 1e-10 do not grow with the grid (10 at 128² and 256² base grids in 2D, 11
-// at 32³ and 48³ in 3D).
+// BiCGSTAB). Iterations to 1e-10 do not grow with the grid (with whole V-cycles on every level: 10 at
+// 128² and 256² base grids in 2D, 11 at 32³ and 48³ in 3D; with relaxation alone on the levels refined
+// by 2, 8–9 at three scales of the grid in tests/fluid/test_composite_poisson.cpp).
 #pragma once
 
 #include <functional>
