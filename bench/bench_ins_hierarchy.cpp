@@ -5,11 +5,11 @@
 // rank.
 //
 //   bench_ins_hierarchy        2D n = 64, 128 and 3D n = 16, 32, 2 levels of ratio 2, centred advection
-//   bench_ins_hierarchy DIM N [SCHEME [MU [amg|fac [tg|vortex [LEVELS [RATIO]]]]]]
+//   bench_ins_hierarchy DIM N [SCHEME [MU [amg|fac [tg|vortex [LEVELS [RATIO [BOX]]]]]]]
 //       one case: SCHEME centered | ppm | xsppm7, viscosity MU (default 0.01), `amg`: BoomerAMG instead
 //       of the composite multigrid, `vortex`: a Gaussian vortex added to the flow, LEVELS levels
-//       (default 2) of ratio RATIO (default 2); alternating with the same problem on the uniform grid
-//       of the finest spacing, twice.
+//       (default 2) of ratio RATIO (default 2), boxes of at most BOX cells per side (default 32);
+//       alternating with the same problem on the uniform grid of the finest spacing, twice.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -37,7 +37,7 @@ std::string fmt_case(const char* f, A... a) {
 // half per axis of the one below (an eighth of the volume in 3D, a quarter of the area in 2D per
 // level); or (uniform) the same problem on one level of the finest spacing, boxes of 32 either way.
 struct Case {
-  int n = 64, levels = 2, ratio = 2;
+  int n = 64, levels = 2, ratio = 2, box = 32;
   bool uniform = false, vortex = false;
 };
 
@@ -57,7 +57,7 @@ void run(const Case& cs, AdvectionScheme scheme, const char* scheme_name, const 
   per.fill(true);
   const Box<D> dom(IntVect<D>::zero(), IntVect<D>::constant((uniform ? fine : n) - 1));
   Hierarchy<D> h(Geometry<D>(dom, lo, hi, per), p, comm);
-  h.set_level(0, tile(dom, 32));
+  h.set_level(0, tile(dom, cs.box));
   if (!uniform) {
     Box<D> b = dom;
     for (int l = 1; l < cs.levels; ++l) {
@@ -69,7 +69,7 @@ void run(const Case& cs, AdvectionScheme scheme, const char* scheme_name, const 
         hi4[d] = b.lo[d] + 3 * len / 4 - 1;
       }
       b = Box<D>(lo4, hi4).refine(cs.ratio);
-      h.set_level(l, tile(b, 32));
+      h.set_level(l, tile(b, cs.box));
     }
   }
   INSOptions o;
@@ -172,6 +172,7 @@ int main(int argc, char** argv) {
     k.vortex = argc >= 7 && std::string(argv[6]) == "vortex";
     k.levels = argc >= 8 ? std::atoi(argv[7]) : 2;
     k.ratio = argc >= 9 ? std::atoi(argv[8]) : 2;
+    k.box = argc >= 10 ? std::atoi(argv[9]) : 32;
     // Alternating runs of the hierarchy and of the uniform grid of its finest spacing (the same
     // problem, boxes and Δt), twice: the ratio of their µs per cell is the hierarchy's overhead.
     for (int rep = 0; rep < 2; ++rep)
