@@ -349,6 +349,19 @@ CompositePoissonOptions fac_options(int ratio4_passes = 2, bool ratio2_smoothing
   o.fac_ratio2_smoothing_only = ratio2_smoothing_only;
   return o;
 }
+
+// The other FAC settings on the hierarchy of c give a's (BoomerAMG's) solution: one pass over a level
+// of ratio 4 (the time step's setting) within 12 iterations, or 18 with a level of ratio 4; a whole
+// PFMG V-cycle on the levels refined by 2 within 12.
+template <int D>
+void expect_other_fac_settings(const Config<D>& c, const Result& a, bool ratio2_only) {
+  const Result g = solve_manufactured(c, 2, fac_options(1));
+  EXPECT_NEAR(g.err, a.err, 1e-8 * a.err + 1e-12);
+  EXPECT_LE(g.iterations, ratio2_only ? 12 : 18);
+  const Result v = solve_manufactured(c, 2, fac_options(2, false));
+  EXPECT_NEAR(v.err, a.err, 1e-8 * a.err + 1e-12);
+  EXPECT_LE(v.iterations, 12);
+}
 }  // namespace
 
 TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests) {
@@ -373,12 +386,7 @@ TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests)
     EXPECT_NEAR(f.err, a.err, 1e-8 * a.err + 1e-12);
     EXPECT_LT(f.residual, 1e-10 * std::sqrt(static_cast<double>(f.unknowns)) * std::pow(16.0, 2));
     EXPECT_LE(f.iterations, 12);
-    const Result g = solve_manufactured(c, 2, fac_options(1));
-    EXPECT_NEAR(g.err, a.err, 1e-8 * a.err + 1e-12);
-    EXPECT_LE(g.iterations, k.ratios == std::vector<int>{2} ? 12 : 18);
-    const Result v = solve_manufactured(c, 2, fac_options(2, false));
-    EXPECT_NEAR(v.err, a.err, 1e-8 * a.err + 1e-12);
-    EXPECT_LE(v.iterations, 12);
+    expect_other_fac_settings(c, a, k.ratios == std::vector<int>{2});
   }
   for (const Case& k : {Case{2, {2}, false}, Case{2, {4}, true}}) {
     const Config<3> c = hierarchy_config<3>(k.levels, k.ratios, k.periodic);
@@ -387,12 +395,7 @@ TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests)
                 k.ratios[0], k.periodic ? "periodic" : "Dirichlet", a.iterations, f.iterations, a.err, f.err);
     EXPECT_NEAR(f.err, a.err, 1e-8 * a.err + 1e-12);
     EXPECT_LE(f.iterations, 12);
-    const Result g = solve_manufactured(c, 2, fac_options(1));
-    EXPECT_NEAR(g.err, a.err, 1e-8 * a.err + 1e-12);
-    EXPECT_LE(g.iterations, k.ratios == std::vector<int>{2} ? 12 : 18);
-    const Result v = solve_manufactured(c, 2, fac_options(2, false));
-    EXPECT_NEAR(v.err, a.err, 1e-8 * a.err + 1e-12);
-    EXPECT_LE(v.iterations, 12);
+    expect_other_fac_settings(c, a, k.ratios == std::vector<int>{2});
   }
 }
 
