@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "amr/BoxList.h"
 #include "amr/BoxSearch.h"
 #include "amr/Error.h"
 #include "fluid/Hypre.h"
@@ -109,12 +110,19 @@ CellPoisson<D>::Impl::Impl(const amr::Level<D>& lev, double a, double bt, Scalar
   const auto& geom = level.geom;
   const int me = level.comm.rank();
 
-  // Grid: the level's boxes owned here; periodic axes wrap with the domain's length.
+  // Grid: the level's boxes owned here, merged where they tile a larger box (the values below are
+  // still set box by box, each a part of a grid box); periodic axes wrap with the domain's length.
+  // Every box is a unit of hypre's loops and of its ghost exchange: a 256² level in boxes of 64² took
+  // 1.3–1.6× the PFMG time of one box (docs/performance.md, "The whole IB step").
   hypre_check(HYPRE_StructGridCreate(comm, D, &grid), "HYPRE_StructGridCreate");
-  for (int bi = 0; bi < level.size(); ++bi) {
-    if (level.owners[bi] != me) continue;
-    auto lo = hypre_index(level.layout[bi].lo), hi = hypre_index(level.layout[bi].hi);
-    hypre_check(HYPRE_StructGridSetExtents(grid, lo.data(), hi.data()), "HYPRE_StructGridSetExtents");
+  {
+    amr::BoxList<D> mine;
+    for (int bi = 0; bi < level.size(); ++bi)
+      if (level.owners[bi] == me) mine.push_back(level.layout[bi]);
+    for (const amr::Box<D>& box : amr::simplify(std::move(mine))) {
+      auto lo = hypre_index(box.lo), hi = hypre_index(box.hi);
+      hypre_check(HYPRE_StructGridSetExtents(grid, lo.data(), hi.data()), "HYPRE_StructGridSetExtents");
+    }
   }
   std::array<HYPRE_Int, D> period{};
   for (int d = 0; d < D; ++d) period[d] = geom.periodic[d] ? geom.domain.size(d) : 0;

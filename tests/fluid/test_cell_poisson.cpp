@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include "fluid/CellPoisson.h"
@@ -409,4 +410,48 @@ TEST(CellPoisson, OneVcycleRemovesMostOfTheErrorOnAWholeAndOnAPartialLevel) {
     std::printf("%s level: one V-cycle leaves %.3e of %.3e\n", partial ? "partial" : "whole", err, size);
     EXPECT_LT(err, 0.3 * size);  // measured 0.27 (whole), 0.24 (partial; 24 before the couplings were cut)
   }
+}
+
+TEST(CellPoisson, AnLShapedLevelInSmallBoxesSolvesAsInItsTwoLargeOnes) {
+  // hypre's grid merges the boxes of a rank where they tile a larger box; the values are still set
+  // box by box. The same L-shaped level (Dirichlet sides, no coupling beyond its boxes) in boxes of
+  // 8² and in its two rectangles must give the same solution and the same iterations.
+  const amr::Box<2> a({0, 0}, {47, 23}), b({0, 24}, {23, 47});
+  const auto solve = [&](const amr::BoxList<2>& boxes, int& its) {
+    amr::Level<2> L;
+    L.geom = amr::Geometry<2>(amr::Box<2>({0, 0}, {63, 63}), {0, 0}, {1, 1}, {false, false});
+    L.layout = amr::Layout<2>(boxes);
+    L.owners.assign(L.layout.size(), 0);
+    const ScalarBc<2> bc = [](int, int, const std::array<double, 2>& x, double) {
+      return FaceBc{BcType::dirichlet, x[0] - x[1]};
+    };
+    PoissonOptions o;
+    o.preconditioner = PoissonOptions::Preconditioner::pfmg;
+    CellPoisson<2> solver(L, 0.0, 1.0, bc, o);
+    amr::LevelData<2> phi(L.layout, L.owners, 1, 0, L.comm), f(L.layout, L.owners, 1, 0, L.comm);
+    f.set(L.geom,
+          [](const std::array<double, 2>& x, int) { return std::sin(7 * x[0]) * std::cos(5 * x[1]); });
+    const SolveInfo info = solver.solve(phi, f, 0.0);
+    its = info.iterations;
+    EXPECT_LT(solver.relative_residual(phi, f, 0.0), 1e-10);
+    std::map<std::pair<int, int>, double> out;
+    for (int li = 0; li < phi.num_local(); ++li)
+      amr::for_each_cell(phi.patch(li).box(), [&](const amr::IntVect<2>& i) {
+        out[{i[0], i[1]}] = phi.patch(li)(i);
+      });
+    return out;
+  };
+  amr::BoxList<2> small = amr::tile(a, 8), two = {a, b};
+  const amr::BoxList<2> more = amr::tile(b, 8);
+  small.insert(small.end(), more.begin(), more.end());
+  int its_small = 0, its_two = 0;
+  const auto u = solve(small, its_small), v = solve(two, its_two);
+  ASSERT_EQ(u.size(), v.size());
+  double diff = 0, size = 0;
+  for (const auto& [i, x] : u)
+    diff = std::max(diff, std::abs(x - v.at(i))), size = std::max(size, std::abs(x));
+  std::printf("L-shaped level: %zu boxes against 2, |difference| %.2e of %.2e, iterations %d and %d\n",
+              small.size(), diff, size, its_small, its_two);
+  EXPECT_LT(diff, 1e-12 * size);
+  EXPECT_EQ(its_small, its_two);
 }
