@@ -1,8 +1,7 @@
 // The whole IB step (ib/IBMethod.h on INSHierarchyIntegrator: fluid step, spreading, interpolation,
-// forces), ms per step, median of the timed steps, and the IB share (force sources + step observers).
-// The setups of IBAMR's explicit IB examples that issue 9 compares with (periodic unit box, ρ = 1,
-// μ = 0.01, xsPPM7, Peskin4, Δt = 0.1 h_finest or the structure's stable estimate if less, levels made by the
-// structure's tags, boxes of at most 64² or 32³):
+// forces), ms per step, median of the timed steps, the IB share (force sources + step observers) and
+// the fluid step's parts. The setups of IBAMR's explicit IB examples that issue 9 compares with
+// (periodic unit box, ρ = 1, xsPPM7, Peskin4, levels made by the structure's tags):
 //   ellipse  IBAMR's ex1 membrane, 304 nodes (semi-axes 0.35, 0.178571, zero-rest springs, T = 1):
 //            64², 256², and 32² + 2 levels of ratio 2 (finest ≙ 128²);
 //   sphere   362 nodes on a sphere of radius 0.25 (Fibonacci points, 6 nearest, T = 0.01: its nodes are
@@ -11,11 +10,19 @@
 //   shell    3D ellipsoid membranes of 10⁴ and 10⁵ nodes on 64³ (the IB share of a large structure).
 // Under mpiexec the rows are the slowest rank's.
 //
-//   bench_ib_step [steps [case]]  default 8 timed steps, after 40 (2D), 4 (sphere) or 10 (3D shells)
-//                                 untimed ones: from rest the first steps' solves need more iterations
-//                                 (the change of u is large against u), which is not the cost of a run;
-//                                 case: ellipse64, ellipse256, ellipse_amr, sphere, shell1e4, shell1e5
-//                                 (default: all, in this order)
+//   bench_ib_step [steps [case]] [settings]
+//     steps     default 8 timed steps, after 40 (2D), 4 (sphere) or 10 (3D shells) untimed ones: from
+//               rest the first steps' solves need more iterations (the change of u is large against
+//               u), which is not the cost of a run;
+//     case      ellipse64, ellipse256, ellipse_amr, sphere, shell1e4, shell1e5 (default: all, in order);
+//     settings  ours (default): μ = 0.01, Δt = 0.1 h_finest, the solvers' relative residual 1e-10,
+//               boxes of at most 64² or 32³;
+//               ibamr: the settings of IBAMR's inputs (examples/IB/explicit/ex1 input2d and input3d):
+//               Δt = 0.016 h_finest and μ = 0.01 in 2D, Δt = 0.16 h_finest and μ = 0.005 in 3D,
+//               relative residual 1e-5 (the default of its Stokes solver, FGMRES, which those inputs
+//               leave as it is), boxes of at most 512 per side;
+//               then any of dt=F (Δt = F h_finest), tol=T, box=N, mu=M to change one of them.
+//     Δt is the structure's stable estimate where that is less.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -42,13 +49,35 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// What a row runs with; a negative value: the default of the setting (see the header).
+struct Settings {
+  bool ibamr = false;
+  double dt_per_h = -1, rel_tol = -1, mu = -1, eff = -1;
+  int max_box = -1;
+  template <int D>
+  double dt_factor() const {
+    return dt_per_h > 0 ? dt_per_h : !ibamr ? 0.1 : D == 2 ? 0.016 : 0.16;
+  }
+  template <int D>
+  double viscosity() const {
+    return mu > 0 ? mu : ibamr && D == 3 ? 0.005 : 0.01;
+  }
+  double efficiency() const { return eff > 0 ? eff : HierarchyParams<2>{}.efficiency; }
+  double tolerance() const { return rel_tol > 0 ? rel_tol : ibamr ? 1e-5 : INSOptions{}.solver.rel_tol; }
+  template <int D>
+  int box() const {
+    return max_box > 0 ? max_box : ibamr ? 512 : D == 2 ? 64 : 32;
+  }
+};
+
 template <int D>
 void row(const char* name, int n, int levels, int ratio, Structure<D> s, int warmup, int steps,
-         const Comm& comm) {
+         const Settings& set, const Comm& comm) {
   HierarchyParams<D> p;
   p.max_levels = levels;
   p.ratios.assign(std::max(0, levels - 1), ratio);
-  p.max_box_size = D == 2 ? 64 : 32;
+  p.max_box_size = set.box<D>();
+  p.efficiency = set.efficiency();
   Box<D> dom(IntVect<D>::constant(0), IntVect<D>::constant(n - 1));
   std::array<double, D> lo{}, hi{};
   std::array<bool, D> per{};
@@ -57,16 +86,17 @@ void row(const char* name, int n, int levels, int ratio, Structure<D> s, int war
   INSOptions o;
   o.scheme = AdvectionScheme::godunov_xsppm7;
   o.max_cfl = 1e30;  // a benchmark: the cost of the steps, whatever the flow does
-  INSHierarchyIntegrator<D> ins(h, FluidProperties{1.0, 0.01}, o);
+  o.solver.rel_tol = set.tolerance();
+  INSHierarchyIntegrator<D> ins(h, FluidProperties{1.0, set.viscosity<D>()}, o);
   ins.initialize([](const std::array<double, D>&, int) { return 0.0; });
   const int nodes = s.size();
   double hf0 = 1.0 / n;
   for (int l = 1; l < levels; ++l) hf0 /= ratio;
-  const double dt = std::min(0.1 * hf0, stable_dt_estimate<D, Peskin4>(s, hf0, 1.0));
+  const double dt = std::min(set.dt_factor<D>() * hf0, stable_dt_estimate<D, Peskin4>(s, hf0, 1.0));
   IBMethod<D>::attach(ins, std::move(s));
   ins.init_from_scratch(0.0);
   std::vector<double> wall, ib;
-  std::vector<std::string> its;
+  std::vector<std::string> its, parts;
   for (int k = 0; k < steps + warmup; ++k) {
     comm.barrier();
     const double t0 = now();
@@ -80,6 +110,10 @@ void row(const char* name, int n, int levels, int ratio, Structure<D> s, int war
       its.push_back(std::to_string(st.mac_iterations) + " / " + std::to_string(st.helmholtz_iterations) +
                     " / " + std::to_string(st.projection_iterations) + " / " +
                     std::to_string(st.pressure_iterations));
+      char b[96];
+      std::snprintf(b, sizeof b, "%.1f / %.1f / %.1f / %.1f / %.1f", 1e3 * st.advection_s, 1e3 * st.mac_s,
+                    1e3 * st.helmholtz_s, 1e3 * st.projection_s, 1e3 * st.pressure_s);
+      parts.push_back(b);
     }
   }
   std::vector<double> sorted = wall;
@@ -89,12 +123,13 @@ void row(const char* name, int n, int levels, int ratio, Structure<D> s, int war
   const auto at = std::find(wall.begin(), wall.end(), med) - wall.begin();
   if (comm.rank() == 0)
     std::printf(
-        "| %s | %d | %d^%d%s | %d | %lld | %.2e | %.1f | %.2f | %.0f %% | %s |\n", name, comm.size(), n, D,
+        "| %s | %d | %d^%d%s | %d | %lld | %.2e | %g | %.0e | %d | %.1f | %.2f | %.0f %% | %s | %s |\n", name,
+        comm.size(), n, D,
         levels > 1
             ? (" + " + std::to_string(levels - 1) + " levels of ratio " + std::to_string(ratio)).c_str()
             : "",
-        nodes, static_cast<long long>(h.num_cells()), dt, 1e3 * med, 1e3 * ib[at], 100 * ib[at] / med,
-        its[at].c_str());
+        nodes, static_cast<long long>(h.num_cells()), dt, set.viscosity<D>(), set.tolerance(), set.box<D>(),
+        1e3 * med, 1e3 * ib[at], 100 * ib[at] / med, its[at].c_str(), parts[at].c_str());
   std::fflush(stdout);
 }
 
@@ -104,27 +139,57 @@ int main(int argc, char** argv) {
   MpiSession mpi(&argc, &argv);
   HypreSession hypre;
   const Comm comm;
-  const int steps = argc > 1 ? std::atoi(argv[1]) : 8;
-  const std::string only = argc > 2 ? argv[2] : "";
+  int steps = 8;
+  std::string only;
+  Settings set;
+  int positional = 0;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    const auto eq = arg.find('=');
+    if (arg == "ours" || arg == "ibamr") {
+      set.ibamr = arg == "ibamr";
+    } else if (eq != std::string::npos) {
+      const std::string key = arg.substr(0, eq);
+      const double v = std::atof(arg.c_str() + eq + 1);
+      if (key == "dt")
+        set.dt_per_h = v;
+      else if (key == "tol")
+        set.rel_tol = v;
+      else if (key == "mu")
+        set.mu = v;
+      else if (key == "eff")
+        set.eff = v;
+      else if (key == "box")
+        set.max_box = static_cast<int>(v);
+      else {
+        std::fprintf(stderr, "bench_ib_step: unknown setting '%s' (dt, tol, mu, box, eff)\n", key.c_str());
+        return 2;
+      }
+    } else if (positional++ == 0) {
+      steps = std::atoi(arg.c_str());
+    } else {
+      only = arg;
+    }
+  }
   const auto wanted = [&](const char* c) { return only.empty() || only == c; };
   if (comm.rank() == 0) {
     std::printf(
-        "| case | ranks | grid | nodes | cells | Δt | ms per step | IB ms | IB share | its MAC / Helmholtz / "
-        "proj. / "
-        "pres. |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+        "| case | ranks | grid | nodes | cells | Δt | μ | tol | box | ms per step | IB ms | IB share | its "
+        "MAC / Helmholtz / "
+        "proj. / pres. | ms advection / MAC / Helmholtz / proj. / pres. |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   }
   const auto ex1 = [] { return ellipse("membrane", {0.5, 0.5}, 0.35, 0.178571, 304, 1.0); };
-  if (wanted("ellipse64")) row<2>("ellipse", 64, 1, 2, ex1(), 40, steps, comm);
-  if (wanted("ellipse256")) row<2>("ellipse", 256, 1, 2, ex1(), 40, steps, comm);
-  if (wanted("ellipse_amr")) row<2>("ellipse", 32, 3, 2, ex1(), 40, steps, comm);
+  if (wanted("ellipse64")) row<2>("ellipse", 64, 1, 2, ex1(), 40, steps, set, comm);
+  if (wanted("ellipse256")) row<2>("ellipse", 256, 1, 2, ex1(), 40, steps, set, comm);
+  if (wanted("ellipse_amr")) row<2>("ellipse", 32, 3, 2, ex1(), 40, steps, set, comm);
   if (wanted("sphere"))
     row<3>("sphere", 8, 3, 4, ellipsoid("sphere", {0.5, 0.5, 0.5}, {0.25, 0.25, 0.25}, 362, 0.01), 4, steps,
-           comm);
+           set, comm);
   if (wanted("shell1e4"))
     row<3>("shell", 64, 1, 2, ellipsoid("shell", {0.5, 0.5, 0.5}, {0.3, 0.25, 0.2}, 10000, 1.0), 10, steps,
-           comm);
+           set, comm);
   if (wanted("shell1e5"))
     row<3>("shell", 64, 1, 2, ellipsoid("shell", {0.5, 0.5, 0.5}, {0.3, 0.25, 0.2}, 100000, 1.0), 10, steps,
-           comm);
+           set, comm);
 }
