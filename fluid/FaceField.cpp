@@ -40,6 +40,9 @@ amr::FaceData<D> FaceField<D>::patch(int li) const {
   return out;
 }
 
+// The three kernels below run row by row on raw pointers: with IntVect indexing into several patches
+// the compiler recomputed every offset and reloaded across the stores (about 60 instructions per
+// cell of face_divergence in 2D). The arithmetic, and so the result, is the same to the bit.
 template <int D>
 void average_to_faces(const LevelData<D>& q, int c, FaceField<D>& faces) {
   for (int d = 0; d < D; ++d) {
@@ -48,8 +51,11 @@ void average_to_faces(const LevelData<D>& q, int c, FaceField<D>& faces) {
       const CellData<D>& p = q.patch(li);
       CellData<D>& out = f.patch(li);
       const Box<D> region = out.box() & p.ghost_box().grow_lo(d, -1);
-      amr::for_each_cell(region, [&](const IntVect<D>& i) {
-        out(i) = 0.5 * (p(i - IntVect<D>::unit(d), c + d) + p(i, c + d));
+      const std::ptrdiff_t st = p.stride(d);
+      amr::for_each_row(region, [&](const IntVect<D>& i, int n) {
+        double* __restrict o = &out(i);
+        const double* __restrict a = p.data() + p.offset(i, c + d);
+        for (int k = 0; k < n; ++k) o[k] = 0.5 * (a[k - st] + a[k]);
       });
     }
   }
@@ -59,13 +65,17 @@ template <int D>
 void face_divergence(const FaceField<D>& u, LevelData<D>& div, int dc, const amr::Level<D>& level) {
   for (int li = 0; li < div.num_local(); ++li) {
     CellData<D>& out = div.patch(li);
-    out.fill(0.0, out.box(), dc, 1);
-    for (int d = 0; d < D; ++d) {
-      const CellData<D>& f = u[d].patch(li);
-      const double s = 1.0 / level.geom.dx(d);
-      amr::for_each_cell(out.box(),
-                         [&](const IntVect<D>& i) { out(i, dc) += s * (f(i + IntVect<D>::unit(d)) - f(i)); });
-    }
+    amr::for_each_row(out.box(), [&](const IntVect<D>& i, int n) {
+      double* __restrict o = &out(i, dc);
+      for (int k = 0; k < n; ++k) o[k] = 0.0;
+      for (int d = 0; d < D; ++d) {
+        const CellData<D>& f = u[d].patch(li);
+        const double s = 1.0 / level.geom.dx(d);
+        const std::ptrdiff_t st = f.stride(d);
+        const double* __restrict a = f.data() + f.offset(i);
+        for (int k = 0; k < n; ++k) o[k] += s * (a[k + st] - a[k]);
+      }
+    });
   }
 }
 
@@ -78,8 +88,12 @@ void subtract_face_gradient(FaceField<D>& u, double s, const LevelData<D>& phi, 
       CellData<D>& out = f.patch(li);
       const CellData<D>& p = phi.patch(li);
       const Box<D> region = out.ghost_box() & p.ghost_box() & p.ghost_box().shift(d, 1);
-      amr::for_each_cell(region,
-                         [&](const IntVect<D>& i) { out(i) -= k * (p(i) - p(i - IntVect<D>::unit(d))); });
+      const std::ptrdiff_t st = p.stride(d);
+      amr::for_each_row(region, [&](const IntVect<D>& i, int n) {
+        double* __restrict o = &out(i);
+        const double* __restrict a = p.data() + p.offset(i);
+        for (int m = 0; m < n; ++m) o[m] -= k * (a[m] - a[m - st]);
+      });
     }
   }
 }
