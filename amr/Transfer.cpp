@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "amr/CopyPlan.h"
 #include "amr/Error.h"
@@ -121,8 +122,11 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
         throw Error(os.str());
       }
     });
-    std::array<double, D> xi0;  // offset of fine sub-cell 0 from the coarse centre, coarse units
-    for (int d = 0; d < D; ++d) xi0[d] = 0.5 / R - 0.5;
+    // Offset of fine sub-cell k (0..R−1 along an axis) from the coarse centre, in coarse units; a
+    // table, so that the fine cells' loop below divides nothing.
+    const double xi0 = 0.5 / R - 0.5;
+    std::vector<double> xt(R);
+    for (int k = 0; k < R; ++k) xt[k] = xi0 + static_cast<double>(k) / R;
     for (int c = 0; c < nc; ++c)
       for_each_cell(cbox, [&](const IntVect<D>& ic) {
         const double u = t(ic, c);
@@ -168,7 +172,7 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
         const Box<D> sub = Box<D>(ic, ic).refine(R) & f.box();
         for_each_cell(sub, [&](const IntVect<D>& i) {
           std::array<double, D> xi;
-          for (int d = 0; d < D; ++d) xi[d] = xi0[d] + static_cast<double>(i[d] - ic[d] * R) / R;
+          for (int d = 0; d < D; ++d) xi[d] = xt[i[d] - ic[d] * R];
           double v = u;
           for (int d = 0; d < D; ++d) {
             v += slope[d] * xi[d] + 0.5 * curv[d] * (xi[d] * xi[d] + sub_var);

@@ -80,8 +80,12 @@ void face_average_to_cells(const FaceField<D>& faces, LevelData<D>& g, int gc) {
     CellData<D>& out = g.patch(li);
     for (int d = 0; d < D; ++d) {
       const CellData<D>& f = faces[d].patch(li);
-      const IntVect<D> e = IntVect<D>::unit(d);
-      amr::for_each_cell(out.box(), [&](const IntVect<D>& i) { out(i, gc + d) = 0.5 * (f(i) + f(i + e)); });
+      const std::ptrdiff_t st = f.stride(d);
+      amr::for_each_row(out.box(), [&](const IntVect<D>& i, int n) {
+        double* __restrict o = &out(i, gc + d);
+        const double* __restrict a = f.data() + f.offset(i);
+        for (int k = 0; k < n; ++k) o[k] = 0.5 * (a[k] + a[k + st]);
+      });
     }
   }
 }
@@ -108,10 +112,17 @@ void average_down_faces(const FaceField<D>& fine, const amr::Level<D>& fine_leve
     for (int li = 0; li < f.num_local(); ++li) {
       const CellData<D>& p = f.patch(li);
       CellData<D>& a = avg.patch(li);
-      // Only fine faces on a coarse face (normal index a multiple of R) contribute, in storage order.
-      amr::for_each_cell(p.box(), [&](const IntVect<D>& j) {
-        const IntVect<D> I = amr::coarsen(j, R);
-        if (j[d] == R * I[d]) a(I) += inv * p(j);
+      // Only fine faces on a coarse face (normal index a multiple of R) contribute: for each coarse
+      // face, its R^(D−1) fine faces in storage order (x fastest), as a pass over the fine faces
+      // would add them.
+      const Box<D> fb = p.box();
+      amr::for_each_cell(fb.coarsen(R), [&](const IntVect<D>& I) {
+        Box<D> sub = Box<D>(I, I).refine(R);
+        sub.lo[d] = sub.hi[d] = R * I[d];
+        sub = sub & fb;
+        double v = a(I);
+        amr::for_each_cell(sub, [&](const IntVect<D>& j) { v += inv * p(j); });
+        a(I) = v;
       });
     }
     // Periodic images through the coarse geometry: a coarse face on the high side of a periodic axis
@@ -141,8 +152,7 @@ void composite_laplacian(const amr::Hierarchy<D>& h, const LevelFields<D>& phi, 
   std::vector<FaceField<D>> faces(h.num_levels());
   for (int l = 0; l < h.num_levels(); ++l) {
     // F = (φ_i − φ_{i−e_d})/h_d on every face, as 0 − (−1)·∇φ.
-    faces[l].define(h.level(l), 1, 0);
-    faces[l].fill(0.0);
+    faces[l].define(h.level(l), 1, 0);  // zero
     if (pc == 0) {
       subtract_face_gradient(faces[l], -1.0, *phi[l], h.level(l));
     } else {
@@ -183,8 +193,7 @@ void composite_gradient(const amr::Hierarchy<D>& h, const LevelFields<D>& phi, i
   // carries into every step of the Navier–Stokes integrator).
   std::vector<FaceField<D>> faces(h.num_levels());
   for (int l = 0; l < h.num_levels(); ++l) {
-    faces[l].define(h.level(l), 1, 0);
-    faces[l].fill(0.0);
+    faces[l].define(h.level(l), 1, 0);  // zero
     if (pc == 0)
       subtract_face_gradient(faces[l], -1.0, *phi[l], h.level(l));
     else

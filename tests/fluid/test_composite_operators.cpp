@@ -8,6 +8,9 @@
 #include <random>
 
 #include "amr/Composite.h"
+#include "amr/CopyPlan.h"
+#include "fluid/CompositeOperators.h"
+#include "fluid/FaceField.h"
 #include "fluid/Operators.h"
 #include "tests/fluid/composite_setup.h"
 
@@ -244,6 +247,56 @@ void gradient_exact_on_linears(int R) {
 }
 
 }  // namespace
+
+// average_down_faces against the pass over every fine face that it replaced, to the bit: the fine
+// faces of a coarse face added in storage order, periodic images included.
+template <int D>
+void average_down_faces_to_the_bit(int R) {
+  auto h = make_hierarchy(l_shape<D>(R, true), 1);
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<FaceField<D>> f(2), ref(2);
+  for (int l = 0; l < 2; ++l) {
+    f[l].define(h->level(l), 1, 0), ref[l].define(h->level(l), 1, 0);
+    for (int d = 0; d < D; ++d)
+      for (int li = 0; li < f[l][d].num_local(); ++li)
+        amr::for_each_cell(f[l][d].patch(li).box(), [&](const IntVect<D>& i) {
+          f[l][d].patch(li)(i) = ref[l][d].patch(li)(i) = u(gen);
+        });
+  }
+  average_down_faces(f[1], h->level(1), f[0], h->level(0));
+  double inv = 1;
+  for (int d = 0; d < D - 1; ++d) inv /= R;
+  for (int d = 0; d < D; ++d) {
+    // The coarse faces under each fine box, summed face by face, then copied through the geometry.
+    amr::BoxList<D> boxes;
+    for (const auto& b : ref[1][d].layout()) boxes.push_back(b.grow_hi(d, -1).coarsen(R).grow_hi(d, 1));
+    const amr::Layout<D> tl(boxes);
+    amr::LevelData<D> avg(tl, ref[1][d].owners(), 1, 0);
+    for (int li = 0; li < ref[1][d].num_local(); ++li) {
+      const auto& p = ref[1][d].patch(li);
+      auto& a = avg.patch(li);
+      amr::for_each_cell(p.box(), [&](const IntVect<D>& j) {
+        const IntVect<D> I = amr::coarsen(j, R);
+        if (j[d] == R * I[d]) a(I) += inv * p(j);
+      });
+    }
+    amr::CopyPlan<D>::copy_plan(tl, ref[1][d].owners(), ref[0][d].layout(), ref[0][d].owners(), 0,
+                                &h->level(0).geom, h->level(0).comm)
+        .execute(avg, ref[0][d], 0, 0, 1);
+    for (int li = 0; li < f[0][d].num_local(); ++li)
+      amr::for_each_cell(f[0][d].patch(li).box(), [&](const IntVect<D>& i) {
+        ASSERT_EQ(f[0][d].patch(li)(i), ref[0][d].patch(li)(i)) << "face " << d << " at " << i;
+      });
+  }
+}
+
+TEST(AverageDownFaces, EqualsThePassOverEveryFineFaceToTheBit) {
+  average_down_faces_to_the_bit<2>(2);
+  average_down_faces_to_the_bit<2>(4);
+  average_down_faces_to_the_bit<3>(2);
+  average_down_faces_to_the_bit<3>(4);
+}
 
 TEST(CompositeLaplacian, ReducesToSingleLevelOperatorIn2D) { single_level_agrees<2>(); }
 TEST(CompositeLaplacian, ReducesToSingleLevelOperatorIn3D) { single_level_agrees<3>(); }
