@@ -82,9 +82,22 @@ void average_down(const LevelData<D>& fine, const Level<D>& fine_level, LevelDat
     const CellData<D>& f = fine.patch(li);
     CellData<D>& a = avg.patch(li);
     // Fine cells are summed in storage order, so the result does not depend on the distribution.
+    // Row by row: a fine row's cells go R at a time into one coarse cell, in the order of a pass over
+    // every fine cell (no division or offset per cell).
     for (int c = 0; c < nc; ++c) {
-      for_each_cell(f.box(), [&](const IntVect<D>& i) { a(coarsen(i, R), c) += f(i, c0 + c); });
-      for_each_cell(a.box(), [&](const IntVect<D>& i) { a(i, c) *= inv; });
+      for_each_row(f.box(), [&](const IntVect<D>& i, int n) {
+        const double* __restrict fr = f.data() + f.offset(i, c0 + c);
+        double* __restrict ar = &a(coarsen(i, R), c);
+        for (int x = 0, cx = 0; x < n; x += R, ++cx) {
+          double s = ar[cx];
+          for (int r = 0; r < R; ++r) s += fr[x + r];
+          ar[cx] = s;
+        }
+      });
+      for_each_row(a.box(), [&](const IntVect<D>& i, int n) {
+        double* __restrict ar = &a(i, c);
+        for (int k = 0; k < n; ++k) ar[k] *= inv;
+      });
     }
   }
   CopyPlan<D>::copy_plan(cl, fine.owners(), coarse.layout(), coarse.owners(), 0, nullptr, coarse.comm())

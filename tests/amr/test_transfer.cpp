@@ -65,6 +65,37 @@ TEST(Transfer, AverageDownUndoesInterpolationRatio4In3D) {
   expect_average_undoes_interpolation<3>(4, at_periodic_sides<3>(), pxz3, RefineLimiter::mc);
 }
 
+TEST(Transfer, AverageDownEqualsThePassOverEveryFineCellToTheBit) {
+  // Each coarse cell: its fine cells added in storage order from zero, then times 1/R^D; on the
+  // second of two components, the first left as it was.
+  for (int R : {2, 4}) {
+    const auto h = make_two_levels<3>(16, R, l_shape<3>(), np3);
+    Comm comm;
+    LevelData<3> c(h.coarse.layout, h.coarse.owners, 2, 0, comm), f(h.fine.layout, h.fine.owners, 2, 0, comm);
+    c.fill(-3.0);
+    f.set(h.fine.geom, [](const std::array<double, 3>& x, int k) {
+      return std::sin(9 * x[0] + k) * std::exp(x[1] - x[2]);
+    });
+    average_down(f, h.fine, c, h.coarse, 1, 1);
+    const double inv = 1.0 / (R * R * R);
+    for (int li = 0; li < c.num_local(); ++li)
+      for_each_cell(c.patch(li).box(), [&](const IntVect<3>& I) {
+        const Box<3> sub = Box<3>(I, I).refine(R);
+        int owner = -1;
+        for (int b = 0; b < f.num_local(); ++b)
+          if (f.patch(b).box().contains(sub)) owner = b;
+        if (owner < 0) {
+          ASSERT_EQ(c.patch(li)(I, 1), -3.0);
+          return;
+        }
+        double v = 0.0;
+        for_each_cell(sub, [&](const IntVect<3>& j) { v += f.patch(owner)(j, 1); });
+        ASSERT_EQ(c.patch(li)(I, 1), v * inv) << "R = " << R << " at " << I;
+        ASSERT_EQ(c.patch(li)(I, 0), -3.0);
+      });
+  }
+}
+
 TEST(Transfer, AverageDownConservesTheIntegral) {
   for (int R : {2, 4}) {
     const auto h = make_two_levels<3>(16, R, l_shape<3>(), np3);
