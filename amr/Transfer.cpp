@@ -140,6 +140,7 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
     const double xi0 = 0.5 / R - 0.5;
     std::vector<double> xt(R);
     for (int k = 0; k < R; ++k) xt[k] = xi0 + static_cast<double>(k) / R;
+    std::vector<double> term(D * R), cross(D * D * R);
     for (int c = 0; c < nc; ++c)
       for_each_cell(cbox, [&](const IntVect<D>& ic) {
         const double u = t(ic, c);
@@ -181,15 +182,22 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
                 mixed[d][e] = 0.25 * (t(pp, c) - t(pm, c) - t(mp, c) + t(mm, c));
             }
           }
+        // v = u + Σ_d [slope_d ξ_d + ½ curv_d (ξ_d² + σ) + Σ_{e>d} mixed_de ξ_d ξ_e], the terms
+        // tabulated per axis and sub-cell and added in this order.
         const double sub_var = 1.0 / (12.0 * R * R) - 1.0 / 12.0;
+        for (int d = 0; d < D; ++d)
+          for (int k = 0; k < R; ++k) {
+            term[d * R + k] = slope[d] * xt[k] + 0.5 * curv[d] * (xt[k] * xt[k] + sub_var);
+            for (int e = d + 1; e < D; ++e) cross[(d * D + e) * R + k] = mixed[d][e] * xt[k];
+          }
         const Box<D> sub = Box<D>(ic, ic).refine(R) & f.box();
         for_each_cell(sub, [&](const IntVect<D>& i) {
-          std::array<double, D> xi;
-          for (int d = 0; d < D; ++d) xi[d] = xt[i[d] - ic[d] * R];
+          std::array<int, D> k;
+          for (int d = 0; d < D; ++d) k[d] = i[d] - ic[d] * R;
           double v = u;
           for (int d = 0; d < D; ++d) {
-            v += slope[d] * xi[d] + 0.5 * curv[d] * (xi[d] * xi[d] + sub_var);
-            for (int e = d + 1; e < D; ++e) v += mixed[d][e] * xi[d] * xi[e];
+            v += term[d * R + k[d]];
+            for (int e = d + 1; e < D; ++e) v += cross[(d * D + e) * R + k[d]] * xt[k[e]];
           }
           f(i, c0 + c) = v;
         });
