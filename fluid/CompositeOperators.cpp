@@ -1,5 +1,6 @@
 #include "fluid/CompositeOperators.h"
 
+#include <cstdint>
 #include <list>
 #include <tuple>
 
@@ -62,6 +63,34 @@ void divergence_of_faces(const amr::Hierarchy<D>& h, std::vector<FaceField<D>>& 
     average_down_faces(faces[l], h.level(l), faces[l - 1], h.level(l - 1));
   for (int l = 0; l < h.num_levels(); ++l) face_divergence(faces[l], *out[l], oc, h.level(l));
   average_down_all(h, out, oc, 1);
+}
+
+// One-component face fields without ghosts on every level of h, kept from call to call: the composite
+// operators run several times a step on the same levels, and fresh fields cost a zero fill and new
+// face layouts every time (whose ids then miss the copy-plan cache of average_down_faces). Rebuilt
+// when a level's boxes or owners change. The callers write every face they read (set_face_gradient,
+// average_to_faces from data with ghosts; zeros otherwise).
+template <int D>
+std::vector<FaceField<D>>& scratch_faces(const amr::Hierarchy<D>& h) {
+  struct Key {
+    std::uint64_t layout;
+    std::vector<int> owners;
+  };
+  static std::vector<Key> keys;
+  static std::vector<FaceField<D>> faces;
+  const int nl = h.num_levels();
+  bool same = static_cast<int>(keys.size()) == nl;
+  for (int l = 0; same && l < nl; ++l)
+    same = keys[l].layout == h.level(l).layout.id() && keys[l].owners == h.level(l).owners;
+  if (!same) {
+    keys.clear();
+    faces.assign(nl, FaceField<D>{});
+    for (int l = 0; l < nl; ++l) {
+      keys.push_back({h.level(l).layout.id(), h.level(l).owners});
+      faces[l].define(h.level(l), 1, 0);
+    }
+  }
+  return faces;
 }
 
 // Component c of phi alone, ghosts included (a view would do; the face kernels take component 0).
@@ -149,14 +178,13 @@ void composite_laplacian(const amr::Hierarchy<D>& h, const LevelFields<D>& phi, 
   check_levels(h, phi, "composite_laplacian");
   check_levels(h, lap, "composite_laplacian");
   fill_composite_ghosts(h, phi, pc, 1, as_boundary_fill<D>(bc), time);
-  std::vector<FaceField<D>> faces(h.num_levels());
+  std::vector<FaceField<D>>& faces = scratch_faces(h);
   for (int l = 0; l < h.num_levels(); ++l) {
-    // F = (φ_i − φ_{i−e_d})/h_d on every face, as 0 − (−1)·∇φ.
-    faces[l].define(h.level(l), 1, 0);  // zero
+    // F = (φ_i − φ_{i−e_d})/h_d on every face.
     if (pc == 0) {
-      subtract_face_gradient(faces[l], -1.0, *phi[l], h.level(l));
+      set_face_gradient(faces[l], 1.0, *phi[l], h.level(l));
     } else {
-      subtract_face_gradient(faces[l], -1.0, component(*phi[l], pc), h.level(l));
+      set_face_gradient(faces[l], 1.0, component(*phi[l], pc), h.level(l));
     }
   }
   divergence_of_faces(h, faces, lap, lc);
@@ -169,9 +197,9 @@ void composite_divergence(const amr::Hierarchy<D>& h, const LevelFields<D>& u, i
   check_levels(h, u, "composite_divergence");
   check_levels(h, div, "composite_divergence");
   fill_composite_ghosts(h, u, uc, D, bc, time);
-  std::vector<FaceField<D>> faces(h.num_levels());
+  std::vector<FaceField<D>>& faces = scratch_faces(h);
   for (int l = 0; l < h.num_levels(); ++l) {
-    faces[l].define(h.level(l), 1, 0);
+    if (u[l]->ghost() < 1) faces[l].fill(0.0);  // average_to_faces leaves the box's end faces alone
     average_to_faces(*u[l], uc, faces[l]);
   }
   divergence_of_faces(h, faces, div, dc);
@@ -191,13 +219,12 @@ void composite_gradient(const amr::Hierarchy<D>& h, const LevelFields<D>& phi, i
   // through the covered cell's average reads φ's cell average, not its centre value, and is O(H)
   // (an error of (h²/8)Δφ/(2H) in a strip of cells, which the lagged pressure gradient G p^{n−½}
   // carries into every step of the Navier–Stokes integrator).
-  std::vector<FaceField<D>> faces(h.num_levels());
+  std::vector<FaceField<D>>& faces = scratch_faces(h);
   for (int l = 0; l < h.num_levels(); ++l) {
-    faces[l].define(h.level(l), 1, 0);  // zero
     if (pc == 0)
-      subtract_face_gradient(faces[l], -1.0, *phi[l], h.level(l));
+      set_face_gradient(faces[l], 1.0, *phi[l], h.level(l));
     else
-      subtract_face_gradient(faces[l], -1.0, component(*phi[l], pc), h.level(l));
+      set_face_gradient(faces[l], 1.0, component(*phi[l], pc), h.level(l));
   }
   for (int l = h.finest_level(); l > 0; --l)
     average_down_faces(faces[l], h.level(l), faces[l - 1], h.level(l - 1));

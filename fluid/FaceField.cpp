@@ -79,8 +79,11 @@ void face_divergence(const FaceField<D>& u, LevelData<D>& div, int dc, const amr
   }
 }
 
-template <int D>
-void subtract_face_gradient(FaceField<D>& u, double s, const LevelData<D>& phi, const amr::Level<D>& level) {
+namespace {
+// out −= k·(φ_i − φ_{i−e_d}) with k = s/h_d, or with `assign` out = 0 − k·(…), the same operations
+// from a zero out.
+template <int D, bool assign>
+void face_gradient_kernel(FaceField<D>& u, double s, const LevelData<D>& phi, const amr::Level<D>& level) {
   for (int d = 0; d < D; ++d) {
     LevelData<D>& f = u[d];
     const double k = s / level.geom.dx(d);
@@ -88,22 +91,39 @@ void subtract_face_gradient(FaceField<D>& u, double s, const LevelData<D>& phi, 
       CellData<D>& out = f.patch(li);
       const CellData<D>& p = phi.patch(li);
       const Box<D> region = out.ghost_box() & p.ghost_box() & p.ghost_box().shift(d, 1);
+      if (assign && !(region == out.ghost_box())) out.fill(0.0, out.ghost_box(), 0, out.ncomp());
       const std::ptrdiff_t st = p.stride(d);
       amr::for_each_row(region, [&](const IntVect<D>& i, int n) {
         double* __restrict o = &out(i);
         const double* __restrict a = p.data() + p.offset(i);
-        for (int m = 0; m < n; ++m) o[m] -= k * (a[m] - a[m - st]);
+        if constexpr (assign) {
+          for (int m = 0; m < n; ++m) o[m] = 0.0 - k * (a[m] - a[m - st]);
+        } else {
+          for (int m = 0; m < n; ++m) o[m] -= k * (a[m] - a[m - st]);
+        }
       });
     }
   }
 }
+}  // namespace
+
+template <int D>
+void subtract_face_gradient(FaceField<D>& u, double s, const LevelData<D>& phi, const amr::Level<D>& level) {
+  face_gradient_kernel<D, false>(u, s, phi, level);
+}
+
+template <int D>
+void set_face_gradient(FaceField<D>& u, double s, const LevelData<D>& phi, const amr::Level<D>& level) {
+  face_gradient_kernel<D, true>(u, -s, phi, level);
+}
 
 template class FaceField<2>;
 template class FaceField<3>;
-#define VALVEFLOW_INSTANTIATE(D)                                                                \
-  template void average_to_faces(const LevelData<D>&, int, FaceField<D>&);                      \
-  template void face_divergence(const FaceField<D>&, LevelData<D>&, int, const amr::Level<D>&); \
-  template void subtract_face_gradient(FaceField<D>&, double, const LevelData<D>&, const amr::Level<D>&);
+#define VALVEFLOW_INSTANTIATE(D)                                                                          \
+  template void average_to_faces(const LevelData<D>&, int, FaceField<D>&);                                \
+  template void face_divergence(const FaceField<D>&, LevelData<D>&, int, const amr::Level<D>&);           \
+  template void subtract_face_gradient(FaceField<D>&, double, const LevelData<D>&, const amr::Level<D>&); \
+  template void set_face_gradient(FaceField<D>&, double, const LevelData<D>&, const amr::Level<D>&);
 VALVEFLOW_INSTANTIATE(2)
 VALVEFLOW_INSTANTIATE(3)
 #undef VALVEFLOW_INSTANTIATE

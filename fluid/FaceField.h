@@ -47,4 +47,9 @@ template <int D>
 void subtract_face_gradient(FaceField<D>& u, double s, const amr::LevelData<D>& phi,
                             const amr::Level<D>& level);
 
+// u_d = s·(φ_i − φ_{i−e_d})/h_d on the same faces, the others zero: what zeroing u and then
+// subtract_face_gradient(u, −s, …) give, to the bit, without reading u.
+template <int D>
+void set_face_gradient(FaceField<D>& u, double s, const amr::LevelData<D>& phi, const amr::Level<D>& level);
+
 }  // namespace valveflow::fluid

@@ -298,6 +298,35 @@ TEST(AverageDownFaces, EqualsThePassOverEveryFineFaceToTheBit) {
   average_down_faces_to_the_bit<3>(4);
 }
 
+// The operators keep their face fields from call to call; a call on another hierarchy in between, or
+// on a regridded one, must not change what they give.
+TEST(CompositeOperators, SameResultsWhenCallsAlternateBetweenHierarchies) {
+  auto a = make_hierarchy(l_shape<2>(2, true), 1);
+  auto b = make_hierarchy(l_shape<2>(4, false, 3), 1);
+  const ScalarBc<2> bc = [](int, int, const std::array<double, 2>& x, double) {
+    return FaceBc{BcType::dirichlet, x[0] * x[1]};
+  };
+  const auto run = [&](const amr::Hierarchy<2>& h) {
+    Field<2> phi(h, 2, 1), lap(h, 1, 0), div(h, 1, 0), g(h, 2, 0);
+    phi.set(h, [](const auto& x, int c) { return std::sin(3 * x[0] + c) * std::cos(2 * x[1]); });
+    composite_laplacian<2>(h, phi.ptrs(), 1, lap.ptrs(), 0, bc, 0.0);
+    composite_gradient<2>(h, phi.ptrs(), 0, g.ptrs(), 0, bc, 0.0);
+    composite_divergence<2>(h, phi.ptrs(), 0, div.ptrs(), 0, as_boundary_fill<2>(bc), 0.0);
+    std::vector<double> out;
+    for (int l = 0; l < h.num_levels(); ++l)
+      for (const auto* f : {&lap.data[l], &div.data[l], &g.data[l]})
+        for (int li = 0; li < f->num_local(); ++li)
+          amr::for_each_cell(f->patch(li).box(), [&](const IntVect<2>& i) {
+            for (int c = 0; c < f->ncomp(); ++c) out.push_back(f->patch(li)(i, c));
+          });
+    return out;
+  };
+  const auto a1 = run(*a), b1 = run(*b), a2 = run(*a), b2 = run(*b);
+  ASSERT_FALSE(a1.empty());
+  EXPECT_EQ(a1, a2);
+  EXPECT_EQ(b1, b2);
+}
+
 TEST(CompositeLaplacian, ReducesToSingleLevelOperatorIn2D) { single_level_agrees<2>(); }
 TEST(CompositeLaplacian, ReducesToSingleLevelOperatorIn3D) { single_level_agrees<3>(); }
 TEST(CompositeLaplacian, ExactOnQuadraticsWithRefluxing2D) {

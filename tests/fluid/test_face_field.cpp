@@ -88,6 +88,23 @@ void check_bitwise() {
     }
   }
   same("subtract_face_gradient");
+  // set_face_gradient: zero faces, then subtract_face_gradient(−s), without reading the faces; with φ
+  // of one ghost and of none (then the end faces of each box are zero).
+  for (int g : {2, 0}) {
+    LevelData<D> psi(L.layout, L.owners, 1, g);
+    psi.set(L.geom, [](const auto& x, int) { return std::sin(5.3 * x[D - 1]) - 2 * x[0]; });
+    psi.fill_boundary(L.geom);
+    FaceField<D> a(L, 1, 1), b(L, 1, 1);
+    a.fill(7.0), b.fill(0.0);
+    set_face_gradient(a, 1.3, psi, L);
+    subtract_face_gradient(b, -1.3, psi, L);
+    for (int d = 0; d < D; ++d)
+      for (int li = 0; li < a[d].num_local(); ++li)
+        for_each_cell(a[d].patch(li).ghost_box(), [&](const IntVect<D>& i) {
+          ASSERT_EQ(std::signbit(a[d].patch(li)(i)), std::signbit(b[d].patch(li)(i)));
+          ASSERT_EQ(a[d].patch(li)(i), b[d].patch(li)(i)) << "set_face_gradient, ghost " << g;
+        });
+  }
   div.fill(-1.0);
   face_divergence(f, div, dc, L);
   for (int li = 0; li < div.num_local(); ++li)
