@@ -113,7 +113,7 @@ CellPoisson<D>::Impl::Impl(const amr::Level<D>& lev, double a, double bt, Scalar
   // Grid: the level's boxes owned here, merged where they tile a larger box (the values below are
   // still set box by box, each a part of a grid box); periodic axes wrap with the domain's length.
   // Every box is a unit of hypre's loops and of its ghost exchange: a 256² level in boxes of 64² took
-  // 1.3–1.6× the PFMG time of one box (docs/performance.md, "The whole IB step").
+  // 1.3–1.6× the PFMG time of one box (docs/performance.md, "One hypre box per rectangle of boxes").
   hypre_check(HYPRE_StructGridCreate(comm, D, &grid), "HYPRE_StructGridCreate");
   {
     amr::BoxList<D> mine;
