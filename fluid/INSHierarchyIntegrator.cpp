@@ -218,6 +218,7 @@ void INSHierarchyIntegrator<D>::grids_changed() {
   for (auto& H : helmholtz_) H.reset();
   for (auto& H : predictor_) H.reset();
   u_adv_.clear();
+  face_states_.clear();
 }
 
 template <int D>
@@ -225,7 +226,11 @@ void INSHierarchyIntegrator<D>::define_faces() {
   const int nl = h_.num_levels();
   if (static_cast<int>(u_adv_.size()) == nl) return;
   u_adv_.assign(nl, FaceField<D>());
-  for (int l = 0; l < nl; ++l) u_adv_[l].define(h_.level(l), 1, 1);
+  face_states_.assign(nl, std::vector<FaceField<D>>(D));
+  for (int l = 0; l < nl; ++l) {
+    u_adv_[l].define(h_.level(l), 1, 1);
+    for (auto& f : face_states_[l]) f.define(h_.level(l), 1, 0);
+  }
 }
 
 template <int D>
@@ -600,14 +605,15 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
   const std::vector<FaceField<D>>& adv = centered ? u_now : u_adv_;
   // Face states per level, one FaceField per component so that they reflux like u_adv: a coarse
   // cell next to a finer level then forms (u_adv·∇) q from the fine side's face data.
-  std::vector<std::vector<FaceField<D>>> qf(nl);
+  // Kept from step to step (define_faces; every face is written below), so that their layouts, and
+  // the copy plans of average_down_faces built on them, stay the same.
+  define_faces();
+  std::vector<std::vector<FaceField<D>>>& qf = face_states_;
   for (int l = 0; l < nl; ++l) {
     const amr::Level<D>& level = h_.level(l);
     // The centred term has no time extrapolation (Adams–Bashforth below); Godunov traces q_pred.
     const LevelData<D>& q = centered ? fields_(u_, l) : fields_(q_pred_, l);
     const LevelData<D>& u = fields_(u_, l);
-    qf[l].resize(D);
-    for (int c = 0; c < D; ++c) qf[l][c].define(level, 1, 0);
     const auto dx = level.geom.spacing();
     for (int li = 0; li < q.num_local(); ++li) {
       FaceData<D> faces(q.patch(li).box(), D, 0);
@@ -621,7 +627,7 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
       for (int c = 0; c < D; ++c)
         for (int d = 0; d < D; ++d) {
           CellData<D>& out = qf[l][c][d].patch(li);
-          amr::for_each_cell(out.box(), [&](const IntVect<D>& i) { out(i) = faces[d](i, c); });
+          out.copy_from(faces[d], out.box(), c, 0, 1);
         }
     }
   }
