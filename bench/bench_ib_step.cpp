@@ -21,7 +21,8 @@
 //               Δt = 0.016 h_finest and μ = 0.01 in 2D, Δt = 0.16 h_finest and μ = 0.005 in 3D,
 //               relative residual 1e-5 (the default of its Stokes solver, FGMRES, which those inputs
 //               leave as it is), boxes of at most 512 per side;
-//               then any of dt=F (Δt = F h_finest), tol=T, box=N, mu=M to change one of them.
+//               then any of dt=F (Δt = F h_finest), tol=T, box=N, mu=M, eff=E (the clustering
+//               efficiency, default the hierarchy's 0.7) to change one of them.
 //     Δt is the structure's stable estimate where that is less.
 #include <algorithm>
 #include <chrono>
@@ -172,6 +173,12 @@ int main(int argc, char** argv) {
     }
   }
   const auto wanted = [&](const char* c) { return only.empty() || only == c; };
+  const char* cases[] = {"ellipse64", "ellipse256", "ellipse_amr", "sphere", "shell1e4", "shell1e5"};
+  if (!only.empty() &&
+      std::none_of(std::begin(cases), std::end(cases), [&](const char* c) { return only == c; })) {
+    std::fprintf(stderr, "bench_ib_step: unknown case '%s'\n", only.c_str());
+    return 2;
+  }
   if (comm.rank() == 0) {
     std::printf(
         "| case | ranks | grid | nodes | cells | Δt | μ | tol | box | ms per step | IB ms | IB share | its "
