@@ -62,9 +62,9 @@ std::vector<KeyDecl> structure_keys() {
           .axis(),
       doubles_key("structure.end", {0.5, 0.5, 0.5}, "cm", "fiber: last node; wall: its x to end[0]").axis(),
       string_key("structure.wall", "",
-                 "wall: the formula y(x) of the wall (in x, the [constants] and rho, mu, nu), e.g. \"0.1 + "
-                 "0.05*sin(pi*x)\"; "
-                 "its nodes are equally spaced along the arc, its springs and beams at rest in that shape"),
+                 "wall: the formula y(x) of the wall (in x, the [constants], rho, mu, nu and the box's sides "
+                 "Lx, Ly), e.g. \"0.1 + 0.05*sin(pi*x)\"; its nodes are equally spaced along the arc, its "
+                 "springs and beams at rest in that shape"),
       double_key("structure.stretch_stiffness", 1.0, "dyn",
                  "fiber, wall: K_s of ½K_s∫(|X′| − 1)² (linear springs, their spacing as rest length)")
           .in(Range::above(0)),
