@@ -54,7 +54,7 @@ double now() {
 struct Settings {
   bool ibamr = false;
   double dt_per_h = -1, rel_tol = -1, mu = -1, eff = -1;
-  int max_box = -1;
+  int max_box = -1, bf = -1;
   template <int D>
   double dt_factor() const {
     return dt_per_h > 0 ? dt_per_h : !ibamr ? 0.1 : D == 2 ? 0.016 : 0.16;
@@ -79,6 +79,7 @@ void row(const char* name, int n, int levels, int ratio, Structure<D> s, int war
   p.ratios.assign(std::max(0, levels - 1), ratio);
   p.max_box_size = set.box<D>();
   p.efficiency = set.efficiency();
+  if (set.bf > 0) p.blocking_factor = set.bf;
   Box<D> dom(IntVect<D>::constant(0), IntVect<D>::constant(n - 1));
   std::array<double, D> lo{}, hi{};
   std::array<bool, D> per{};
@@ -116,6 +117,12 @@ void row(const char* name, int n, int levels, int ratio, Structure<D> s, int war
                     1e3 * st.helmholtz_s, 1e3 * st.projection_s, 1e3 * st.pressure_s);
       parts.push_back(b);
     }
+  }
+  if (comm.rank() == 0) {  // the levels the row ran on, to stderr
+    std::fprintf(stderr, "%s levels (cells in boxes):", name);
+    for (int l = 0; l < h.num_levels(); ++l)
+      std::fprintf(stderr, " %lld in %d", static_cast<long long>(h.level(l).num_cells()), h.level(l).size());
+    std::fprintf(stderr, "\n");
   }
   std::vector<double> sorted = wall;
   std::sort(sorted.begin(), sorted.end());
@@ -162,8 +169,11 @@ int main(int argc, char** argv) {
         set.eff = v;
       else if (key == "box")
         set.max_box = static_cast<int>(v);
+      else if (key == "bf")
+        set.bf = static_cast<int>(v);
       else {
-        std::fprintf(stderr, "bench_ib_step: unknown setting '%s' (dt, tol, mu, box, eff)\n", key.c_str());
+        std::fprintf(stderr, "bench_ib_step: unknown setting '%s' (dt, tol, mu, box, eff, bf)\n",
+                     key.c_str());
         return 2;
       }
     } else if (positional++ == 0) {

@@ -51,8 +51,10 @@ class CsrOperator {
   HYPRE_ParCSRMatrix A_;
   int n_ = 0;
   std::vector<Run> runs_;
-  std::vector<int> irregular_;  // rows not in a run, increasing
-  std::vector<int> di_, dj_, oi_, oj_;
+  std::vector<int> irregular_;          // rows not in a run, increasing
+  std::vector<int> ip_, ic_;            // their entries (diagonal block), row by row: starts, columns
+  std::vector<double> iv_;              // and values
+  std::vector<int> di_, dj_, oi_, oj_;  // the local rows (diagonal block: until the runs are found)
   std::vector<double> dv_, ov_;
   mutable std::vector<double> send_, xo_;  // the values sent to other ranks; the off-rank columns
 };
