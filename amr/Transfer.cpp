@@ -191,15 +191,19 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
             for (int e = d + 1; e < D; ++e) cross[(d * D + e) * R + k] = mixed[d][e] * xt[k];
           }
         const Box<D> sub = Box<D>(ic, ic).refine(R) & f.box();
-        for_each_cell(sub, [&](const IntVect<D>& i) {
+        // Row by row along x; the same sums in the same order as cell by cell.
+        for_each_row(sub, [&](const IntVect<D>& i, int n) {
+          double* __restrict fr = f.data() + f.offset(i, c0 + c);
           std::array<int, D> k;
           for (int d = 0; d < D; ++d) k[d] = i[d] - ic[d] * R;
-          double v = u;
-          for (int d = 0; d < D; ++d) {
-            v += term[d * R + k[d]];
-            for (int e = d + 1; e < D; ++e) v += cross[(d * D + e) * R + k[d]] * xt[k[e]];
+          for (int x = 0; x < n; ++x, ++k[0]) {
+            double v = u;
+            for (int d = 0; d < D; ++d) {
+              v += term[d * R + k[d]];
+              for (int e = d + 1; e < D; ++e) v += cross[(d * D + e) * R + k[d]] * xt[k[e]];
+            }
+            fr[x] = v;
           }
-          f(i, c0 + c) = v;
         });
       });
   }

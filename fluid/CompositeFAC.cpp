@@ -43,6 +43,24 @@ CompositeFAC<D>::CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double b
     inv_vol_.push_back(1.0 / h.level(w.level).geom.cell_volume());
   }
   for (int l = nl - 1; l >= 0; --l) first_[l] = std::min(first_[l], first_[l + 1]);
+  first_run_.assign(nl + 1, 0);
+  for (std::size_t n = 0; n < rows_.size(); ++n) {
+    const Run* last = runs_.empty() ? nullptr : &runs_.back();
+    const bool joins = last && rows_[last->n0].level == rows_[n].level &&
+                       rcell_[n] == rcell_[last->n0] + last->len && pcell_[n] == pcell_[last->n0] + last->len;
+    if (joins)
+      ++runs_.back().len;
+    else
+      runs_.push_back({n, 1});
+  }
+  for (int l = nl; l >= 0; --l) {
+    first_run_[l] = runs_.size();
+    for (std::size_t q = 0; q < runs_.size(); ++q)
+      if (runs_[q].n0 >= first_[l]) {
+        first_run_[l] = q;
+        break;
+      }
+  }
 }
 
 template <int D>
@@ -52,10 +70,15 @@ template <int D>
 void CompositeFAC<D>::correct(int k, const double* res, double* e) {
   const amr::Hierarchy<D>& h = *h_;
   const int L = h.finest_level();
-  const std::size_t n0 = first_[k], n1 = rows_.size();
   // Restriction: the unscaled residual of every uncovered cell of levels k..L, then the covered cells
   // from the finer level's average, finest first.
-  for (std::size_t n = n0; n < n1; ++n) *rcell_[n] = res[n] * inv_vol_[n];
+  for (std::size_t q = first_run_[k]; q < runs_.size(); ++q) {
+    const Run& w = runs_[q];
+    double* r = rcell_[w.n0];
+    const double* b = res + w.n0;
+    const double iv = inv_vol_[w.n0];
+    for (std::size_t j = 0; j < w.len; ++j) r[j] = b[j] * iv;
+  }
   for (int l = L; l > k; --l) amr::average_down(r_[l], h.level(l), r_[l - 1], h.level(l - 1), 0, 1);
   if (singular_ && covers_domain_[k]) {
     // Only the part in the range can be corrected; the constant is left to the Krylov method.
@@ -70,7 +93,12 @@ void CompositeFAC<D>::correct(int k, const double* res, double* e) {
   for (int l = k + 1; l <= L; ++l)
     amr::interpolate_from_coarse(p_[l - 1], h.level(l - 1), p_[l], h.level(l), 0, 1,
                                  amr::RefineLimiter::quadratic);
-  for (std::size_t n = n0; n < n1; ++n) e[n] += *pcell_[n];
+  for (std::size_t q = first_run_[k]; q < runs_.size(); ++q) {
+    const Run& w = runs_[q];
+    const double* p = pcell_[w.n0];
+    double* out = e + w.n0;
+    for (std::size_t j = 0; j < w.len; ++j) out[j] += p[j];
+  }
 }
 
 template <int D>

@@ -75,6 +75,14 @@ class CompositeFAC {
   std::vector<double*> rcell_, pcell_;
   std::vector<double> inv_vol_;
   std::vector<std::size_t> first_;
+  // The rows as runs whose cells follow each other in r_ and p_ (an x-row of a box, or more), each
+  // inside one level: rows n0..n0+len−1 at rcell_[n0].., pcell_[n0]..; the runs of levels ≥ k from
+  // first_run_[k] on.
+  struct Run {
+    std::size_t n0, len;
+  };
+  std::vector<Run> runs_;
+  std::vector<std::size_t> first_run_;
 };
 
 }  // namespace valveflow::fluid
