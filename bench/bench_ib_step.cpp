@@ -22,7 +22,8 @@
 //               relative residual 1e-5 (the default of its Stokes solver, FGMRES, which those inputs
 //               leave as it is), boxes of at most 512 per side;
 //               then any of dt=F (Δt = F h_finest), tol=T, box=N, mu=M, eff=E (the clustering
-//               efficiency, default the hierarchy's 0.7) to change one of them.
+//               efficiency, default the hierarchy's 0.7), bf=B (the blocking factor, default 8),
+//               tb=T (the hierarchy's tag buffer, default 1) to change one of them.
 //     Δt is the structure's stable estimate where that is less.
 #include <algorithm>
 #include <chrono>
@@ -54,7 +55,7 @@ double now() {
 struct Settings {
   bool ibamr = false;
   double dt_per_h = -1, rel_tol = -1, mu = -1, eff = -1;
-  int max_box = -1, bf = -1;
+  int max_box = -1, bf = -1, tag_buffer = -1;
   template <int D>
   double dt_factor() const {
     return dt_per_h > 0 ? dt_per_h : !ibamr ? 0.1 : D == 2 ? 0.016 : 0.16;
@@ -80,6 +81,7 @@ void row(const char* name, int n, int levels, int ratio, Structure<D> s, int war
   p.max_box_size = set.box<D>();
   p.efficiency = set.efficiency();
   if (set.bf > 0) p.blocking_factor = set.bf;
+  if (set.tag_buffer >= 0) p.tag_buffer = set.tag_buffer;
   Box<D> dom(IntVect<D>::constant(0), IntVect<D>::constant(n - 1));
   std::array<double, D> lo{}, hi{};
   std::array<bool, D> per{};
@@ -171,8 +173,10 @@ int main(int argc, char** argv) {
         set.max_box = static_cast<int>(v);
       else if (key == "bf")
         set.bf = static_cast<int>(v);
+      else if (key == "tb")
+        set.tag_buffer = static_cast<int>(v);
       else {
-        std::fprintf(stderr, "bench_ib_step: unknown setting '%s' (dt, tol, mu, box, eff, bf)\n",
+        std::fprintf(stderr, "bench_ib_step: unknown setting '%s' (dt, tol, mu, box, eff, bf, tb)\n",
                      key.c_str());
         return 2;
       }
