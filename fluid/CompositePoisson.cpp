@@ -29,6 +29,11 @@ using amr::IntVect;
 
 namespace {
 
+// This rank's entries of a hypre vector (row ilower + r is entry r).
+double* local_data(HYPRE_ParVector v) {
+  return hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(v)));
+}
+
 // A row or a flux under construction: (global column, coefficient) pairs, merged at the end.
 using Terms = std::vector<std::pair<HYPRE_BigInt, double>>;
 
@@ -188,6 +193,9 @@ struct CompositePoisson<D>::Impl {
   void create_krylov(HYPRE_PtrToParSolverFcn pre_solve, HYPRE_PtrToParSolverFcn pre_setup);
   template <typename F>
   void for_each_local_row(F&& f) const;
+  // The same rows as runs along x: f(l, li, first cell, length, first row).
+  template <typename F>
+  void for_each_local_run(F&& f) const;
 };
 
 // Global indices rank by rank (hypre's rows are contiguous per rank), then level, box, region, cell.
@@ -257,6 +265,24 @@ void CompositePoisson<D>::Impl::for_each_local_row(F&& f) const {
       if (!L.owns(b)) continue;
       for (int r = first[l][b]; r < first[l][b + 1]; ++r)
         amr::for_each_cell(regions[l][r].box, [&](const IntVect<D>& i) { f(l, li, b, i, row++); });
+      ++li;
+    }
+  }
+}
+
+template <int D>
+template <typename F>
+void CompositePoisson<D>::Impl::for_each_local_run(F&& f) const {
+  int row = 0;
+  for (int l = 0; l < h->num_levels(); ++l) {
+    const amr::Level<D>& L = h->level(l);
+    for (int b = 0, li = 0; b < L.size(); ++b) {
+      if (!L.owns(b)) continue;
+      for (int r = first[l][b]; r < first[l][b + 1]; ++r)
+        amr::for_each_row(regions[l][r].box, [&](const IntVect<D>& i, int n) {
+          f(l, li, i, n, row);
+          row += n;
+        });
       ++li;
     }
   }
@@ -371,11 +397,8 @@ template <int D>
 HYPRE_Int CompositePoisson<D>::Impl::fac_solve(HYPRE_Solver solver, HYPRE_ParCSRMatrix A, HYPRE_ParVector b,
                                                HYPRE_ParVector x) {
   Impl& s = *reinterpret_cast<Impl*>(solver);
-  auto data = [](HYPRE_ParVector v) {
-    return hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(v)));
-  };
-  const double* bd = data(b);
-  double* xd = data(x);
+  const double* bd = local_data(b);
+  double* xd = local_data(x);
   const std::size_t n = s.vol.size();
   s.fac->apply(bd, xd, [&](const double*, double* out) {
     // out = b − A x: x is the correction being built (apply writes into x's data).
@@ -386,7 +409,7 @@ HYPRE_Int CompositePoisson<D>::Impl::fac_solve(HYPRE_Solver solver, HYPRE_ParCSR
     }
     HYPRE_ParVectorCopy(b, s.parr);
     HYPRE_ParCSRMatrixMatvec(-1.0, A, x, 1.0, s.parr);
-    const double* rd = data(s.parr);
+    const double* rd = local_data(s.parr);
     std::copy(rd, rd + n, out);
   });
   return 0;
@@ -609,12 +632,19 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
   if (s.level_solver) return s.level_solver->solve(*phi[0], *f[0], time, phi_comp, f_comp);
 
   const std::size_t n = s.vol.size();
-  std::vector<double> rhs(n), guess(n);
-  std::vector<HYPRE_BigInt> rowid(n);
-  s.for_each_local_row([&](int l, int li, int, const IntVect<D>& i, int row) {
-    rowid[row] = s.ilower + row;
-    rhs[row] = s.vol[row] * f[l]->patch(li)(i, f_comp);
-    guess[row] = phi[l]->patch(li)(i, phi_comp);
+  // Straight into the local parts of hypre's vectors (row r of this rank is entry r), row by row.
+  double* const rhs = local_data(s.parb);
+  double* const guess = local_data(s.parx);
+  s.for_each_local_run([&](int l, int li, const IntVect<D>& i, int len, int row) {
+    const amr::CellData<D>& fp = f[l]->patch(li);
+    const amr::CellData<D>& pp = phi[l]->patch(li);
+    const double* fr = fp.data() + fp.offset(i, f_comp);
+    const double* pr = pp.data() + pp.offset(i, phi_comp);
+    const double* v = s.vol.data() + row;
+    for (int k = 0; k < len; ++k) {
+      rhs[row + k] = v[k] * fr[k];
+      guess[row + k] = pr[k];
+    }
   });
   for (const auto& t : s.bterms) {
     const FaceBc fb = s.bc(t.axis, t.side, t.x, time);
@@ -633,9 +663,6 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
     const double mean = s.comm.sum(sum) / s.comm.sum(vsum);
     for (std::size_t r = 0; r < n; ++r) rhs[r] -= mean * s.vol[r];
   }
-  const auto hn = static_cast<HYPRE_Int>(n);
-  hypre_check(HYPRE_IJVectorSetValues(s.vb, hn, rowid.data(), rhs.data()), "HYPRE_IJVectorSetValues");
-  hypre_check(HYPRE_IJVectorSetValues(s.vx, hn, rowid.data(), guess.data()), "HYPRE_IJVectorSetValues");
 
   SolveInfo info;
   HYPRE_Int its = 0, code = 0;
@@ -663,13 +690,13 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
   info.iterations = its;
   if (norms) {
     double bn = 0;
-    for (double v : rhs) bn += v * v;
+    for (std::size_t r = 0; r < n; ++r) bn += rhs[r] * rhs[r];
     bn = std::sqrt(s.comm.sum(bn));
     for (int k = 1; k <= its; ++k) info.history.push_back(bn > 0 ? norms[k] / bn : norms[k]);
   }
   if (code != 0) HYPRE_ClearAllErrors();
   double bnorm = 0;
-  for (double v : rhs) bnorm += v * v;
+  for (std::size_t r = 0; r < n; ++r) bnorm += rhs[r] * rhs[r];
   bnorm = std::sqrt(s.comm.sum(bnorm));
   const bool converged =
       info.rel_residual <= s.opt.rel_tol || info.rel_residual * bnorm <= s.opt.abs_tol * s.vol_norm;
@@ -688,8 +715,7 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
     throw Error(m.str());
   }
 
-  std::vector<double> sol(n);
-  hypre_check(HYPRE_IJVectorGetValues(s.vx, hn, rowid.data(), sol.data()), "HYPRE_IJVectorGetValues");
+  const double* const sol = local_data(s.parx);
   double shift = 0;
   if (s.singular) {
     double sv = 0, sw = 0;
@@ -699,8 +725,10 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
     }
     shift = s.comm.sum(sv) / s.comm.sum(sw);
   }
-  s.for_each_local_row([&](int l, int li, int, const IntVect<D>& i, int row) {
-    phi[l]->patch(li)(i, phi_comp) = sol[row] - shift;
+  s.for_each_local_run([&](int l, int li, const IntVect<D>& i, int len, int row) {
+    amr::CellData<D>& pp = phi[l]->patch(li);
+    double* pr = pp.data() + pp.offset(i, phi_comp);
+    for (int k = 0; k < len; ++k) pr[k] = sol[row + k] - shift;
   });
   for (int l = h.finest_level(); l > 0; --l)
     amr::average_down(*phi[l], h.level(l), *phi[l - 1], h.level(l - 1), phi_comp, 1);
