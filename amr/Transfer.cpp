@@ -141,15 +141,93 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
     std::vector<double> xt(R);
     for (int k = 0; k < R; ++k) xt[k] = xi0 + static_cast<double>(k) / R;
     std::vector<double> term(D * R), cross(D * D * R);
+    // Where every cell of T was filled (the usual case: away from a non-periodic domain side and
+    // from the edge of the coarse level), the neighbours are read through strides, with no test
+    // per neighbour; the same arithmetic as the general path below.
+    bool all_filled = true;
+    for_each_row(T, [&](const IntVect<D>& i, int n) {
+      const double* fr = &filled(i);
+      for (int k = 0; k < n && all_filled; ++k) all_filled = fr[k] != 0;
+    });
+    std::array<std::ptrdiff_t, D> st;
+    for (int d = 0; d < D; ++d) st[d] = t.stride(d);
+    using Slopes = std::array<double, D>;
+    using Mixed = std::array<std::array<double, D>, D>;
+    // Slopes, curvatures and mixed terms where a neighbour may be missing: one-sided slopes, and no
+    // curvature or mixed term that would need it.
+    const auto general = [&](const IntVect<D>& ic, int c, double u, Slopes& slope, Slopes& curv,
+                             Mixed& mixed) {
+      for (int d = 0; d < D; ++d) {
+        const IntVect<D> lo = ic - IntVect<D>::unit(d), hi = ic + IntVect<D>::unit(d);
+        const bool has_lo = filled(lo) != 0, has_hi = filled(hi) != 0;
+        const double dl = has_lo ? u - t(lo, c) : 0, dr = has_hi ? t(hi, c) - u : 0;
+        if (has_lo && has_hi) {
+          switch (limiter) {
+            case RefineLimiter::none:
+            case RefineLimiter::quadratic:
+              slope[d] = 0.5 * (dl + dr);
+              break;
+            case RefineLimiter::minmod:
+              slope[d] = minmod(dl, dr);
+              break;
+            case RefineLimiter::mc:
+              slope[d] = minmod(0.5 * (dl + dr), 2 * minmod(dl, dr));
+              break;
+          }
+        } else {
+          slope[d] = has_lo ? dl : dr;  // one-sided beside a wall; zero if neither neighbour exists
+        }
+      }
+      if (limiter == RefineLimiter::quadratic)
+        for (int d = 0; d < D; ++d) {
+          const IntVect<D> lo = ic - IntVect<D>::unit(d), hi = ic + IntVect<D>::unit(d);
+          if (filled(lo) != 0 && filled(hi) != 0) curv[d] = t(hi, c) - 2 * u + t(lo, c);
+          for (int e = d + 1; e < D; ++e) {
+            const IntVect<D> ue = IntVect<D>::unit(e);
+            const IntVect<D> pp = hi + ue, pm = hi - ue, mp = lo + ue, mm = lo - ue;
+            if (filled(pp) != 0 && filled(pm) != 0 && filled(mp) != 0 && filled(mm) != 0)
+              mixed[d][e] = 0.25 * (t(pp, c) - t(pm, c) - t(mp, c) + t(mm, c));
+          }
+        }
+    };
+    // Quadratic terms: the cell average of ½ u_dd ξ² over a fine cell is ½ u_dd (ξ² + 1/(12R²)),
+    // over the coarse cell ½ u_dd / 12; their difference keeps the fine mean equal to u_c. The
+    // mixed terms u_de ξ_d ξ_e have zero mean over the fine cells of a coarse cell.
+    // v = u + Σ_d [slope_d ξ_d + ½ curv_d (ξ_d² + σ) + Σ_{e>d} mixed_de ξ_d ξ_e], the terms
+    // tabulated per axis and sub-cell and added in this order.
+    const double sub_var = 1.0 / (12.0 * R * R) - 1.0 / 12.0;
+    const auto interpolate_cell = [&](const IntVect<D>& ic, int c, double u, const Slopes& slope,
+                                      const Slopes& curv, const Mixed& mixed) {
+      for (int d = 0; d < D; ++d)
+        for (int k = 0; k < R; ++k) {
+          term[d * R + k] = slope[d] * xt[k] + 0.5 * curv[d] * (xt[k] * xt[k] + sub_var);
+          for (int e = d + 1; e < D; ++e) cross[(d * D + e) * R + k] = mixed[d][e] * xt[k];
+        }
+      const Box<D> sub = Box<D>(ic, ic).refine(R) & f.box();
+      // Row by row along x; the same sums in the same order as cell by cell.
+      for_each_row(sub, [&](const IntVect<D>& i, int n) {
+        double* __restrict fr = f.data() + f.offset(i, c0 + c);
+        std::array<int, D> k;
+        for (int d = 0; d < D; ++d) k[d] = i[d] - ic[d] * R;
+        for (int x = 0; x < n; ++x, ++k[0]) {
+          double v = u;
+          for (int d = 0; d < D; ++d) {
+            v += term[d * R + k[d]];
+            for (int e = d + 1; e < D; ++e) v += cross[(d * D + e) * R + k[d]] * xt[k[e]];
+          }
+          fr[x] = v;
+        }
+      });
+    };
     for (int c = 0; c < nc; ++c)
       for_each_cell(cbox, [&](const IntVect<D>& ic) {
         const double u = t(ic, c);
-        std::array<double, D> slope;
-        for (int d = 0; d < D; ++d) {
-          const IntVect<D> lo = ic - IntVect<D>::unit(d), hi = ic + IntVect<D>::unit(d);
-          const bool has_lo = filled(lo) != 0, has_hi = filled(hi) != 0;
-          const double dl = has_lo ? u - t(lo, c) : 0, dr = has_hi ? t(hi, c) - u : 0;
-          if (has_lo && has_hi) {
+        Slopes slope, curv{};
+        Mixed mixed{};
+        if (all_filled) {
+          const double* tp = t.data() + t.offset(ic, c);
+          for (int d = 0; d < D; ++d) {
+            const double dl = u - tp[-st[d]], dr = tp[st[d]] - u;
             switch (limiter) {
               case RefineLimiter::none:
               case RefineLimiter::quadratic:
@@ -162,49 +240,18 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
                 slope[d] = minmod(0.5 * (dl + dr), 2 * minmod(dl, dr));
                 break;
             }
-          } else {
-            slope[d] = has_lo ? dl : dr;  // one-sided beside a wall; zero if neither neighbour exists
           }
-        }
-        // Quadratic terms: the cell average of ½ u_dd ξ² over a fine cell is ½ u_dd (ξ² + 1/(12R²)),
-        // over the coarse cell ½ u_dd / 12; their difference keeps the fine mean equal to u_c. The
-        // mixed terms u_de ξ_d ξ_e have zero mean over the fine cells of a coarse cell.
-        std::array<double, D> curv{};
-        std::array<std::array<double, D>, D> mixed{};
-        if (limiter == RefineLimiter::quadratic)
-          for (int d = 0; d < D; ++d) {
-            const IntVect<D> lo = ic - IntVect<D>::unit(d), hi = ic + IntVect<D>::unit(d);
-            if (filled(lo) != 0 && filled(hi) != 0) curv[d] = t(hi, c) - 2 * u + t(lo, c);
-            for (int e = d + 1; e < D; ++e) {
-              const IntVect<D> ue = IntVect<D>::unit(e);
-              const IntVect<D> pp = hi + ue, pm = hi - ue, mp = lo + ue, mm = lo - ue;
-              if (filled(pp) != 0 && filled(pm) != 0 && filled(mp) != 0 && filled(mm) != 0)
-                mixed[d][e] = 0.25 * (t(pp, c) - t(pm, c) - t(mp, c) + t(mm, c));
-            }
-          }
-        // v = u + Σ_d [slope_d ξ_d + ½ curv_d (ξ_d² + σ) + Σ_{e>d} mixed_de ξ_d ξ_e], the terms
-        // tabulated per axis and sub-cell and added in this order.
-        const double sub_var = 1.0 / (12.0 * R * R) - 1.0 / 12.0;
-        for (int d = 0; d < D; ++d)
-          for (int k = 0; k < R; ++k) {
-            term[d * R + k] = slope[d] * xt[k] + 0.5 * curv[d] * (xt[k] * xt[k] + sub_var);
-            for (int e = d + 1; e < D; ++e) cross[(d * D + e) * R + k] = mixed[d][e] * xt[k];
-          }
-        const Box<D> sub = Box<D>(ic, ic).refine(R) & f.box();
-        // Row by row along x; the same sums in the same order as cell by cell.
-        for_each_row(sub, [&](const IntVect<D>& i, int n) {
-          double* __restrict fr = f.data() + f.offset(i, c0 + c);
-          std::array<int, D> k;
-          for (int d = 0; d < D; ++d) k[d] = i[d] - ic[d] * R;
-          for (int x = 0; x < n; ++x, ++k[0]) {
-            double v = u;
+          if (limiter == RefineLimiter::quadratic)
             for (int d = 0; d < D; ++d) {
-              v += term[d * R + k[d]];
-              for (int e = d + 1; e < D; ++e) v += cross[(d * D + e) * R + k[d]] * xt[k[e]];
+              curv[d] = tp[st[d]] - 2 * u + tp[-st[d]];
+              for (int e = d + 1; e < D; ++e)
+                mixed[d][e] =
+                    0.25 * (tp[st[d] + st[e]] - tp[st[d] - st[e]] - tp[-st[d] + st[e]] + tp[-st[d] - st[e]]);
             }
-            fr[x] = v;
-          }
-        });
+        } else {
+          general(ic, c, u, slope, curv, mixed);
+        }
+        interpolate_cell(ic, c, u, slope, curv, mixed);
       });
   }
 }
