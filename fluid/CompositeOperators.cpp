@@ -150,7 +150,10 @@ void average_down_faces(const FaceField<D>& fine, const amr::Level<D>& fine_leve
         sub.lo[d] = sub.hi[d] = R * I[d];
         sub = sub & fb;
         double v = a(I);
-        amr::for_each_cell(sub, [&](const IntVect<D>& j) { v += inv * p(j); });
+        amr::for_each_row(sub, [&](const IntVect<D>& j, int n) {
+          const double* pr = p.data() + p.offset(j, 0);
+          for (int k = 0; k < n; ++k) v += inv * pr[k];
+        });
         a(I) = v;
       });
     }
