@@ -66,6 +66,20 @@ double minmod(double a, double b) {
   return std::abs(a) < std::abs(b) ? a : b;
 }
 
+// The slope of a coarse cell from its one-sided differences dl and dr, both neighbours present.
+double limited_slope(double dl, double dr, RefineLimiter limiter) {
+  switch (limiter) {
+    case RefineLimiter::minmod:
+      return minmod(dl, dr);
+    case RefineLimiter::mc:
+      return minmod(0.5 * (dl + dr), 2 * minmod(dl, dr));
+    case RefineLimiter::none:
+    case RefineLimiter::quadratic:
+      break;
+  }
+  return 0.5 * (dl + dr);
+}
+
 }  // namespace
 
 template <int D>
@@ -162,18 +176,7 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
         const bool has_lo = filled(lo) != 0, has_hi = filled(hi) != 0;
         const double dl = has_lo ? u - t(lo, c) : 0, dr = has_hi ? t(hi, c) - u : 0;
         if (has_lo && has_hi) {
-          switch (limiter) {
-            case RefineLimiter::none:
-            case RefineLimiter::quadratic:
-              slope[d] = 0.5 * (dl + dr);
-              break;
-            case RefineLimiter::minmod:
-              slope[d] = minmod(dl, dr);
-              break;
-            case RefineLimiter::mc:
-              slope[d] = minmod(0.5 * (dl + dr), 2 * minmod(dl, dr));
-              break;
-          }
+          slope[d] = limited_slope(dl, dr, limiter);
         } else {
           slope[d] = has_lo ? dl : dr;  // one-sided beside a wall; zero if neither neighbour exists
         }
@@ -228,18 +231,7 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
           const double* tp = t.data() + t.offset(ic, c);
           for (int d = 0; d < D; ++d) {
             const double dl = u - tp[-st[d]], dr = tp[st[d]] - u;
-            switch (limiter) {
-              case RefineLimiter::none:
-              case RefineLimiter::quadratic:
-                slope[d] = 0.5 * (dl + dr);
-                break;
-              case RefineLimiter::minmod:
-                slope[d] = minmod(dl, dr);
-                break;
-              case RefineLimiter::mc:
-                slope[d] = minmod(0.5 * (dl + dr), 2 * minmod(dl, dr));
-                break;
-            }
+            slope[d] = limited_slope(dl, dr, limiter);
           }
           if (limiter == RefineLimiter::quadratic)
             for (int d = 0; d < D; ++d) {

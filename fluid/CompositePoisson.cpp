@@ -193,7 +193,7 @@ struct CompositePoisson<D>::Impl {
   void create_krylov(HYPRE_PtrToParSolverFcn pre_solve, HYPRE_PtrToParSolverFcn pre_setup);
   template <typename F>
   void for_each_local_row(F&& f) const;
-  // The same rows as runs along x: f(l, li, first cell, length, first row).
+  // The same rows as runs along x: f(l, li, b, first cell, length, first row).
   template <typename F>
   void for_each_local_run(F&& f) const;
 };
@@ -257,21 +257,6 @@ void CompositePoisson<D>::Impl::build_ghost_stencils() {
 // Calls f(l, li, b, cell, row) for every uncovered cell this rank owns, in row order.
 template <int D>
 template <typename F>
-void CompositePoisson<D>::Impl::for_each_local_row(F&& f) const {
-  int row = 0;
-  for (int l = 0; l < h->num_levels(); ++l) {
-    const amr::Level<D>& L = h->level(l);
-    for (int b = 0, li = 0; b < L.size(); ++b) {
-      if (!L.owns(b)) continue;
-      for (int r = first[l][b]; r < first[l][b + 1]; ++r)
-        amr::for_each_cell(regions[l][r].box, [&](const IntVect<D>& i) { f(l, li, b, i, row++); });
-      ++li;
-    }
-  }
-}
-
-template <int D>
-template <typename F>
 void CompositePoisson<D>::Impl::for_each_local_run(F&& f) const {
   int row = 0;
   for (int l = 0; l < h->num_levels(); ++l) {
@@ -280,12 +265,20 @@ void CompositePoisson<D>::Impl::for_each_local_run(F&& f) const {
       if (!L.owns(b)) continue;
       for (int r = first[l][b]; r < first[l][b + 1]; ++r)
         amr::for_each_row(regions[l][r].box, [&](const IntVect<D>& i, int n) {
-          f(l, li, i, n, row);
+          f(l, li, b, i, n, row);
           row += n;
         });
       ++li;
     }
   }
+}
+
+template <int D>
+template <typename F>
+void CompositePoisson<D>::Impl::for_each_local_row(F&& f) const {
+  for_each_local_run([&](int l, int li, int b, IntVect<D> i, int n, int row) {
+    for (int k = 0; k < n; ++k, ++i[0]) f(l, li, b, i, row + k);
+  });
 }
 
 // Row i of V·(α I − β L^comp): with O the outward difference through a face (the flux of φ out of
@@ -635,7 +628,7 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
   // Straight into the local parts of hypre's vectors (row r of this rank is entry r), row by row.
   double* const rhs = local_data(s.parb);
   double* const guess = local_data(s.parx);
-  s.for_each_local_run([&](int l, int li, const IntVect<D>& i, int len, int row) {
+  s.for_each_local_run([&](int l, int li, int, const IntVect<D>& i, int len, int row) {
     const amr::CellData<D>& fp = f[l]->patch(li);
     const amr::CellData<D>& pp = phi[l]->patch(li);
     const double* fr = fp.data() + fp.offset(i, f_comp);
@@ -725,7 +718,7 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
     }
     shift = s.comm.sum(sv) / s.comm.sum(sw);
   }
-  s.for_each_local_run([&](int l, int li, const IntVect<D>& i, int len, int row) {
+  s.for_each_local_run([&](int l, int li, int, const IntVect<D>& i, int len, int row) {
     amr::CellData<D>& pp = phi[l]->patch(li);
     double* pr = pp.data() + pp.offset(i, phi_comp);
     for (int k = 0; k < len; ++k) pr[k] = sol[row + k] - shift;
