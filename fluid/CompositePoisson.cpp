@@ -254,7 +254,8 @@ void CompositePoisson<D>::Impl::build_ghost_stencils() {
   }
 }
 
-// Calls f(l, li, b, cell, row) for every uncovered cell this rank owns, in row order.
+// Calls f(l, li, b, first cell, length, first row) for every x-run of uncovered cells this rank owns,
+// in row order.
 template <int D>
 template <typename F>
 void CompositePoisson<D>::Impl::for_each_local_run(F&& f) const {
@@ -273,6 +274,7 @@ void CompositePoisson<D>::Impl::for_each_local_run(F&& f) const {
   }
 }
 
+// Calls f(l, li, b, cell, row) for every uncovered cell this rank owns, in row order.
 template <int D>
 template <typename F>
 void CompositePoisson<D>::Impl::for_each_local_row(F&& f) const {
