@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "amr/CopyPlan.h"
@@ -98,16 +99,26 @@ void average_down(const LevelData<D>& fine, const Level<D>& fine_level, LevelDat
     // Fine cells are summed in storage order, so the result does not depend on the distribution.
     // Row by row: a fine row's cells go R at a time into one coarse cell, in the order of a pass over
     // every fine cell (no division or offset per cell).
-    for (int c = 0; c < nc; ++c) {
+    // The ratio a compile-time constant where it is 2 or 4 (the inner sum unrolled), else R.
+    const auto sum_rows = [&](int c, auto ratio) {
+      const int RR = decltype(ratio)::value > 0 ? decltype(ratio)::value : R;
       for_each_row(f.box(), [&](const IntVect<D>& i, int n) {
         const double* __restrict fr = f.data() + f.offset(i, c0 + c);
         double* __restrict ar = &a(coarsen(i, R), c);
-        for (int x = 0, cx = 0; x < n; x += R, ++cx) {
+        for (int x = 0, cx = 0; x < n; x += RR, ++cx) {
           double s = ar[cx];
-          for (int r = 0; r < R; ++r) s += fr[x + r];
+          for (int r = 0; r < RR; ++r) s += fr[x + r];
           ar[cx] = s;
         }
       });
+    };
+    for (int c = 0; c < nc; ++c) {
+      if (R == 2)
+        sum_rows(c, std::integral_constant<int, 2>{});
+      else if (R == 4)
+        sum_rows(c, std::integral_constant<int, 4>{});
+      else
+        sum_rows(c, std::integral_constant<int, 0>{});
       for_each_row(a.box(), [&](const IntVect<D>& i, int n) {
         double* __restrict ar = &a(i, c);
         for (int k = 0; k < n; ++k) ar[k] *= inv;
