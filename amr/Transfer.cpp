@@ -210,24 +210,26 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
     // v = u + Σ_d [slope_d ξ_d + ½ curv_d (ξ_d² + σ) + Σ_{e>d} mixed_de ξ_d ξ_e], the terms
     // tabulated per axis and sub-cell and added in this order.
     const double sub_var = 1.0 / (12.0 * R * R) - 1.0 / 12.0;
+    // The ratio a compile-time constant where it is 2 or 4 (the loops over sub-cells unrolled), else R.
     const auto interpolate_cell = [&](const IntVect<D>& ic, int c, double u, const Slopes& slope,
-                                      const Slopes& curv, const Mixed& mixed) {
+                                      const Slopes& curv, const Mixed& mixed, auto ratio) {
+      const int RR = decltype(ratio)::value > 0 ? decltype(ratio)::value : R;
       for (int d = 0; d < D; ++d)
-        for (int k = 0; k < R; ++k) {
-          term[d * R + k] = slope[d] * xt[k] + 0.5 * curv[d] * (xt[k] * xt[k] + sub_var);
-          for (int e = d + 1; e < D; ++e) cross[(d * D + e) * R + k] = mixed[d][e] * xt[k];
+        for (int k = 0; k < RR; ++k) {
+          term[d * RR + k] = slope[d] * xt[k] + 0.5 * curv[d] * (xt[k] * xt[k] + sub_var);
+          for (int e = d + 1; e < D; ++e) cross[(d * D + e) * RR + k] = mixed[d][e] * xt[k];
         }
-      const Box<D> sub = Box<D>(ic, ic).refine(R) & f.box();
+      const Box<D> sub = Box<D>(ic, ic).refine(RR) & f.box();
       // Row by row along x; the same sums in the same order as cell by cell.
       for_each_row(sub, [&](const IntVect<D>& i, int n) {
         double* __restrict fr = f.data() + f.offset(i, c0 + c);
         std::array<int, D> k;
-        for (int d = 0; d < D; ++d) k[d] = i[d] - ic[d] * R;
+        for (int d = 0; d < D; ++d) k[d] = i[d] - ic[d] * RR;
         for (int x = 0; x < n; ++x, ++k[0]) {
           double v = u;
           for (int d = 0; d < D; ++d) {
-            v += term[d * R + k[d]];
-            for (int e = d + 1; e < D; ++e) v += cross[(d * D + e) * R + k[d]] * xt[k[e]];
+            v += term[d * RR + k[d]];
+            for (int e = d + 1; e < D; ++e) v += cross[(d * D + e) * RR + k[d]] * xt[k[e]];
           }
           fr[x] = v;
         }
@@ -254,7 +256,12 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
         } else {
           general(ic, c, u, slope, curv, mixed);
         }
-        interpolate_cell(ic, c, u, slope, curv, mixed);
+        if (R == 2)
+          interpolate_cell(ic, c, u, slope, curv, mixed, std::integral_constant<int, 2>{});
+        else if (R == 4)
+          interpolate_cell(ic, c, u, slope, curv, mixed, std::integral_constant<int, 4>{});
+        else
+          interpolate_cell(ic, c, u, slope, curv, mixed, std::integral_constant<int, 0>{});
       });
   }
 }
