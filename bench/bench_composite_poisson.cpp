@@ -1,10 +1,11 @@
 // The composite Poisson solve of fluid::CompositePoisson (hypre ParCSR Krylov preconditioned by
 // BoomerAMG or by the geometric composite multigrid CompositeFAC) on fixed
-// 2- and 3-level hierarchies of the unit square/cube, ratio 2, each level over the middle half (per
-// axis) of the one below, boxes of 32 cells per side; −L φ = f with homogeneous Dirichlet sides and
-// f = Π sin(π x_d), relative residual 1e-10, zero initial guess. GMRES and BiCGSTAB. Prints a Markdown
-// table: set-up (matrix assembly and AMG set-up) and solve wall times on the slowest rank (the solve
-// the median of 3), iterations, and µs per unknown per iteration.
+// 2- and 3-level hierarchies of the unit square/cube, ratio 2 (and, FAC only, ratio 4: 2D 2 and 3
+// levels, 3D 2 levels, with 1 and 2 passes per application on the levels refined by 4), each level
+// over the middle half (per axis) of the one below, boxes of 32 cells per side; −L φ = f with homogeneous
+// Dirichlet sides and f = Π sin(π x_d), relative residual 1e-10, zero initial guess. GMRES and BiCGSTAB.
+// Prints a Markdown table: set-up (matrix assembly and AMG set-up) and solve wall times on the slowest rank
+// (the solve the median of 3), iterations, and µs per unknown per iteration.
 //
 //   bench_composite_poisson            2D base 128², 3D base 32³
 //   bench_composite_poisson n2 n3 [boomeramg|fac]   other base grids (one preconditioner)
@@ -28,8 +29,8 @@ namespace {
 
 template <int D>
 void run(int n, int levels, CompositePoissonOptions::Krylov krylov,
-         CompositePoissonOptions::Preconditioner pre, const Comm& comm) {
-  const auto h = bench::nested<D>(n, levels, comm);
+         CompositePoissonOptions::Preconditioner pre, const Comm& comm, int ratio = 2, int passes = 1) {
+  const auto h = bench::nested<D>(n, levels, comm, false, ratio);
   std::vector<LevelData<D>> phi, f;
   for (int l = 0; l < h->num_levels(); ++l) {
     phi.emplace_back(h->level(l).layout, h->level(l).owners, 1, 1, comm);
@@ -46,6 +47,7 @@ void run(int n, int levels, CompositePoissonOptions::Krylov krylov,
   CompositePoissonOptions o;
   o.krylov = krylov;
   o.preconditioner = pre;
+  o.fac_ratio4_passes = passes;
   const ScalarBc<D> bc = [](int, int, const std::array<double, D>&, double) {
     return FaceBc{BcType::dirichlet, 0.0};
   };
@@ -66,8 +68,9 @@ void run(int n, int levels, CompositePoissonOptions::Krylov krylov,
   const double solve = times[1];
   const double cells = static_cast<double>(solver.num_unknowns());
   if (comm.rank() == 0)
-    std::printf("| %dD | %d^%d | %d | %.0f | %s | %s | %.3f | %.3f | %d | %.3f | %.3f |\n", D, n, D, levels,
-                cells, krylov == CompositePoissonOptions::Krylov::gmres ? "GMRES" : "BiCGSTAB",
+    std::printf("| %dD | %d^%d | %d | %d | %s | %.0f | %s | %s | %.3f | %.3f | %d | %.3f | %.3f |\n", D, n, D,
+                levels, ratio, ratio == 4 ? std::to_string(passes).c_str() : "", cells,
+                krylov == CompositePoissonOptions::Krylov::gmres ? "GMRES" : "BiCGSTAB",
                 pre == CompositePoissonOptions::Preconditioner::fac ? "FAC" : "BoomerAMG", setup, solve,
                 info.iterations, 1e6 * solve / (cells * std::max(info.iterations, 1)), 1e6 * solve / cells);
   std::fflush(stdout);
@@ -83,9 +86,9 @@ int main(int argc, char** argv) {
   if (comm.rank() == 0) {
     std::printf("%d rank(s)\n\n", comm.size());
     std::printf(
-        "| dim | base | levels | unknowns | Krylov | preconditioner | set-up s | solve s | iterations | "
-        "µs/unknown/iteration | µs/unknown |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+        "| dim | base | levels | ratio | ratio-4 passes | unknowns | Krylov | preconditioner | set-up s | "
+        "solve s | iterations | µs/unknown/iteration | µs/unknown |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   }
   using P = CompositePoissonOptions::Preconditioner;
   for (auto k : {CompositePoissonOptions::Krylov::gmres, CompositePoissonOptions::Krylov::bicgstab})
@@ -93,6 +96,11 @@ int main(int argc, char** argv) {
       if (argc >= 4 && std::string(argv[3]) != (pre == P::fac ? "fac" : "boomeramg")) continue;
       for (int levels : {2, 3}) run<2>(n2, levels, k, pre, comm);
       for (int levels : {2, 3}) run<3>(n3, levels, k, pre, comm);
+      if (pre != P::fac) continue;
+      for (int passes : {1, 2}) {
+        for (int levels : {2, 3}) run<2>(n2, levels, k, pre, comm, 4, passes);
+        run<3>(n3, 2, k, pre, comm, 4, passes);
+      }
     }
   return 0;
 }

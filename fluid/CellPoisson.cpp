@@ -97,6 +97,9 @@ CellPoisson<D>::Impl::Impl(const amr::Level<D>& lev, double a, double bt, Scalar
   if (!(opt.rel_tol > 0 && opt.rel_tol < 1))
     throw InputError("CellPoisson: rel_tol must lie in (0, 1), got " + std::to_string(opt.rel_tol));
   if (opt.max_iter < 1) throw InputError("CellPoisson: max_iter must be at least 1");
+  if (opt.coarse_fine_ratio < 0 || opt.coarse_fine_ratio == 1)
+    throw InputError("CellPoisson: coarse_fine_ratio must be 0 or a refinement ratio of at least 2, got " +
+                     std::to_string(opt.coarse_fine_ratio));
   if (opt.relax_type < 0 || opt.relax_type > 2)
     throw InputError(
         "CellPoisson: PFMG relax_type must be 0, 1 or 2 (symmetric smoothers, as CG needs), got " +
@@ -169,7 +172,11 @@ CellPoisson<D>::Impl::Impl(const amr::Level<D>& lev, double a, double bt, Scalar
         vals[k * nent + neighbour_entry(d, 0)] = vals[k * nent + neighbour_entry(d, 1)] = off_diag[d];
     }
     // A level that does not cover the domain: no coupling to a cell beyond its boxes (hypre's
-    // structured multigrid needs those entries zero; a zero value there for the operator).
+    // structured multigrid needs those entries zero); there a ghost of zero, or with
+    // coarse_fine_ratio the composite operator's coarse–fine ghost w1 φ_i + w2 φ_{i−n}, moved onto the
+    // cell's diagonal and its other neighbour along the axis.
+    const int R = opt.coarse_fine_ratio;
+    const double w1 = R > 0 ? 2.0 * (R - 1) / (R + 1) : 0.0, w2 = R > 0 ? -(R - 1.0) / (R + 3) : 0.0;
     if (partial)
       for (int d = 0; d < D; ++d)
         for (int side = 0; side < 2; ++side) {
@@ -185,7 +192,13 @@ CellPoisson<D>::Impl::Impl(const amr::Level<D>& lev, double a, double bt, Scalar
             if (search.find(p) >= 0) return;
             amr::IntVect<D> in = n;
             in[d] += side == 0 ? 1 : -1;
-            vals[linear_index(box, in) * nent + neighbour_entry(d, side)] = 0.0;
+            const std::size_t k = linear_index(box, in) * nent;
+            vals[k + neighbour_entry(d, side)] = 0.0;
+            if (R == 0) return;
+            vals[k] += off_diag[d] * w1;
+            amr::IntVect<D> in2 = in;
+            in2[d] += side == 0 ? 1 : -1;
+            if (box.contains(in2)) vals[k + neighbour_entry(d, 1 - side)] += off_diag[d] * w2;
           });
         }
     auto& types = face_types.emplace_back();
@@ -335,6 +348,29 @@ void CellPoisson<D>::vcycle(const amr::LevelData<D>& r, amr::LevelData<D>& e) co
     hypre_check(HYPRE_StructVectorGetBoxValues(s.x, lo.data(), hi.data(), out.data()),
                 "HYPRE_StructVectorGetBoxValues");
     e.patch(li).copy_from(out, out.box(), 0, 0, 1);
+  }
+}
+
+template <int D>
+void CellPoisson<D>::apply_matrix(const amr::LevelData<D>& phi, amr::LevelData<D>& r) const {
+  const Impl& s = *impl_;
+  s.check_field(phi, 0, "phi");
+  s.check_field(r, 0, "r");
+  for (int li = 0; li < phi.num_local(); ++li) {
+    auto& p = s.sol.patch(li);
+    p.copy_from(phi.patch(li), p.box(), 0, 0, 1);
+    auto lo = hypre_index(p.box().lo), hi = hypre_index(p.box().hi);
+    hypre_check(HYPRE_StructVectorSetBoxValues(s.x, lo.data(), hi.data(), p.data()),
+                "HYPRE_StructVectorSetBoxValues");
+  }
+  hypre_check(HYPRE_StructVectorAssemble(s.x), "HYPRE_StructVectorAssemble");
+  hypre_check(HYPRE_StructMatrixMatvec(1.0, s.A, s.x, 0.0, s.b), "HYPRE_StructMatrixMatvec");
+  for (int li = 0; li < r.num_local(); ++li) {
+    auto& out = s.rhs.patch(li);
+    auto lo = hypre_index(out.box().lo), hi = hypre_index(out.box().hi);
+    hypre_check(HYPRE_StructVectorGetBoxValues(s.b, lo.data(), hi.data(), out.data()),
+                "HYPRE_StructVectorGetBoxValues");
+    r.patch(li).copy_from(out, out.box(), 0, 0, 1);
   }
 }
 

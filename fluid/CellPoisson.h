@@ -36,6 +36,14 @@ struct PoissonOptions {
   int num_post_relax = 1;
   int pfmg_max_levels = 0;  // PFMG's levels (0: as many as it coarsens to; 1: relaxation alone)
   int print_level = 0;      // hypre's PCG printing (2: one line per iteration, on rank 0)
+  // A level that does not cover the domain (the level solves of CompositeFAC): what stands beyond a
+  // face of its boxes that is neither a physical side nor another box's. 0: a ghost of zero. R ≥ 2: the
+  // coarse–fine ghost of the composite operator on a level refined by R with a zero coarse value, the
+  // normal quadratic of NUMERICS §8.1 through the cell and the next one inside,
+  //   φ_g = w1 φ_i + w2 φ_{i−n},  w1 = 2(R−1)/(R+1),  w2 = −(R−1)/(R+3)
+  // (6/5 and −3/7 at R = 4), so that the level's rows beside the interface are the composite matrix's
+  // fine rows with the coarse correction held at zero (not symmetric: for PFMG V-cycles, not PCG).
+  int coarse_fine_ratio = 0;
   // Preconditioner of PCG: one PFMG V-cycle, or diagonal scaling (Jacobi), which costs a fraction of a
   // V-cycle and is enough when the operator is well conditioned, as the Crank–Nicolson momentum solve
   // is at advective time steps (ρ/Δt ≫ μ/h²). `automatic` takes diagonal scaling when the bound
@@ -75,6 +83,11 @@ class CellPoisson {
   // data g the ghost is 2g − φ_inside), matrix-free. Ghosts of phi are not read or written.
   void apply(const amr::LevelData<D>& phi, amr::LevelData<D>& r, double time, int phi_comp = 0,
              int r_comp = 0) const;
+
+  // r = A φ with the assembled matrix (homogeneous boundary conditions; on a level that does not
+  // cover the domain, its rows beside the coarse–fine interface as PoissonOptions::coarse_fine_ratio
+  // makes them): to check the matrix against the operators it stands for. Collective.
+  void apply_matrix(const amr::LevelData<D>& phi, amr::LevelData<D>& r) const;
 
   // ||b − Aφ||₂ / ||b||₂ computed independently of hypre with apply(), for the same b a solve of f at
   // `time` uses (mean removed in the singular case).

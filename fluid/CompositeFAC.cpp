@@ -10,7 +10,7 @@ namespace valveflow::fluid {
 template <int D>
 CompositeFAC<D>::CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc,
                               double time, std::vector<Row> rows, bool singular, int ratio4_passes,
-                              bool ratio2_smoothing_only)
+                              bool ratio2_smoothing_only, bool coarse_fine_rows)
     : h_(&h), rows_(std::move(rows)), singular_(singular), ratio4_passes_(ratio4_passes) {
   if (ratio4_passes < 1) throw Error("CompositeFAC: ratio4_passes must be at least 1");
   // Red–black Gauss–Seidel, no pre- and 3 post-smoothing sweeps per PFMG level (IBAMR's FAC
@@ -27,6 +27,7 @@ CompositeFAC<D>::CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double b
     // A level refined by 2: PFMG's relaxation on it alone (one PFMG level), the coarser levels' correction
     // being its coarse grid; refined by 4, the wavelengths between 2h and 8h need its own V-cycle.
     o.pfmg_max_levels = l > 0 && ratio2_smoothing_only && h.ratio(l) == 2 ? 1 : 0;
+    o.coarse_fine_ratio = l > 0 && coarse_fine_rows ? h.ratio(l) : 0;
     level_.push_back(std::make_unique<CellPoisson<D>>(L, alpha, beta, bc, o, time));
     r_.emplace_back(L.layout, L.owners, 1, 0, L.comm);
     p_.emplace_back(L.layout, L.owners, 1, 0, L.comm);

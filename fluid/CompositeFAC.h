@@ -13,11 +13,18 @@
 //      included; a level refined by 4 so corrected takes 28 instead of 10 iterations, the wavelengths
 //      between 2h and 8h left untouched),
 //   4. the correction added to the rows of level k and, interpolated (conservative quadratic), of
-//      every finer level;
-// a level refined by 4 from the one below takes steps 1–4 `ratio4_passes` times: twice, 11 instead of
-// 15–17 GMRES iterations from a zero guess; but in the time step, warm-started, twice is 6 instead of 8
-// iterations of the MAC solve at 16 % more instructions for the whole step (2D 64² + ratio 4,
-// docs/performance.md), so the solves of the time step take it once.
+//      every finer level.
+// Level k's operator in step 3 has, beside the coarse–fine interface, the composite matrix's fine rows
+// with the coarse correction at zero (`coarse_fine_rows`, PoissonOptions::coarse_fine_ratio: the ghost
+// w1 φ_i + w2 φ_{i−n} of the normal quadratic instead of a ghost of zero): 9–10 instead of 14–17 GMRES
+// iterations to 1e-10 from zero with a level of ratio 4 (tests/fluid/test_composite_poisson.cpp), and
+// in the time step of a 3D hierarchy of ratio 4 6.2 / 5.5 / 6.1 instead of 10.5 / 9.0 / 9.6 iterations
+// of the MAC, projection and pressure solves (docs/performance.md).
+// A level refined by 4 from the one below takes steps 1–4 `ratio4_passes` times: twice, 11 instead of
+// 15–17 GMRES iterations from a zero guess (with zero ghosts; 9–10 instead of 10–11 with the composite
+// rows); but in the time step, warm-started, twice was 6 instead of 8 iterations of the MAC solve at
+// 16 % more instructions for the whole step (2D 64² + ratio 4, zero ghosts, docs/performance.md), so
+// the solves of the time step take it once.
 // Level k's solve sees a zero correction beyond its boxes; the composite residual of the next level
 // puts the coarse–fine coupling back. A second sweep from the finest level back down (a symmetric
 // cycle) was measured: 9 instead of 10–11 GMRES iterations at 1.4–1.9× the cost of each. Used as
@@ -52,8 +59,8 @@ class CompositeFAC {
   // rows: this rank's rows in the order of the composite vectors. `singular`: the composite problem
   // has a null space of constants (α = 0, no Dirichlet face). Collective.
   CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc, double time,
-               std::vector<Row> rows, bool singular, int ratio4_passes = 1,
-               bool ratio2_smoothing_only = true);
+               std::vector<Row> rows, bool singular, int ratio4_passes = 1, bool ratio2_smoothing_only = true,
+               bool coarse_fine_rows = true);
   ~CompositeFAC();
 
   // e = M⁻¹ b on this rank's rows (volume-scaled, as the composite matrix's rows). Collective.

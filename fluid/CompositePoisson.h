@@ -70,11 +70,16 @@ struct CompositePoissonOptions {
   bool composite_multigrid = true;  // what `automatic` takes where it does not take Jacobi
   // fac: how many times a level refined by 4 takes its multigrid step per application (CompositeFAC.h):
   // 1 for the warm-started solves of a time step (16 % fewer instructions per step than 2), 2 for
-  // solves from a zero guess (11 instead of 15–17 iterations).
+  // solves from a zero guess (9–10 instead of 10–11 iterations with fac_coarse_fine_rows, 11–13
+  // instead of 15–21 without).
   int fac_ratio4_passes = 1;
   // fac: a level refined by 2 is corrected by PFMG's relaxation alone, not a whole V-cycle of its own
   // (CompositeFAC.h): fewer instructions per solve, about as many iterations.
   bool fac_ratio2_smoothing_only = true;
+  // fac: a level's own operator has, beside the coarse–fine interface, the composite matrix's fine rows
+  // with the coarse correction at zero (PoissonOptions::coarse_fine_ratio) instead of a zero ghost:
+  // 10–11 instead of 15–17 GMRES iterations to 1e-10 from zero on 2 levels of ratio 4.
+  bool fac_coarse_fine_rows = true;
   // A hierarchy of one level is a uniform grid: with `level_pfmg` its solve is CellPoisson's (hypre
   // Struct PCG with a PFMG V-cycle, or diagonal scaling when κ ≤ level_jacobi_max_condition), the
   // solver of a uniform grid, 3–8× cheaper per iteration than BoomerAMG on the same matrix; the

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fluid/CellPoisson.h"
 #include "fluid/CompositePoisson.h"
 #include "tests/fluid/composite_setup.h"
 #include "tests/fluid/hypre_env.h"
@@ -351,13 +352,24 @@ CompositePoissonOptions fac_options(int ratio4_passes = 2, bool ratio2_smoothing
 }
 
 // The other FAC settings on the hierarchy of c give a's (BoomerAMG's) solution: one pass over a level
-// of ratio 4 (the time step's setting) within 12 iterations, or 18 with a level of ratio 4; a whole
-// PFMG V-cycle on the levels refined by 2 within 12.
+// of ratio 4 (the time step's setting) within 10 iterations (measured 8–10); a whole PFMG V-cycle on
+// the levels refined by 2 within 12. With zero ghosts instead of the composite rows beside the
+// interface in the level solves (fac_coarse_fine_rows off) a level of ratio 4 takes 5–7 iterations
+// more (measured 14–17 against 9–10), a level of ratio 2 alone 1 more.
 template <int D>
 void expect_other_fac_settings(const Config<D>& c, const Result& a, bool ratio2_only) {
   const Result g = solve_manufactured(c, 2, fac_options(1));
+  CompositePoissonOptions z = fac_options(1);
+  z.fac_coarse_fine_rows = false;
+  const Result gz = solve_manufactured(c, 2, z);
+  std::printf("  one pass: %d iterations; with zero ghosts in the level solves %d\n", g.iterations,
+              gz.iterations);
   EXPECT_NEAR(g.err, a.err, 1e-8 * a.err + 1e-12);
-  EXPECT_LE(g.iterations, ratio2_only ? 12 : 18);
+  EXPECT_NEAR(gz.err, a.err, 1e-8 * a.err + 1e-12);
+  EXPECT_LE(g.iterations, 10);
+  if (!ratio2_only) {
+    EXPECT_GE(gz.iterations, g.iterations + 4);
+  }
   const Result v = solve_manufactured(c, 2, fac_options(2, false));
   EXPECT_NEAR(v.err, a.err, 1e-8 * a.err + 1e-12);
   EXPECT_LE(v.iterations, 12);
@@ -367,9 +379,9 @@ void expect_other_fac_settings(const Config<D>& c, const Result& a, bool ratio2_
 TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests) {
   // 2 and 3 levels, ratios 2 and 4, Dirichlet and periodic (singular), 2D and 3D: the solution of the
   // FAC-preconditioned solve is the BoomerAMG one to the tolerance, satisfies the matrix-free operator,
-  // and takes at most 12 iterations with two passes over a level of ratio 4 (measured 8–11; BoomerAMG
-  // 7–8), at most 18 with one (the time step's setting, measured 14–17); the same with a whole PFMG
-  // V-cycle on the levels refined by 2 instead of their relaxation alone (measured 8–11 either way).
+  // and takes at most 12 iterations with two passes over a level of ratio 4 (measured 8–9; BoomerAMG
+  // 7–8), at most 10 with one (the time step's setting, measured 8–10); the same with a whole PFMG
+  // V-cycle on the levels refined by 2 instead of their relaxation alone.
   struct Case {
     int levels;
     std::vector<int> ratios;
@@ -410,6 +422,56 @@ TEST(CompositeFAC, IterationsDoNotGrowWithTheGridOrTheNumberOfLevels) {
     std::printf("%d levels: FAC iterations %d %d %d at scales 1, 2, 4\n", levels, its[0], its[1], its[2]);
     EXPECT_LE(its[2], its[0] + 1);
     EXPECT_LE(its[2], 12);
+  }
+}
+
+namespace {
+// max |A_1 φ − (α − βL^comp) φ| over level 1 of a 2-level hierarchy of ratio R, relative to
+// max |(α − βL^comp) φ|, with φ zero on level 0 and smooth on level 1: A_1 the matrix of level 1's
+// own solve in CompositeFAC, with the composite fine rows beside the interface or a zero ghost.
+template <int D>
+double level_matrix_against_composite_rows(int R, bool coarse_fine_rows) {
+  auto h = make_hierarchy(hierarchy_config<D>(2, {R}, true), 1);
+  const ScalarBc<D> bc = [](int, int, const std::array<double, D>&, double) {
+    return FaceBc{BcType::dirichlet, 0.0};
+  };
+  const double alpha = 3.0, beta = 0.7;
+  CompositePoisson<D> composite(*h, alpha, beta, bc, fac_options());
+  Field<D> phi(*h, 1, 1), r(*h, 1, 0);
+  phi.set(*h, [](const std::array<double, D>& x, int) {
+    double v = 1;
+    for (int d = 0; d < D; ++d) v *= std::sin(2 * M_PI * x[d] + 0.3 * (d + 1)) + 0.5 * x[d];
+    return v;
+  });
+  phi.data[0].fill(0.0);
+  composite.apply(phi.ptrs(), r.ptrs(), 0.0);
+  PoissonOptions o;
+  o.preconditioner = PoissonOptions::Preconditioner::pfmg;
+  o.coarse_fine_ratio = coarse_fine_rows ? R : 0;
+  const CellPoisson<D> level(h->level(1), alpha, beta, bc, o);
+  amr::LevelData<D> m(h->level(1).layout, h->level(1).owners, 1, 0, h->comm());
+  level.apply_matrix(phi.data[1], m);
+  double diff = 0, size = 0;
+  for (int li = 0; li < m.num_local(); ++li)
+    amr::for_each_cell(m.patch(li).box(), [&](const IntVect<D>& i) {
+      diff = std::max(diff, std::abs(m.patch(li)(i) - r.data[1].patch(li)(i)));
+      size = std::max(size, std::abs(r.data[1].patch(li)(i)));
+    });
+  return h->comm().max(diff) / h->comm().max(size);
+}
+}  // namespace
+
+TEST(CompositeFAC, TheLevelSolvesHaveTheCompositeFineRowsBesideTheInterface) {
+  // With the coarse correction at zero, the rows of a level's own matrix are the composite operator's
+  // rows of that level to round-off (ratios 2 and 4, 2D and 3D); with zero ghosts they are not.
+  for (int R : {2, 4}) {
+    const double d2 = level_matrix_against_composite_rows<2>(R, true);
+    const double d3 = level_matrix_against_composite_rows<3>(R, true);
+    const double z2 = level_matrix_against_composite_rows<2>(R, false);
+    std::printf("ratio %d: relative difference 2D %.1e, 3D %.1e; with zero ghosts 2D %.1e\n", R, d2, d3, z2);
+    EXPECT_LT(d2, 1e-13);
+    EXPECT_LT(d3, 1e-13);
+    EXPECT_GT(z2, 1e-2);
   }
 }
 
