@@ -9,6 +9,8 @@
 //
 //   bench_composite_poisson            2D base 128², 3D base 32³
 //   bench_composite_poisson n2 n3 [boomeramg|fac]   other base grids (one preconditioner)
+//   bench_composite_poisson n2 n3 fac zero-ghosts   FAC's level solves with a ghost of zero beside
+//                                                   the coarse–fine interface (fac_coarse_fine_rows off)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -26,6 +28,8 @@ using namespace valveflow::amr;
 using namespace valveflow::fluid;
 
 namespace {
+
+bool zero_ghosts = false;
 
 template <int D>
 void run(int n, int levels, CompositePoissonOptions::Krylov krylov,
@@ -48,6 +52,7 @@ void run(int n, int levels, CompositePoissonOptions::Krylov krylov,
   o.krylov = krylov;
   o.preconditioner = pre;
   o.fac_ratio4_passes = passes;
+  o.fac_coarse_fine_rows = !zero_ghosts;
   const ScalarBc<D> bc = [](int, int, const std::array<double, D>&, double) {
     return FaceBc{BcType::dirichlet, 0.0};
   };
@@ -83,6 +88,7 @@ int main(int argc, char** argv) {
   HypreSession hypre;
   const Comm comm;
   const int n2 = argc >= 2 ? std::atoi(argv[1]) : 128, n3 = argc >= 3 ? std::atoi(argv[2]) : 32;
+  zero_ghosts = argc >= 5 && std::string(argv[4]) == "zero-ghosts";
   if (comm.rank() == 0) {
     std::printf("%d rank(s)\n\n", comm.size());
     std::printf(
