@@ -1,8 +1,10 @@
 #include "amr/Cluster.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -236,6 +238,53 @@ BoxList<D> chop(const BoxList<D>& boxes, int max_size, int blocking_factor) {
 }
 
 template <int D>
+BoxList<D> split_to_count(BoxList<D> boxes, int count, int blocking_factor) {
+  if (blocking_factor < 1)
+    throw InputError("split_to_count: blocking_factor = " + std::to_string(blocking_factor) +
+                     " must be at least 1");
+  const int bf = blocking_factor;
+  // The cut of box b across axis d nearest its middle, on the lattice of bf; none when b spans fewer
+  // than two whole blocks there.
+  auto cut_of = [bf](const Box<D>& b, int d) -> std::optional<int> {
+    const int first = floor_div(b.lo[d] + bf, bf) * bf;  // smallest multiple of bf above lo
+    const int last = floor_div(b.hi[d], bf) * bf;        // largest multiple of bf ≤ hi
+    if (first > last) return std::nullopt;
+    const int mid = b.lo[d] + b.size(d) / 2;
+    const int c = std::clamp(static_cast<int>(std::lround(static_cast<double>(mid) / bf)) * bf, first, last);
+    return c;
+  };
+  while (static_cast<int>(boxes.size()) < count) {
+    // Boxes in order of size, largest first; split the first that can be split.
+    std::vector<std::size_t> order(boxes.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return boxes[a].num_cells() > boxes[b].num_cells();
+    });
+    bool split = false;
+    for (std::size_t i : order) {
+      const Box<D> b = boxes[i];
+      std::array<int, D> axes;
+      for (int d = 0; d < D; ++d) axes[d] = d;
+      std::stable_sort(axes.begin(), axes.end(), [&](int x, int y) { return b.size(x) > b.size(y); });
+      for (int d : axes) {
+        const auto c = cut_of(b, d);
+        if (!c) continue;
+        Box<D> lo = b, hi = b;
+        lo.hi[d] = *c - 1;
+        hi.lo[d] = *c;
+        boxes[i] = lo;
+        boxes.insert(boxes.begin() + static_cast<std::ptrdiff_t>(i) + 1, hi);
+        split = true;
+        break;
+      }
+      if (split) break;
+    }
+    if (!split) break;
+  }
+  return boxes;
+}
+
+template <int D>
 double efficiency(const BoxList<D>& boxes, const std::vector<IntVect<D>>& tags, int blocking_factor) {
   if (blocking_factor < 1)
     throw InputError("efficiency: blocking_factor = " + std::to_string(blocking_factor) +
@@ -259,6 +308,7 @@ double efficiency(const BoxList<D>& boxes, const std::vector<IntVect<D>>& tags, 
 #define VALVEFLOW_INSTANTIATE(D)                                                                    \
   template BoxList<D> cluster(const std::vector<IntVect<D>>&, const Box<D>&, const ClusterParams&); \
   template BoxList<D> chop(const BoxList<D>&, int, int);                                            \
+  template BoxList<D> split_to_count(BoxList<D>, int, int);                                         \
   template double efficiency(const BoxList<D>&, const std::vector<IntVect<D>>&, int);
 VALVEFLOW_INSTANTIATE(2)
 VALVEFLOW_INSTANTIATE(3)

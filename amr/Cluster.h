@@ -36,6 +36,14 @@ BoxList<D> cluster(const std::vector<IntVect<D>>& tags, const Box<D>& domain, co
 template <int D>
 BoxList<D> chop(const BoxList<D>& boxes, int max_size, int blocking_factor);
 
+// Splits the box with the most cells (the first of equals) in two, across its longest side that
+// spans at least two blocks, at the multiple of blocking_factor nearest its middle, until there are
+// at least `count` boxes or no box can be split: so that each of `count` ranks can own a part of a
+// level (AMReX's refine_grid_layout does the same). The halves of a box take its place in the list.
+// The union is kept exactly; deterministic.
+template <int D>
+BoxList<D> split_to_count(BoxList<D> boxes, int count, int blocking_factor);
+
 // Efficiency of disjoint `boxes` for `tags` on the lattice blocked by blocking_factor: tagged blocks
 // inside the boxes / blocks of the boxes (boxes coarsened by blocking_factor). 1 for no boxes.
 template <int D>

@@ -242,15 +242,22 @@ BoxList<D> Hierarchy<D>::clip_to_nesting(const BoxList<D>& fine, int l, const Bo
 }
 
 template <int D>
+BoxList<D> Hierarchy<D>::for_ranks(BoxList<D> boxes) const {
+  if (!params_.split_for_ranks || boxes.empty()) return boxes;
+  return split_to_count(std::move(boxes), comm_.size(), params_.blocking_factor);
+}
+
+template <int D>
 void Hierarchy<D>::init_from_scratch(HierarchyHooks<D>& hooks, double time) {
   levels_.clear();
-  const BoxList<D> base = chop(BoxList<D>{geom0_.domain}, params_.max_box_size, params_.blocking_factor);
+  const BoxList<D> base =
+      for_ranks(chop(BoxList<D>{geom0_.domain}, params_.max_box_size, params_.blocking_factor));
   std::vector<double> extra;
   for (const auto& b : base) extra.push_back(hooks.extra_work(0, b));
   hooks.make_level_from_scratch(0, set_level(0, base, extra), time);
   for (int l = 0; l + 1 < params_.max_levels; ++l) {
     const BoxList<D> fine =
-        clip_to_nesting(boxes_from_tags(hooks, l, nullptr, time), l, levels_[l].layout.boxes());
+        for_ranks(clip_to_nesting(boxes_from_tags(hooks, l, nullptr, time), l, levels_[l].layout.boxes()));
     if (fine.empty()) break;
     extra.clear();
     for (const auto& b : fine) extra.push_back(hooks.extra_work(l + 1, b));
@@ -277,6 +284,7 @@ void Hierarchy<D>::regrid(HierarchyHooks<D>& hooks, int lbase, double time) {
     fresh[l] =
         clip_to_nesting(fresh[l], l - 1, l - 1 == lbase ? levels_[lbase].layout.boxes() : fresh[l - 1]);
   }
+  for (int l = lbase + 1; l <= top; ++l) fresh[l] = for_ranks(std::move(fresh[l]));
   int new_finest = lbase;
   for (int l = lbase + 1; l <= top; ++l)
     if (!fresh[l].empty())

@@ -35,6 +35,10 @@ struct HierarchyParams {
   double efficiency = 0.7;  // minimum tagged fraction of a box (Berger–Rigoutsos)
   int nesting_buffer = 2;   // level l+1 keeps this many level-l cells inside level l
   int tag_buffer = 1;       // tags are grown by this many cells before clustering
+  // Every level made from tags (and level 0) has at least as many boxes as there are ranks, where its
+  // boxes can be halved along blocking-factor lines (split_to_count in Cluster.h): a level of fewer
+  // boxes than ranks leaves ranks idle while its owners work on it.
+  bool split_for_ranks = true;
   // fixed_boxes[l] (level-l index space, l >= 1): when non-empty, level l is exactly these boxes
   // (level-by-level refinement studies), or, when the hooks tag cells of level l−1 too, these boxes
   // and the tagged cells, clustered together. Checked by the constructor.
@@ -94,6 +98,8 @@ class Hierarchy {
  private:
   BoxList<D> boxes_from_tags(HierarchyHooks<D>& hooks, int l, const BoxList<D>* finer_new, double time) const;
   BoxList<D> clip_to_nesting(const BoxList<D>& fine, int l, const BoxList<D>& coarse) const;
+  // boxes split (split_to_count) so that each rank can own some of them, when split_for_ranks.
+  BoxList<D> for_ranks(BoxList<D> boxes) const;
   void check_params() const;
 
   Geometry<D> geom0_;

@@ -16,6 +16,7 @@
 #include <memory>
 #include <string>
 
+#include "amr/Cluster.h"
 #include "amr/Hierarchy.h"
 #include "fluid/Hypre.h"
 #include "fluid/INSHierarchyIntegrator.h"
@@ -57,7 +58,9 @@ void run(const Case& cs, AdvectionScheme scheme, const char* scheme_name, const 
   per.fill(true);
   const Box<D> dom(IntVect<D>::zero(), IntVect<D>::constant((uniform ? fine : n) - 1));
   Hierarchy<D> h(Geometry<D>(dom, lo, hi, per), p, comm);
-  h.set_level(0, tile(dom, cs.box));
+  // Each level in boxes of at most cs.box, halved further until every rank has one (as the hierarchy's
+  // own levels are, HierarchyParams::split_for_ranks).
+  h.set_level(0, split_to_count(tile(dom, cs.box), comm.size(), p.blocking_factor));
   if (!uniform) {
     Box<D> b = dom;
     for (int l = 1; l < cs.levels; ++l) {
@@ -69,7 +72,7 @@ void run(const Case& cs, AdvectionScheme scheme, const char* scheme_name, const 
         hi4[d] = b.lo[d] + 3 * len / 4 - 1;
       }
       b = Box<D>(lo4, hi4).refine(cs.ratio);
-      h.set_level(l, tile(b, cs.box));
+      h.set_level(l, split_to_count(tile(b, cs.box), comm.size(), p.blocking_factor));
     }
   }
   INSOptions o;

@@ -34,6 +34,7 @@ amr::HierarchyParams<D> scene_hierarchy_params(const Scene& scene) {
   p.efficiency = scene.get_double("amr.efficiency");
   p.nesting_buffer = static_cast<int>(scene.get_int("amr.nesting_buffer"));
   p.tag_buffer = static_cast<int>(scene.get_int("amr.tag_buffer"));
+  p.split_for_ranks = scene.get_bool("amr.split_for_ranks");
   const auto regions = scene.refine_regions();
   if (!regions.empty()) {
     p.fixed_boxes.resize(p.max_levels);

@@ -167,6 +167,9 @@ std::vector<KeyDecl> common_keys() {
           .in(Range::at_least(1)),
       int_key("amr.tag_buffer", 2, "-", "cells by which tags are grown before clustering")
           .in(Range::at_least(0)),
+      bool_key("amr.split_for_ranks", true,
+               "halve the largest boxes of a level along blocking-factor lines until the level has at "
+               "least one box per MPI rank (no rank idle on a level of few boxes)"),
       int_key("amr.regrid_interval", 0, "-", "steps between regrids (0: grids never change)")
           .in(Range::at_least(0)),
       double_key("amr.tag_vorticity", 0.0, "1/s",

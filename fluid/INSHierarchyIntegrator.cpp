@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "amr/BoxSearch.h"
 #include "amr/Composite.h"
 #include "fluid/Advection.h"
 #include "fluid/CompositeOperators.h"
@@ -689,17 +690,44 @@ void INSHierarchyIntegrator<D>::project_velocity(double time) {
   }
 }
 
+namespace {
+// True when the disjoint box lists a and b cover the same cells (however they are cut into boxes).
+template <int D>
+bool same_cells(const amr::BoxList<D>& a, const amr::BoxList<D>& b) {
+  if (amr::num_cells(a) != amr::num_cells(b)) return false;
+  const amr::BoxSearch<D> search(a);
+  std::vector<int> hits;
+  std::int64_t shared = 0;
+  for (const auto& box : b) {
+    search.intersecting(box, hits);
+    for (int k : hits) shared += (a[k] & box).num_cells();
+  }
+  return shared == amr::num_cells(b);
+}
+}  // namespace
+
 template <int D>
 bool INSHierarchyIntegrator<D>::regrid(int lbase, double time) {
   std::vector<std::uint64_t> before;
-  for (int l = 0; l < h_.num_levels(); ++l) before.push_back(h_.level(l).layout.id());
+  std::vector<amr::BoxList<D>> cells_before;
+  for (int l = 0; l < h_.num_levels(); ++l) {
+    before.push_back(h_.level(l).layout.id());
+    cells_before.push_back(h_.level(l).layout.boxes());
+  }
   h_.regrid(*this, lbase, time);
   bool changed = static_cast<int>(before.size()) != h_.num_levels();
   for (int l = 0; !changed && l < h_.num_levels(); ++l) changed = before[l] != h_.level(l).layout.id();
   if (changed) {
     grids_changed();
-    project_velocity(time);
-    fields_.average_down(p_);
+    // Cells that were interpolated from a coarser level need the projection; boxes only cut
+    // differently (or owned by other ranks: a restart on another rank count) copied every value.
+    bool new_cells = static_cast<int>(before.size()) != h_.num_levels();
+    for (int l = 0; !new_cells && l < h_.num_levels(); ++l)
+      new_cells = !same_cells(cells_before[l], h_.level(l).layout.boxes());
+    if (new_cells) {
+      project_velocity(time);
+      fields_.average_down(p_);
+    }
     levels_changed(time);
   }
   return changed;

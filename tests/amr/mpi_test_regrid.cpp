@@ -166,3 +166,44 @@ TEST(Regrid, BadParametersAreInputErrors) {
   p.blocking_factor = 3;
   EXPECT_THROW(Hierarchy<2>(g0, p), InputError);
 }
+
+TEST(Regrid, EveryRankOwnsABoxOfEveryLevelThatCanBeSplit) {
+  // A small disc tags one box on level 1 and level 0 is one box: with split_for_ranks each level is
+  // halved so that both ranks own part of it, at initialization and after a regrid; without it each
+  // level stays one box, owned by one rank. The cells covered are the same either way.
+  Comm comm;
+  for (bool split : {true, false}) {
+    Geometry<2> g0(Box<2>({0, 0}, {31, 31}), {0, 0}, {1, 1});
+    HierarchyParams<2> p;
+    p.max_levels = 2;
+    p.ratios = {2};
+    p.blocking_factor = 8;
+    p.max_box_size = 32;
+    p.split_for_ranks = split;
+    Hierarchy<2> h(g0, p, comm);
+    Blob<2> blob(h);
+    blob.center = {0.5, 0.5};
+    blob.radius = 0.1;
+    h.init_from_scratch(blob, 0.0);
+    ASSERT_EQ(h.num_levels(), 2);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int l = 0; l < 2; ++l) {
+        const Level<2>& L = h.level(l);
+        std::vector<int> boxes_of(comm.size(), 0);
+        for (int b = 0; b < L.size(); ++b) ++boxes_of[L.owners[b]];
+        for (int r = 0; r < comm.size(); ++r)
+          if (split) {
+            EXPECT_GE(boxes_of[r], 1) << "level " << l << " rank " << r << " pass " << pass;
+          }
+        if (!split) {
+          EXPECT_EQ(L.size(), 1) << "level " << l;
+        }
+        if (l == 0) {
+          EXPECT_EQ(L.num_cells(), 32 * 32);
+        }
+      }
+      blob.center[0] += 0.1;
+      h.regrid(blob, 0, 0.0);
+    }
+  }
+}

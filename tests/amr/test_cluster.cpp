@@ -258,3 +258,46 @@ TEST(Chop, CutsIntoNearlyEqualAlignedPieces) {
                      Box<2>({52, 44}, {99, 87}), Box<2>({0, 88}, {51, 129}), Box<2>({52, 88}, {99, 129})}));
   EXPECT_THROW(chop(p, 3, 4), InputError);
 }
+
+namespace {
+// The union of `boxes` is exactly `expect` (disjoint boxes, every cell once), each box aligned to bf.
+template <int D>
+void expect_aligned_partition(const BoxList<D>& boxes, const BoxList<D>& expect, int bf) {
+  EXPECT_TRUE(is_disjoint(boxes));
+  EXPECT_EQ(num_cells(boxes), num_cells(expect));
+  for (const auto& b : expect) EXPECT_TRUE(covers(boxes, b));
+  for (const auto& b : boxes)
+    for (int d = 0; d < D; ++d) {
+      EXPECT_EQ(floor_mod(b.lo[d], bf), 0) << b;
+      EXPECT_EQ(floor_mod(b.hi[d] + 1, bf), 0) << b;
+    }
+}
+}  // namespace
+
+TEST(SplitToCount, HalvesTheLargestBoxAcrossItsLongestSide) {
+  // One 32³ box for 2 ranks: two 16 × 32 × 32 halves (the first of the equal sides), in place.
+  const BoxList<3> one{Box<3>({0, 0, 0}, {31, 31, 31})};
+  const BoxList<3> two = split_to_count(one, 2, 8);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0], Box<3>({0, 0, 0}, {15, 31, 31}));
+  EXPECT_EQ(two[1], Box<3>({16, 0, 0}, {31, 31, 31}));
+  // A 64 × 32 box and an 8 × 8 one (2D) for 5 ranks: the large one is halved until there are five,
+  // always the largest first; the union and the alignment are kept.
+  const BoxList<2> mixed{Box<2>({0, 0}, {63, 31}), Box<2>({64, 0}, {71, 7})};
+  const BoxList<2> five = split_to_count(mixed, 5, 8);
+  ASSERT_EQ(five.size(), 5u);
+  expect_aligned_partition(five, mixed, 8);
+  EXPECT_EQ(five.back(), mixed[1]);
+  for (std::size_t i = 0; i + 1 < five.size(); ++i) EXPECT_EQ(five[i].num_cells(), 16 * 32) << five[i];
+  // Boxes are not split beyond the blocking factor, and enough boxes are left as they are.
+  EXPECT_EQ(split_to_count(BoxList<2>{Box<2>({8, 8}, {15, 15})}, 4, 8).size(), 1u);
+  EXPECT_EQ(split_to_count(BoxList<2>{Box<2>({0, 0}, {15, 7})}, 4, 8).size(), 2u);
+  EXPECT_EQ(split_to_count(mixed, 2, 8), mixed);
+  // Unaligned boxes (a level 0 of odd size) are cut on the lattice of the blocking factor.
+  const BoxList<2> odd{Box<2>({0, 0}, {36, 9})};
+  const BoxList<2> cut = split_to_count(odd, 2, 8);
+  ASSERT_EQ(cut.size(), 2u);
+  EXPECT_EQ(cut[0], Box<2>({0, 0}, {15, 9}));
+  EXPECT_EQ(cut[1], Box<2>({16, 0}, {36, 9}));
+  EXPECT_THROW(split_to_count(odd, 2, 0), InputError);
+}
