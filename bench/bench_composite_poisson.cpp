@@ -11,6 +11,8 @@
 //   bench_composite_poisson n2 n3 [boomeramg|fac]   other base grids (one preconditioner)
 //   bench_composite_poisson n2 n3 fac zero-ghosts   FAC's level solves with a ghost of zero beside
 //                                                   the coarse–fine interface (fac_coarse_fine_rows off)
+//   bench_composite_poisson n2 n3 fac r2levels=N    N PFMG levels on the levels refined by 2
+//                                                   (fac_ratio2_pfmg_levels; default 1)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -30,6 +32,7 @@ using namespace valveflow::fluid;
 namespace {
 
 bool zero_ghosts = false;
+int ratio2_pfmg_levels = 1;
 
 template <int D>
 void run(int n, int levels, CompositePoissonOptions::Krylov krylov,
@@ -53,6 +56,7 @@ void run(int n, int levels, CompositePoissonOptions::Krylov krylov,
   o.preconditioner = pre;
   o.fac_ratio4_passes = passes;
   o.fac_coarse_fine_rows = !zero_ghosts;
+  o.fac_ratio2_pfmg_levels = ratio2_pfmg_levels;
   const ScalarBc<D> bc = [](int, int, const std::array<double, D>&, double) {
     return FaceBc{BcType::dirichlet, 0.0};
   };
@@ -88,7 +92,11 @@ int main(int argc, char** argv) {
   HypreSession hypre;
   const Comm comm;
   const int n2 = argc >= 2 ? std::atoi(argv[1]) : 128, n3 = argc >= 3 ? std::atoi(argv[2]) : 32;
-  zero_ghosts = argc >= 5 && std::string(argv[4]) == "zero-ghosts";
+  for (int a = 4; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "zero-ghosts") zero_ghosts = true;
+    if (arg.rfind("r2levels=", 0) == 0) ratio2_pfmg_levels = std::atoi(arg.c_str() + 9);
+  }
   if (comm.rank() == 0) {
     std::printf("%d rank(s)\n\n", comm.size());
     std::printf(

@@ -10,9 +10,10 @@ namespace valveflow::fluid {
 template <int D>
 CompositeFAC<D>::CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc,
                               double time, std::vector<Row> rows, bool singular, int ratio4_passes,
-                              bool ratio2_smoothing_only, bool coarse_fine_rows)
+                              int ratio2_pfmg_levels, bool coarse_fine_rows)
     : h_(&h), rows_(std::move(rows)), singular_(singular), ratio4_passes_(ratio4_passes) {
   if (ratio4_passes < 1) throw Error("CompositeFAC: ratio4_passes must be at least 1");
+  if (ratio2_pfmg_levels < 0) throw Error("CompositeFAC: ratio2_pfmg_levels must be at least 0");
   // Red–black Gauss–Seidel, no pre- and 3 post-smoothing sweeps per PFMG level (IBAMR's FAC
   // defaults): 10–11 GMRES iterations to 1e-10 on 2 and 3 levels, 2D and 3D, against 13–17 with one
   // Jacobi sweep each way (docs/performance.md, "Composite multigrid").
@@ -26,7 +27,7 @@ CompositeFAC<D>::CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double b
     const amr::Level<D>& L = h.level(l);
     // A level refined by 2: PFMG's relaxation on it alone (one PFMG level), the coarser levels' correction
     // being its coarse grid; refined by 4, the wavelengths between 2h and 8h need its own V-cycle.
-    o.pfmg_max_levels = l > 0 && ratio2_smoothing_only && h.ratio(l) == 2 ? 1 : 0;
+    o.pfmg_max_levels = l > 0 && h.ratio(l) == 2 ? ratio2_pfmg_levels : 0;
     o.coarse_fine_ratio = l > 0 && coarse_fine_rows ? h.ratio(l) : 0;
     level_.push_back(std::make_unique<CellPoisson<D>>(L, alpha, beta, bc, o, time));
     r_.emplace_back(L.layout, L.owners, 1, 0, L.comm);

@@ -7,7 +7,7 @@
 //      average of the finer level's (the fine flux balance of the composite rows over it),
 //   3. one PFMG V-cycle of level k's own operator (α − βL_k) over level k's boxes (CellPoisson::vcycle;
 //      below level 0 PFMG keeps coarsening, the level-0 correction is the coarse-grid solve) — on a
-//      level refined by 2 only its relaxation (`ratio2_smoothing_only`: the coarser levels' correction
+//      level refined by 2 only its relaxation (`ratio2_pfmg_levels` 1: the coarser levels' correction
 //      is its coarse grid; 9–12 GMRES iterations from a zero guess instead of 10–11, at 9 % fewer
 //      instructions per solve, and 8.7 % fewer for a 2D hierarchy benchmark run, its uniform steps
 //      included; a level refined by 4 so corrected takes 28 instead of 10 iterations, the wavelengths
@@ -59,7 +59,7 @@ class CompositeFAC {
   // rows: this rank's rows in the order of the composite vectors. `singular`: the composite problem
   // has a null space of constants (α = 0, no Dirichlet face). Collective.
   CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc, double time,
-               std::vector<Row> rows, bool singular, int ratio4_passes = 1, bool ratio2_smoothing_only = true,
+               std::vector<Row> rows, bool singular, int ratio4_passes = 1, int ratio2_pfmg_levels = 1,
                bool coarse_fine_rows = true);
   ~CompositeFAC();
 

@@ -73,9 +73,10 @@ struct CompositePoissonOptions {
   // solves from a zero guess (9–10 instead of 10–11 iterations with fac_coarse_fine_rows, 11–13
   // instead of 15–21 without).
   int fac_ratio4_passes = 1;
-  // fac: a level refined by 2 is corrected by PFMG's relaxation alone, not a whole V-cycle of its own
-  // (CompositeFAC.h): fewer instructions per solve, about as many iterations.
-  bool fac_ratio2_smoothing_only = true;
+  // fac: the PFMG levels of the correction of a level refined by 2 (CompositeFAC.h): 1, its
+  // relaxation alone (fewest instructions per solve); 2, one semicoarsening more (9–10 instead of 9–12
+  // iterations from zero, at 1.3× the cost of each, slower per solve); 0, a whole V-cycle of its own.
+  int fac_ratio2_pfmg_levels = 1;
   // fac: a level's own operator has, beside the coarse–fine interface, the composite matrix's fine rows
   // with the coarse correction at zero (PoissonOptions::coarse_fine_ratio) instead of a zero ghost:
   // 10–11 instead of 15–17 GMRES iterations to 1e-10 from zero on 2 levels of ratio 4.

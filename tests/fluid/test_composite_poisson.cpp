@@ -343,19 +343,19 @@ TEST(CompositePoisson, NonConvergenceThrowsWithResidualHistory) {
 }
 
 namespace {
-CompositePoissonOptions fac_options(int ratio4_passes = 2, bool ratio2_smoothing_only = true) {
+CompositePoissonOptions fac_options(int ratio4_passes = 2, int ratio2_pfmg_levels = 1) {
   CompositePoissonOptions o;
   o.preconditioner = CompositePoissonOptions::Preconditioner::fac;
   o.fac_ratio4_passes = ratio4_passes;
-  o.fac_ratio2_smoothing_only = ratio2_smoothing_only;
+  o.fac_ratio2_pfmg_levels = ratio2_pfmg_levels;
   return o;
 }
 
 // The other FAC settings on the hierarchy of c give a's (BoomerAMG's) solution: one pass over a level
 // of ratio 4 (the time step's setting) within 10 iterations (measured 8–10); a whole PFMG V-cycle on
-// the levels refined by 2 within 12. With zero ghosts instead of the composite rows beside the
-// interface in the level solves (fac_coarse_fine_rows off) a level of ratio 4 takes 5–7 iterations
-// more (measured 14–17 against 9–10), a level of ratio 2 alone 1 more.
+// the levels refined by 2 within 12, two PFMG levels on them within 10 (measured 7–8). With zero ghosts
+// instead of the composite rows beside the interface in the level solves (fac_coarse_fine_rows off) a level
+// of ratio 4 takes 5–7 iterations more (measured 14–17 against 9–10), a level of ratio 2 alone 1 more.
 template <int D>
 void expect_other_fac_settings(const Config<D>& c, const Result& a, bool ratio2_only) {
   const Result g = solve_manufactured(c, 2, fac_options(1));
@@ -370,9 +370,13 @@ void expect_other_fac_settings(const Config<D>& c, const Result& a, bool ratio2_
   if (!ratio2_only) {
     EXPECT_GE(gz.iterations, g.iterations + 4);
   }
-  const Result v = solve_manufactured(c, 2, fac_options(2, false));
+  const Result v = solve_manufactured(c, 2, fac_options(2, 0));
   EXPECT_NEAR(v.err, a.err, 1e-8 * a.err + 1e-12);
   EXPECT_LE(v.iterations, 12);
+  const Result s = solve_manufactured(c, 2, fac_options(2, 2));
+  std::printf("  two PFMG levels on the levels refined by 2: %d iterations\n", s.iterations);
+  EXPECT_NEAR(s.err, a.err, 1e-7 * a.err);  // the same solution to the solve's 1e-10 (differences 8e-11)
+  EXPECT_LE(s.iterations, 10);
 }
 }  // namespace
 
