@@ -76,8 +76,36 @@ struct CellPoisson<D>::Impl {
   void check_field(const amr::LevelData<D>& u, int comp, const char* what) const;
   double assemble_rhs(const amr::LevelData<D>& f, int fc, double time, amr::LevelData<D>& out) const;
   void apply(const amr::LevelData<D>& phi, int pc, amr::LevelData<D>& r, int rc, double time) const;
+  // Component c of u into hypre's v through the staging field `stage` (rhs or sol), and back.
+  void to_hypre(const amr::LevelData<D>& u, int c, amr::LevelData<D>& stage, HYPRE_StructVector v) const;
+  void from_hypre(HYPRE_StructVector v, amr::LevelData<D>& stage, amr::LevelData<D>& u, int c) const;
   std::string describe() const;
 };
+
+template <int D>
+void CellPoisson<D>::Impl::to_hypre(const amr::LevelData<D>& u, int c, amr::LevelData<D>& stage,
+                                    HYPRE_StructVector v) const {
+  for (int li = 0; li < u.num_local(); ++li) {
+    auto& p = stage.patch(li);
+    p.copy_from(u.patch(li), p.box(), c, 0, 1);
+    auto lo = hypre_index(p.box().lo), hi = hypre_index(p.box().hi);
+    hypre_check(HYPRE_StructVectorSetBoxValues(v, lo.data(), hi.data(), p.data()),
+                "HYPRE_StructVectorSetBoxValues");
+  }
+  hypre_check(HYPRE_StructVectorAssemble(v), "HYPRE_StructVectorAssemble");
+}
+
+template <int D>
+void CellPoisson<D>::Impl::from_hypre(HYPRE_StructVector v, amr::LevelData<D>& stage, amr::LevelData<D>& u,
+                                      int c) const {
+  for (int li = 0; li < u.num_local(); ++li) {
+    auto& p = stage.patch(li);
+    auto lo = hypre_index(p.box().lo), hi = hypre_index(p.box().hi);
+    hypre_check(HYPRE_StructVectorGetBoxValues(v, lo.data(), hi.data(), p.data()),
+                "HYPRE_StructVectorGetBoxValues");
+    u.patch(li).copy_from(p, p.box(), 0, c, 1);
+  }
+}
 
 template <int D>
 std::string CellPoisson<D>::Impl::describe() const {
@@ -332,23 +360,10 @@ void CellPoisson<D>::vcycle(const amr::LevelData<D>& r, amr::LevelData<D>& e) co
   if (!s.pfmg) throw Error(s.describe() + ": vcycle needs the PFMG preconditioner");
   s.check_field(r, 0, "r");
   s.check_field(e, 0, "e");
-  for (int li = 0; li < r.num_local(); ++li) {
-    const auto& p = r.patch(li);
-    s.rhs.patch(li).copy_from(p, p.box(), 0, 0, 1);
-    auto lo = hypre_index(p.box().lo), hi = hypre_index(p.box().hi);
-    hypre_check(HYPRE_StructVectorSetBoxValues(s.b, lo.data(), hi.data(), s.rhs.patch(li).data()),
-                "HYPRE_StructVectorSetBoxValues");
-  }
-  hypre_check(HYPRE_StructVectorAssemble(s.b), "HYPRE_StructVectorAssemble");
+  s.to_hypre(r, 0, s.rhs, s.b);
   HYPRE_StructPFMGSolve(s.pfmg, s.A, s.b, s.x);  // one cycle (max_iter 1); "not converged" is expected
   HYPRE_ClearAllErrors();
-  for (int li = 0; li < e.num_local(); ++li) {
-    auto& out = s.sol.patch(li);
-    auto lo = hypre_index(out.box().lo), hi = hypre_index(out.box().hi);
-    hypre_check(HYPRE_StructVectorGetBoxValues(s.x, lo.data(), hi.data(), out.data()),
-                "HYPRE_StructVectorGetBoxValues");
-    e.patch(li).copy_from(out, out.box(), 0, 0, 1);
-  }
+  s.from_hypre(s.x, s.sol, e, 0);
 }
 
 template <int D>
@@ -356,22 +371,9 @@ void CellPoisson<D>::apply_matrix(const amr::LevelData<D>& phi, amr::LevelData<D
   const Impl& s = *impl_;
   s.check_field(phi, 0, "phi");
   s.check_field(r, 0, "r");
-  for (int li = 0; li < phi.num_local(); ++li) {
-    auto& p = s.sol.patch(li);
-    p.copy_from(phi.patch(li), p.box(), 0, 0, 1);
-    auto lo = hypre_index(p.box().lo), hi = hypre_index(p.box().hi);
-    hypre_check(HYPRE_StructVectorSetBoxValues(s.x, lo.data(), hi.data(), p.data()),
-                "HYPRE_StructVectorSetBoxValues");
-  }
-  hypre_check(HYPRE_StructVectorAssemble(s.x), "HYPRE_StructVectorAssemble");
+  s.to_hypre(phi, 0, s.sol, s.x);
   hypre_check(HYPRE_StructMatrixMatvec(1.0, s.A, s.x, 0.0, s.b), "HYPRE_StructMatrixMatvec");
-  for (int li = 0; li < r.num_local(); ++li) {
-    auto& out = s.rhs.patch(li);
-    auto lo = hypre_index(out.box().lo), hi = hypre_index(out.box().hi);
-    hypre_check(HYPRE_StructVectorGetBoxValues(s.b, lo.data(), hi.data(), out.data()),
-                "HYPRE_StructVectorGetBoxValues");
-    r.patch(li).copy_from(out, out.box(), 0, 0, 1);
-  }
+  s.from_hypre(s.b, s.rhs, r, 0);
 }
 
 template <int D>

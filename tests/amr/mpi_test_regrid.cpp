@@ -118,17 +118,24 @@ TEST(Regrid, FollowsAMovingDiscRatio2In2D) { run<2>(2); }
 TEST(Regrid, FollowsAMovingDiscRatio4In2D) { run<2>(4); }
 TEST(Regrid, FollowsAMovingDiscRatio2In3D) { run<3>(2); }
 
+namespace {
+// Two levels of ratio 2 over 32² cells of the unit square.
+HierarchyParams<2> two_levels(int blocking_factor, int max_box_size) {
+  HierarchyParams<2> p;
+  p.max_levels = 2;
+  p.ratios = {2};
+  p.blocking_factor = blocking_factor;
+  p.max_box_size = max_box_size;
+  return p;
+}
+const Geometry<2> unit_square_32(Box<2>({0, 0}, {31, 31}), {0, 0}, {1, 1});
+}  // namespace
+
 TEST(Regrid, OverlappingCellsKeepTheirValuesBitForBit) {
   // Values that interpolation could never produce (a hash of the index) make any cell that was
   // recomputed rather than copied stand out.
   Comm comm;
-  Geometry<2> g0(Box<2>({0, 0}, {31, 31}), {0, 0}, {1, 1});
-  HierarchyParams<2> p;
-  p.max_levels = 2;
-  p.ratios = {2};
-  p.blocking_factor = 4;
-  p.max_box_size = 8;
-  Hierarchy<2> h(g0, p, comm);
+  Hierarchy<2> h(unit_square_32, two_levels(4, 8), comm);
   Blob<2> blob(h);
   blob.center = {0.4, 0.5};
   h.init_from_scratch(blob, 0.0);
@@ -173,14 +180,9 @@ TEST(Regrid, EveryRankOwnsABoxOfEveryLevelThatCanBeSplit) {
   // level stays one box, owned by one rank. The cells covered are the same either way.
   Comm comm;
   for (bool split : {true, false}) {
-    Geometry<2> g0(Box<2>({0, 0}, {31, 31}), {0, 0}, {1, 1});
-    HierarchyParams<2> p;
-    p.max_levels = 2;
-    p.ratios = {2};
-    p.blocking_factor = 8;
-    p.max_box_size = 32;
+    HierarchyParams<2> p = two_levels(8, 32);
     p.split_for_ranks = split;
-    Hierarchy<2> h(g0, p, comm);
+    Hierarchy<2> h(unit_square_32, p, comm);
     Blob<2> blob(h);
     blob.center = {0.5, 0.5};
     blob.radius = 0.1;
