@@ -702,8 +702,11 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
       << (s.opt.krylov == CompositePoissonOptions::Krylov::gmres       ? "GMRES"
           : s.opt.krylov == CompositePoissonOptions::Krylov::flexgmres ? "FlexGMRES"
                                                                        : "BiCGSTAB")
-      << (s.jacobi ? "+diagonal scaling" : "+BoomerAMG") << " did not reach the relative residual "
-      << s.opt.rel_tol << " in " << its << " iterations (max_iter = " << s.opt.max_iter
+      << (s.jacobi ? "+diagonal scaling"
+          : s.fac  ? "+FAC"
+                   : "+BoomerAMG")
+      << " did not reach the relative residual " << s.opt.rel_tol << " in " << its
+      << " iterations (max_iter = " << s.opt.max_iter
       << "): final ||b - A phi|| / ||b|| = " << info.rel_residual << " (abs_tol " << s.opt.abs_tol
       << " per cell); history:";
     for (std::size_t k = 0; k < info.history.size(); ++k) m << ' ' << k + 1 << ':' << info.history[k];

@@ -338,7 +338,18 @@ TEST(CompositePoisson, NonConvergenceThrowsWithResidualHistory) {
       EXPECT_LT(h[0], 1.0) << what;
       EXPECT_GT(h[1], 1e-10) << what;  // not converged: above rel_tol
       EXPECT_LT(h[1], h[0]) << what;
+      EXPECT_NE(what.find("+BoomerAMG did not reach"), std::string::npos) << what;
     }
+  }
+  // The message names the preconditioner that ran.
+  CompositePoissonOptions o;
+  o.max_iter = 1;
+  o.preconditioner = CompositePoissonOptions::Preconditioner::fac;
+  try {
+    solve_manufactured(c, 1, o);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("GMRES+FAC did not reach"), std::string::npos) << e.what();
   }
 }
 
