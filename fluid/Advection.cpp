@@ -63,12 +63,16 @@ void check_inputs(AdvectionScheme scheme, const CellData<D>& q, const CellData<D
 // Corner transport upwind face states (Colella 1990), (1) the normal predictor: edge values along d
 // traced with ν = u_d Δt / Δx_d (NUMERICS §7.1 steps 4–5) in every cell of the patch grown by one, for
 // every component.
-template <int D, typename Edges>
-void godunov_normal(Edges edges, const CellData<D>& q, const CellData<D>& u, double dt,
+// `edges(a, s, n, left, right, scratch)` gives the edge values of the n cells of a row from a.
+template <int D, typename RowEdges>
+void godunov_normal(RowEdges edges, const CellData<D>& q, const CellData<D>& u, double dt,
                     const std::array<double, D>& dx, NormalStates<D>& tr) {
   const Box<D> G = q.box().grow(1);
   for (int d = 0; d < D; ++d)
     if (!(tr[d].box() == G) || tr[d].ncomp() != 2 * q.ncomp()) tr[d].define(G, 2 * q.ncomp(), 0);
+  const std::size_t len = static_cast<std::size_t>(G.size(0));
+  std::vector<double> left(len), right(len);
+  std::vector<double> scratch(len);
   for (int c = 0; c < q.ncomp(); ++c)
     for (int d = 0; d < D; ++d) {
       const std::ptrdiff_t s = q.stride(d);
@@ -78,8 +82,9 @@ void godunov_normal(Edges edges, const CellData<D>& q, const CellData<D>& u, dou
         const double* a = q.data() + q.offset(i0, c);
         const double* ud = u.data() + u.offset(i0, d);
         double* lo = tr[d].data() + tr[d].offset(i0, 2 * c);
+        edges(a, s, n, left.data(), right.data(), scratch.data());
         for (int i = 0; i < n; ++i) {
-          const TracedStates t = trace_parabola(a[i], edges(a + i, s), ud[i] * nu_per_u);
+          const TracedStates t = trace_parabola(a[i], {left[i], right[i]}, ud[i] * nu_per_u);
           lo[i] = t.lo;
           lo[i + tc] = t.hi;
         }
@@ -193,12 +198,18 @@ void trace_normal_states(AdvectionScheme scheme, const CellData<D>& q, const Cel
                          const std::array<double, D>& dx, NormalStates<D>& normal) {
   switch (scheme) {
     case AdvectionScheme::godunov_xsppm7:
-      godunov_normal<D>([](const double* a, std::ptrdiff_t s) { return xsppm7_edges(a, s); }, q, u, dt, dx,
-                        normal);
+      godunov_normal<D>(xsppm7_edges_row, q, u, dt, dx, normal);
       break;
     case AdvectionScheme::godunov_ppm:
-      godunov_normal<D>([](const double* a, std::ptrdiff_t s) { return ppm_edges(a, s); }, q, u, dt, dx,
-                        normal);
+      godunov_normal<D>(
+          [](const double* a, std::ptrdiff_t s, int n, double* left, double* right, double*) {
+            for (int i = 0; i < n; ++i) {
+              const EdgeValues e = ppm_edges(a + i, s);
+              left[i] = e.left;
+              right[i] = e.right;
+            }
+          },
+          q, u, dt, dx, normal);
       break;
     default:
       throw Error(std::string("trace_normal_states: the scheme ") + name(scheme) +

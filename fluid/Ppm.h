@@ -119,6 +119,41 @@ inline EdgeValues xsppm7_edges(const double* a, std::ptrdiff_t s) {
   return {median(e7.left - bound, left, e7.left + bound), median(e7.right - bound, right, e7.right + bound)};
 }
 
+// xsppm7_edges of n cells that follow each other in memory (a row), the stride s along the axis of
+// the edges: left[i], right[i] for the cell at a + i. The seventh-order pair
+// and its monotonicity test run over the whole row first, in loops without branches that the compiler
+// vectorizes; only the cells that fail the test go through the rest of the limiter. The same values,
+// bit for bit, as xsppm7_edges cell by cell (the same operations on the same operands).
+// `fails` is scratch of n entries.
+inline void xsppm7_edges_row(const double* a, std::ptrdiff_t s, int n, double* __restrict left,
+                             double* __restrict right, double* __restrict fails) {
+  // ppm7_unlimited_edges and monotonize, written out over the row through one pointer per stencil
+  // offset, so that every access is affine in i; the outputs alias nothing (or the compiler would
+  // test each of them against the seven inputs, and does not vectorize with that many tests).
+  const double *m3 = a - 3 * s, *m2 = a - 2 * s, *m1 = a - s, *p1 = a + s, *p2 = a + 2 * s, *p3 = a + 3 * s;
+  for (int i = 0; i < n; ++i) {
+    left[i] =
+        (4 * m3[i] - 38 * m2[i] + 214 * m1[i] + 319 * a[i] - 101 * p1[i] + 25 * p2[i] - 3 * p3[i]) / 420;
+    right[i] =
+        (4 * p3[i] - 38 * p2[i] + 214 * p1[i] + 319 * a[i] - 101 * m1[i] + 25 * m2[i] - 3 * m3[i]) / 420;
+  }
+  for (int i = 0; i < n; ++i) {
+    const double c = a[i];
+    const double l = median(c, left[i], m1[i]);
+    const double r = median(c, right[i], p1[i]);
+    const double ml = median(c, l, 3 * c - 2 * r), mr = median(c, r, 3 * c - 2 * l);
+    // Nonzero where monotonization moved an edge (or on NaN); a false alarm would only send a cell
+    // through xsppm7_edges, which tests again.
+    fails[i] = std::abs(ml - left[i]) + std::abs(mr - right[i]);
+  }
+  for (int i = 0; i < n; ++i)
+    if (fails[i] != 0) {
+      const EdgeValues e = xsppm7_edges(a + i, s);
+      left[i] = e.left;
+      right[i] = e.right;
+    }
+}
+
 // Face states traced from cell i at t^{n+½} (§7.1 steps 4–5): `lo` at face i−½, `hi` at face i+½.
 struct TracedStates {
   double lo;

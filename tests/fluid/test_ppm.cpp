@@ -163,3 +163,42 @@ TEST(Ppm, XsPpm7EdgesAreContinuousWhereTheSeventhOrderValuesStartToBeLimited) {
   EXPECT_GT(limited, 100);
   EXPECT_LT(largest, 20 * step);
 }
+
+TEST(Ppm, XsPpm7RowKernelEqualsTheCellByCellEdgesToTheBit) {
+  // A 2D array of 40 × 12 cells, x fastest, of smooth waves, extrema, jumps and plateaus: the row
+  // kernel along x (stride 1) and along y (stride 40) gives the bits of xsppm7_edges in every cell,
+  // with both the seventh-order and the limited branches taken.
+  const int nx = 40, ny = 12;
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> noise(-1.0, 1.0);
+  std::vector<double> a(nx * ny);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      double v = std::sin(0.4 * i + 0.9 * j) + 0.3 * std::cos(1.7 * i * j * 0.1);
+      if (i > 17 && i < 23) v += 2.0;                  // a step up and down along x
+      if (j == 6) v = 0.5;                             // a plateau along y
+      if ((i * 7 + j * 3) % 29 == 0) v += noise(gen);  // isolated spikes
+      a[j * nx + i] = v;
+    }
+  int limited = 0, total = 0;
+  for (const std::ptrdiff_t s : {std::ptrdiff_t{1}, std::ptrdiff_t{nx}}) {
+    const int ilo = s == 1 ? 3 : 0, ihi = s == 1 ? nx - 3 : nx;  // the row's cells with a full stencil
+    const int jlo = s == 1 ? 0 : 3, jhi = s == 1 ? ny : ny - 3;
+    for (int j = jlo; j < jhi; ++j) {
+      const int n = ihi - ilo;
+      std::vector<double> left(n), right(n);
+      std::vector<double> fails(n);
+      const double* row = &a[j * nx + ilo];
+      xsppm7_edges_row(row, s, n, left.data(), right.data(), fails.data());
+      for (int i = 0; i < n; ++i) {
+        const EdgeValues e = xsppm7_edges(row + i, s), e7 = ppm7_unlimited_edges(row + i, s);
+        EXPECT_EQ(left[i], e.left) << "stride " << s << " row " << j << " cell " << i;
+        EXPECT_EQ(right[i], e.right) << "stride " << s << " row " << j << " cell " << i;
+        limited += e.left != e7.left || e.right != e7.right;
+        ++total;
+      }
+    }
+  }
+  EXPECT_GT(limited, total / 20);
+  EXPECT_LT(limited, total);
+}
