@@ -63,6 +63,16 @@ void check_inputs(AdvectionScheme scheme, const CellData<D>& q, const CellData<D
 // Corner transport upwind face states (Colella 1990), (1) the normal predictor: edge values along d
 // traced with ν = u_d Δt / Δx_d (NUMERICS §7.1 steps 4–5) in every cell of the patch grown by one, for
 // every component.
+// The traced states of a row of n cells (trace_parabola) into lo and hi, which alias no input.
+inline void trace_row(int n, const double* a, const double* left, const double* right, const double* ud,
+                      double nu_per_u, double* __restrict lo, double* __restrict hi) {
+  for (int i = 0; i < n; ++i) {
+    const TracedStates t = trace_parabola(a[i], {left[i], right[i]}, ud[i] * nu_per_u);
+    lo[i] = t.lo;
+    hi[i] = t.hi;
+  }
+}
+
 // `edges(a, s, n, left, right, scratch)` gives the edge values of the n cells of a row from a.
 template <int D, typename RowEdges>
 void godunov_normal(RowEdges edges, const CellData<D>& q, const CellData<D>& u, double dt,
@@ -83,13 +93,39 @@ void godunov_normal(RowEdges edges, const CellData<D>& q, const CellData<D>& u, 
         const double* ud = u.data() + u.offset(i0, d);
         double* lo = tr[d].data() + tr[d].offset(i0, 2 * c);
         edges(a, s, n, left.data(), right.data(), scratch.data());
-        for (int i = 0; i < n; ++i) {
-          const TracedStates t = trace_parabola(a[i], {left[i], right[i]}, ud[i] * nu_per_u);
-          lo[i] = t.lo;
-          lo[i + tc] = t.hi;
-        }
+        trace_row(n, a, left.data(), right.data(), ud, nu_per_u, lo, lo + tc);
       });
     }
+}
+
+// (2) of godunov_upwind on a row of n faces: h = the upwinded state between left and right. The
+// output aliases no input, so the loop vectorizes.
+inline void upwind_row(int n, const double* left, const double* right, const double* ua,
+                       double* __restrict h) {
+  for (int i = 0; i < n; ++i) h[i] = upwind(left[i], right[i], ua[i]);
+}
+
+// (3) of godunov_upwind on a row of n faces, with the NT = D − 1 transverse axes' face states h[t]
+// and velocities v[t] (strides hs, vs across their own axis, hl, vl to the cell left of the face):
+// the normal states corrected in the order of the axes, then upwinded. The output aliases no input.
+template <int NT>
+void corrected_row(int n, const double* left, const double* right, const double* ua,
+                   const std::array<const double*, NT>& h, const std::array<const double*, NT>& v,
+                   const std::array<std::ptrdiff_t, NT>& hs, const std::array<std::ptrdiff_t, NT>& vs,
+                   const std::array<std::ptrdiff_t, NT>& hl, const std::array<std::ptrdiff_t, NT>& vl,
+                   const std::array<double, NT>& coef, double* __restrict out) {
+  for (int i = 0; i < n; ++i) {
+    double qL = left[i], qR = right[i];
+    for (int t = 0; t < NT; ++t) {
+      const double* hR = h[t] + i;
+      const double* vR = v[t] + i;
+      const double* hL = hR - hl[t];
+      const double* vL = vR - vl[t];
+      qL -= coef[t] * 0.5 * (vL[0] + vL[vs[t]]) * (hL[hs[t]] - hL[0]);
+      qR -= coef[t] * 0.5 * (vR[0] + vR[vs[t]]) * (hR[hs[t]] - hR[0]);
+    }
+    out[i] = upwind(qL, qR, ua[i]);
+  }
 }
 
 // CTU from the normal states: (2) transverse face states upwinded with u_adv, (3) the normal states
@@ -118,8 +154,7 @@ void godunov_upwind(const NormalStates<D>& tr, const FaceData<D>& u_adv, double 
         const double* right = tr[d].data() + tr[d].offset(f0, 2 * c);
         const double* left = right - ts + tc;
         const double* ua = u_adv[d].data() + u_adv[d].offset(f0, 0);
-        double* h = hat[d].data() + hat[d].offset(f0, 0);
-        for (int i = 0; i < n; ++i) h[i] = upwind(left[i], right[i], ua[i]);
+        upwind_row(n, left, right, ua, hat[d].data() + hat[d].offset(f0, 0));
       });
     }
     // (3) Corrected normal states on the faces of the patch, upwinded with u_adv.
@@ -131,10 +166,10 @@ void godunov_upwind(const NormalStates<D>& tr, const FaceData<D>& u_adv, double 
         const double* ua = u_adv[d].data() + u_adv[d].offset(f0, 0);
         double* out = q_face[d].data() + q_face[d].offset(f0, c);
         // Per transverse axis: face states and velocities at the low face of the cell right of f0.
-        const double* h[D];
-        const double* v[D];
-        std::ptrdiff_t hs[D], vs[D], hl[D], vl[D];
-        double coef[D];
+        constexpr int NT = D - 1;
+        std::array<const double*, NT> h, v;
+        std::array<std::ptrdiff_t, NT> hs, vs, hl, vl;
+        std::array<double, NT> coef;
         int nt = 0;
         for (int e = 0; e < D; ++e) {
           if (e == d) continue;
@@ -147,18 +182,7 @@ void godunov_upwind(const NormalStates<D>& tr, const FaceData<D>& u_adv, double 
           coef[nt] = 0.5 * dt / dx[e];
           ++nt;
         }
-        for (int i = 0; i < n; ++i) {
-          double qL = left[i], qR = right[i];
-          for (int t = 0; t < nt; ++t) {
-            const double* hR = h[t] + i;
-            const double* vR = v[t] + i;
-            const double* hL = hR - hl[t];
-            const double* vL = vR - vl[t];
-            qL -= coef[t] * 0.5 * (vL[0] + vL[vs[t]]) * (hL[hs[t]] - hL[0]);
-            qR -= coef[t] * 0.5 * (vR[0] + vR[vs[t]]) * (hR[hs[t]] - hR[0]);
-          }
-          out[i] = upwind(qL, qR, ua[i]);
-        }
+        corrected_row<NT>(n, left, right, ua, h, v, hs, vs, hl, vl, coef, out);
       });
     }
   }

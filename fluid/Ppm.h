@@ -177,9 +177,11 @@ inline TracedStates trace_parabola(double a, EdgeValues e, double nu) {
 // state right of it, by the sign of the advective velocity; the average where |u| ≤ 1e-8.
 inline double upwind(double left, double right, double u) {
   constexpr double eps = 1e-8;
-  if (u > eps) return left;
-  if (u < -eps) return right;
-  return 0.5 * (left + right);
+  // Every operand computed, then selected: loops over faces vectorize (a comparison evaluated only
+  // when the first fails would be a branch, since it may trap on NaN).
+  const double mean = 0.5 * (left + right);
+  const bool downstream_right = u > eps, downstream_left = u < -eps;
+  return downstream_right ? left : downstream_left ? right : mean;
 }
 
 }  // namespace valveflow::fluid
