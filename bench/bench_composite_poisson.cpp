@@ -13,6 +13,7 @@
 //                                                   the coarse–fine interface (fac_coarse_fine_rows off)
 //   bench_composite_poisson n2 n3 fac r2levels=N    N PFMG levels on the levels refined by 2
 //                                                   (fac_ratio2_pfmg_levels; default 1)
+//   bench_composite_poisson n2 n3 fac symmetric     FAC's sweep back down (fac_symmetric)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,6 +34,7 @@ namespace {
 
 bool zero_ghosts = false;
 int ratio2_pfmg_levels = 1;
+bool symmetric = false;
 
 template <int D>
 void run(int n, int levels, CompositePoissonOptions::Krylov krylov,
@@ -57,6 +59,7 @@ void run(int n, int levels, CompositePoissonOptions::Krylov krylov,
   o.fac_ratio4_passes = passes;
   o.fac_coarse_fine_rows = !zero_ghosts;
   o.fac_ratio2_pfmg_levels = ratio2_pfmg_levels;
+  o.fac_symmetric = symmetric;
   const ScalarBc<D> bc = [](int, int, const std::array<double, D>&, double) {
     return FaceBc{BcType::dirichlet, 0.0};
   };
@@ -95,6 +98,7 @@ int main(int argc, char** argv) {
   for (int a = 4; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "zero-ghosts") zero_ghosts = true;
+    if (arg == "symmetric") symmetric = true;
     if (arg.rfind("r2levels=", 0) == 0) ratio2_pfmg_levels = std::atoi(arg.c_str() + 9);
   }
   if (comm.rank() == 0) {

@@ -10,8 +10,12 @@ namespace valveflow::fluid {
 template <int D>
 CompositeFAC<D>::CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc,
                               double time, std::vector<Row> rows, bool singular, int ratio4_passes,
-                              int ratio2_pfmg_levels, bool coarse_fine_rows)
-    : h_(&h), rows_(std::move(rows)), singular_(singular), ratio4_passes_(ratio4_passes) {
+                              int ratio2_pfmg_levels, bool coarse_fine_rows, bool symmetric)
+    : h_(&h),
+      rows_(std::move(rows)),
+      singular_(singular),
+      ratio4_passes_(ratio4_passes),
+      symmetric_(symmetric) {
   if (ratio4_passes < 1) throw Error("CompositeFAC: ratio4_passes must be at least 1");
   if (ratio2_pfmg_levels < 0) throw Error("CompositeFAC: ratio2_pfmg_levels must be at least 0");
   // Red–black Gauss–Seidel, no pre- and 3 post-smoothing sweeps per PFMG level (IBAMR's FAC
@@ -110,6 +114,11 @@ void CompositeFAC<D>::apply(const double* b, double* e, const Residual& residual
   correct(0, b, e);
   for (int k = 1; k <= L; ++k)
     for (int pass = 0; pass < (h_->ratio(k) == 4 ? ratio4_passes_ : 1); ++pass) {
+      residual(e, res_.data());
+      correct(k, res_.data(), e);
+    }
+  if (symmetric_)
+    for (int k = L - 1; k >= 1; --k) {
       residual(e, res_.data());
       correct(k, res_.data(), e);
     }

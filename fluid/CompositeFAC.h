@@ -26,8 +26,11 @@
 // 16 % more instructions for the whole step (2D 64² + ratio 4, zero ghosts, docs/performance.md), so
 // the solves of the time step take it once.
 // Level k's solve sees a zero correction beyond its boxes; the composite residual of the next level
-// puts the coarse–fine coupling back. A second sweep from the finest level back down (a symmetric
-// cycle) was measured: 9 instead of 10–11 GMRES iterations at 1.4–1.9× the cost of each. Used as
+// puts the coarse–fine coupling back. `symmetric` adds a sweep back down, levels L−1 … 1 (the residual
+// that the finer corrections left on the coarser levels' rows): from zero 9 instead of 11–12 GMRES
+// iterations on 3 levels of ratio 2, 14 instead of 17 on 3 of ratio 4, at about the same cost per solve
+// (bench_composite_poisson); in the warm-started solves of the time step 3.3–3.5 instead of 3.5–4.2
+// iterations, but 16 % more instructions in FAC (2D, 3 levels), so the time step leaves it off. Used as
 // the preconditioner of hypre's Krylov methods on the composite matrix (not symmetric: GMRES or
 // BiCGSTAB). Iterations to 1e-10 do not grow with the grid (with whole V-cycles on every level: 10 at
 // 128² and 256² base grids in 2D, 11 at 32³ and 48³ in 3D; with relaxation alone on the levels refined
@@ -60,7 +63,7 @@ class CompositeFAC {
   // has a null space of constants (α = 0, no Dirichlet face). Collective.
   CompositeFAC(const amr::Hierarchy<D>& h, double alpha, double beta, const ScalarBc<D>& bc, double time,
                std::vector<Row> rows, bool singular, int ratio4_passes = 1, int ratio2_pfmg_levels = 1,
-               bool coarse_fine_rows = true);
+               bool coarse_fine_rows = true, bool symmetric = false);
   ~CompositeFAC();
 
   // e = M⁻¹ b on this rank's rows (volume-scaled, as the composite matrix's rows). Collective.
@@ -73,6 +76,7 @@ class CompositeFAC {
   std::vector<Row> rows_;
   bool singular_;
   int ratio4_passes_;
+  bool symmetric_;
   std::vector<std::unique_ptr<CellPoisson<D>>> level_;  // per level
   std::vector<amr::LevelData<D>> r_, p_;  // per level: restricted residual; correction (interpolated)
   std::vector<bool> covers_domain_;

@@ -430,7 +430,7 @@ void CompositePoisson<D>::Impl::setup_solver(double time) {
     for_each_local_row([&](int l, int li, int, const IntVect<D>& i, int row) { rows[row] = {l, li, i}; });
     fac = std::make_unique<CompositeFAC<D>>(*h, alpha, beta, bc, time, std::move(rows), singular,
                                             opt.fac_ratio4_passes, opt.fac_ratio2_pfmg_levels,
-                                            opt.fac_coarse_fine_rows);
+                                            opt.fac_coarse_fine_rows, opt.fac_symmetric);
     pre_solve = fac_solve;
     pre_setup = fac_setup;
   } else if (jacobi) {

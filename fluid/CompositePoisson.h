@@ -81,6 +81,10 @@ struct CompositePoissonOptions {
   // with the coarse correction at zero (PoissonOptions::coarse_fine_ratio) instead of a zero ghost:
   // 10–11 instead of 15–17 GMRES iterations to 1e-10 from zero on 2 levels of ratio 4.
   bool fac_coarse_fine_rows = true;
+  // fac: after the sweep from coarse to fine, one back down from level L−1 to 1 (CompositeFAC.h):
+  // fewer iterations from zero on 3+ levels (9 instead of 11–12 with ratio 2), not worth its cost in
+  // the warm-started solves of a time step.
+  bool fac_symmetric = false;
   // A hierarchy of one level is a uniform grid: with `level_pfmg` its solve is CellPoisson's (hypre
   // Struct PCG with a PFMG V-cycle, or diagonal scaling when κ ≤ level_jacobi_max_condition), the
   // solver of a uniform grid, 3–8× cheaper per iteration than BoomerAMG on the same matrix; the

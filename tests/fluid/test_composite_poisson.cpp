@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/nested_hierarchy.h"
 #include "fluid/CellPoisson.h"
 #include "fluid/CompositePoisson.h"
 #include "tests/fluid/composite_setup.h"
@@ -384,6 +385,12 @@ void expect_other_fac_settings(const Config<D>& c, const Result& a, bool ratio2_
   const Result v = solve_manufactured(c, 2, fac_options(2, 0));
   EXPECT_NEAR(v.err, a.err, 1e-8 * a.err + 1e-12);
   EXPECT_LE(v.iterations, 12);
+  CompositePoissonOptions sym = fac_options(1);
+  sym.fac_symmetric = true;
+  const Result y = solve_manufactured(c, 2, sym);
+  std::printf("  one pass and the sweep back down: %d iterations\n", y.iterations);
+  EXPECT_NEAR(y.err, a.err, 1e-7 * a.err);
+  EXPECT_LE(y.iterations, g.iterations);
   const Result s = solve_manufactured(c, 2, fac_options(2, 2));
   std::printf("  two PFMG levels on the levels refined by 2: %d iterations\n", s.iterations);
   EXPECT_NEAR(s.err, a.err, 1e-7 * a.err);  // the same solution to the solve's 1e-10 (differences 8e-11)
@@ -424,6 +431,33 @@ TEST(CompositeFAC, SameSolutionAsBoomerAMGOnEveryHierarchyOfTheConvergenceTests)
     EXPECT_LE(f.iterations, 12);
     expect_other_fac_settings(c, a, k.ratios == std::vector<int>{2});
   }
+}
+
+TEST(CompositeFAC, TheSweepBackDownTakesAtMostTenIterationsFromZeroOnThreeLevels) {
+  // The benchmark's hierarchy (bench/nested_hierarchy.h: 128², two levels of ratio 2 each over the
+  // middle half of the one below, Dirichlet): measured 11 GMRES iterations to 1e-10 from zero with the
+  // sweep from coarse to fine alone, 9 with the sweep back down; the same solution.
+  const Comm comm;
+  const auto h = bench::nested<2>(128, 3, comm);
+  const ScalarBc<2> bc = [](int, int, const std::array<double, 2>&, double) {
+    return FaceBc{BcType::dirichlet, 0.0};
+  };
+  std::array<int, 2> its{};
+  std::array<double, 2> centre{};
+  for (int k = 0; k < 2; ++k) {
+    CompositePoissonOptions o = fac_options(2);
+    o.fac_symmetric = k == 1;
+    CompositePoisson<2> solver(*h, 0.0, 1.0, bc, o);
+    Field<2> phi(*h, 1, 1), f(*h, 1, 0);
+    f.set(*h,
+          [](const std::array<double, 2>& x, int) { return std::sin(M_PI * x[0]) * std::sin(M_PI * x[1]); });
+    its[k] = solver.solve(phi.ptrs(), f.ptrs(), 0.0).iterations;
+    centre[k] = phi.data[2].max_abs(0);
+  }
+  std::printf("one way %d iterations, with the sweep back down %d\n", its[0], its[1]);
+  EXPECT_LE(its[1], 10);
+  EXPECT_LT(its[1], its[0]);
+  EXPECT_NEAR(centre[1], centre[0], 1e-9 * centre[0]);
 }
 
 TEST(CompositeFAC, IterationsDoNotGrowWithTheGridOrTheNumberOfLevels) {
