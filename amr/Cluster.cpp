@@ -243,8 +243,8 @@ BoxList<D> split_to_count(BoxList<D> boxes, int count, int blocking_factor) {
     throw InputError("split_to_count: blocking_factor = " + std::to_string(blocking_factor) +
                      " must be at least 1");
   const int bf = blocking_factor;
-  // The cut of box b across axis d nearest its middle, on the lattice of bf; none when b spans fewer
-  // than two whole blocks there.
+  // The cut of box b across axis d nearest its middle, on the lattice of bf; none when no line of that
+  // lattice lies strictly inside b along d (an aligned box one block wide).
   auto cut_of = [bf](const Box<D>& b, int d) -> std::optional<int> {
     const int first = floor_div(b.lo[d] + bf, bf) * bf;  // smallest multiple of bf above lo
     const int last = floor_div(b.hi[d], bf) * bf;        // largest multiple of bf ≤ hi
