@@ -3,8 +3,7 @@
 #include <HYPRE.h>
 #include <HYPRE_IJ_mv.h>
 #include <HYPRE_parcsr_ls.h>
-#include <_hypre_parcsr_mv.h>  // hypre_ParVector's local data, for the FAC preconditioner
-#include <krylov.h>            // hypre_(Flex)GMRESData / hypre_BiCGSTABData: the residual norms hypre logs
+#include <krylov.h>  // hypre_(Flex)GMRESData / hypre_BiCGSTABData: the residual norms hypre logs
 
 #include <algorithm>
 #include <chrono>
@@ -28,11 +27,6 @@ using amr::Box;
 using amr::IntVect;
 
 namespace {
-
-// This rank's entries of a hypre vector (row ilower + r is entry r).
-double* local_data(HYPRE_ParVector v) {
-  return hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(v)));
-}
 
 // A row or a flux under construction: (global column, coefficient) pairs, merged at the end.
 using Terms = std::vector<std::pair<HYPRE_BigInt, double>>;
@@ -392,8 +386,8 @@ template <int D>
 HYPRE_Int CompositePoisson<D>::Impl::fac_solve(HYPRE_Solver solver, HYPRE_ParCSRMatrix A, HYPRE_ParVector b,
                                                HYPRE_ParVector x) {
   Impl& s = *reinterpret_cast<Impl*>(solver);
-  const double* bd = local_data(b);
-  double* xd = local_data(x);
+  const double* bd = par_vector_data(b);
+  double* xd = par_vector_data(x);
   const std::size_t n = s.vol.size();
   s.fac->apply(bd, xd, [&](const double*, double* out) {
     // out = b − A x: x is the correction being built (apply writes into x's data).
@@ -404,7 +398,7 @@ HYPRE_Int CompositePoisson<D>::Impl::fac_solve(HYPRE_Solver solver, HYPRE_ParCSR
     }
     HYPRE_ParVectorCopy(b, s.parr);
     HYPRE_ParCSRMatrixMatvec(-1.0, A, x, 1.0, s.parr);
-    const double* rd = local_data(s.parr);
+    const double* rd = par_vector_data(s.parr);
     std::copy(rd, rd + n, out);
   });
   return 0;
@@ -629,8 +623,8 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
 
   const std::size_t n = s.vol.size();
   // Straight into the local parts of hypre's vectors (row r of this rank is entry r), row by row.
-  double* const rhs = local_data(s.parb);
-  double* const guess = local_data(s.parx);
+  double* const rhs = par_vector_data(s.parb);
+  double* const guess = par_vector_data(s.parx);
   s.for_each_local_run([&](int l, int li, int, const IntVect<D>& i, int len, int row) {
     const amr::CellData<D>& fp = f[l]->patch(li);
     const amr::CellData<D>& pp = phi[l]->patch(li);
@@ -714,7 +708,7 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
     throw Error(m.str());
   }
 
-  const double* const sol = local_data(s.parx);
+  const double* const sol = par_vector_data(s.parx);
   double shift = 0;
   if (s.singular) {
     double sv = 0, sw = 0;

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "amr/Error.h"
+#include "fluid/Hypre.h"
 
 namespace valveflow::fluid {
 
@@ -26,10 +27,6 @@ Registry& registry() {
   return r;
 }
 
-double* local_data(void* v) {
-  return hypre_VectorData(hypre_ParVectorLocalVector(static_cast<hypre_ParVector*>(v)));
-}
-
 void* matvec_create(void* A, void* /*x*/) {
   Registry& r = registry();
   std::lock_guard<std::mutex> lock(r.mutex);
@@ -39,7 +36,7 @@ void* matvec_create(void* A, void* /*x*/) {
 
 HYPRE_Int matvec(void* data, HYPRE_Complex alpha, void* A, void* x, HYPRE_Complex beta, void* y) {
   if (!data) return hypre_ParKrylovMatvec(data, alpha, A, x, beta, y);
-  static_cast<const CsrOperator*>(data)->apply(alpha, local_data(x), beta, local_data(y));
+  static_cast<const CsrOperator*>(data)->apply(alpha, par_vector_data(x), beta, par_vector_data(y));
   return 0;
 }
 

@@ -1,6 +1,7 @@
 #include "fluid/Hypre.h"
 
 #include <HYPRE_utilities.h>
+#include <_hypre_parcsr_mv.h>
 #include <mpi.h>
 
 #include "amr/Error.h"
@@ -33,6 +34,10 @@ void hypre_check(int code, const std::string& what) {
   HYPRE_DescribeError(code, descr);
   HYPRE_ClearAllErrors();
   throw Error(what + " failed: hypre error " + std::to_string(code) + " (" + descr + ")");
+}
+
+double* par_vector_data(void* par_vector) {
+  return hypre_VectorData(hypre_ParVectorLocalVector(static_cast<hypre_ParVector*>(par_vector)));
 }
 
 }  // namespace valveflow::fluid

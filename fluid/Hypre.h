@@ -1,5 +1,6 @@
 // HypreSession: initializes hypre (HYPRE_Init) after MPI and finalizes it before MPI, once per
-// process; nested sessions are no-ops. hypre_check turns a hypre error code into valveflow::Error.
+// process; nested sessions are no-ops. hypre_check turns a hypre error code into valveflow::Error;
+// par_vector_data opens a hypre vector's local entries.
 #pragma once
 
 #include <string>
@@ -21,5 +22,8 @@ class HypreSession {
 // Throws valveflow::Error naming `what` and hypre's description of `code` when code != 0, after
 // clearing hypre's global error flag.
 void hypre_check(int code, const std::string& what);
+
+// This rank's entries of a HYPRE_ParVector (row ilower + r is entry r), to read and write in place.
+double* par_vector_data(void* par_vector);
 
 }  // namespace valveflow::fluid

@@ -120,11 +120,10 @@ inline EdgeValues xsppm7_edges(const double* a, std::ptrdiff_t s) {
 }
 
 // xsppm7_edges of n cells that follow each other in memory (a row), the stride s along the axis of
-// the edges: left[i], right[i] for the cell at a + i. The seventh-order pair
-// and its monotonicity test run over the whole row first, in loops without branches that the compiler
-// vectorizes; only the cells that fail the test go through the rest of the limiter. The same values,
-// bit for bit, as xsppm7_edges cell by cell (the same operations on the same operands).
-// `fails` is scratch of n entries.
+// the edges: left[i], right[i] for the cell at a + i. The seventh-order pair and its monotonicity test
+// run over the whole row first, in loops without branches that the compiler vectorizes; only the cells
+// that fail the test go through the rest of the limiter. The same values, bit for bit, as
+// xsppm7_edges cell by cell (the same operations on the same operands). `fails`: scratch of n entries.
 inline void xsppm7_edges_row(const double* a, std::ptrdiff_t s, int n, double* __restrict left,
                              double* __restrict right, double* __restrict fails) {
   // ppm7_unlimited_edges and monotonize, written out over the row through one pointer per stencil
