@@ -114,9 +114,10 @@ void row(const char* name, int n, int levels, int ratio, Structure<D> s, int war
       its.push_back(std::to_string(st.mac_iterations) + " / " + std::to_string(st.helmholtz_iterations) +
                     " / " + std::to_string(st.projection_iterations) + " / " +
                     std::to_string(st.pressure_iterations));
-      char b[96];
-      std::snprintf(b, sizeof b, "%.1f / %.1f / %.1f / %.1f / %.1f", 1e3 * st.advection_s, 1e3 * st.mac_s,
-                    1e3 * st.helmholtz_s, 1e3 * st.projection_s, 1e3 * st.pressure_s);
+      char b[160];
+      std::snprintf(b, sizeof b, "%.1f / %.1f / %.1f / %.1f / %.1f / %.1f / %.1f / %.1f", 1e3 * st.advection_s,
+                    1e3 * st.mac_s, 1e3 * st.helmholtz_s, 1e3 * st.projection_s, 1e3 * st.pressure_s,
+                    1e3 * st.ghost_s, 1e3 * st.setup_s, 1e3 * (st.force_s + st.observer_s));
       parts.push_back(b);
     }
   }
@@ -197,7 +198,7 @@ int main(int argc, char** argv) {
     std::printf(
         "| case | ranks | grid | nodes | cells | Δt | μ | tol | box | ms per step | IB ms | IB share | its "
         "MAC / Helmholtz / "
-        "proj. / pres. | ms advection / MAC / Helmholtz / proj. / pres. |\n");
+        "proj. / pres. | ms advection / MAC / Helmholtz / proj. / pres. / ghosts / set-ups / IB |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   }
   const auto ex1 = [] { return ellipse("membrane", {0.5, 0.5}, 0.35, 0.178571, 304, 1.0); };

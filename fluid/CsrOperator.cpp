@@ -126,6 +126,33 @@ void CsrOperator::find_runs() {
   }
   if (open) close(cur, n_);
   std::sort(irregular_.begin(), irregular_.end());
+  // Consecutive rows with one entry pattern become pattern runs: in 3D boxes of 14³ beside each other,
+  // 37 % of a level's rows lie on a box face, and on the faces across the rows' axis whole rows of cells
+  // share one pattern (their neighbours in the other box are consecutive too).
+  const auto same_pattern = [&](int a, int b) {
+    const int m = di_[a + 1] - di_[a];
+    if (di_[b + 1] - di_[b] != m || oi_[a + 1] != oi_[a] || oi_[b + 1] != oi_[b]) return false;
+    for (int q = 0; q < m; ++q)
+      if (dj_[di_[a] + q] - a != dj_[di_[b] + q] - b || dv_[di_[a] + q] != dv_[di_[b] + q]) return false;
+    return true;
+  };
+  std::vector<int> rest;
+  for (std::size_t q0 = 0; q0 < irregular_.size();) {
+    const int r0 = irregular_[q0];
+    std::size_t q1 = q0 + 1;
+    while (q1 < irregular_.size() && irregular_[q1] == irregular_[q1 - 1] + 1 &&
+           same_pattern(r0, irregular_[q1]))
+      ++q1;
+    if (static_cast<int>(q1 - q0) >= kMinRun && oi_[r0 + 1] == oi_[r0]) {
+      PatternRun w{r0, r0 + static_cast<int>(q1 - q0), di_[r0 + 1] - di_[r0], static_cast<int>(po_.size())};
+      for (int k = di_[r0]; k < di_[r0 + 1]; ++k) po_.push_back(dj_[k] - r0), pv_.push_back(dv_[k]);
+      pattern_runs_.push_back(w);
+    } else {
+      rest.insert(rest.end(), irregular_.begin() + q0, irregular_.begin() + q1);
+    }
+    q0 = q1;
+  }
+  irregular_.swap(rest);
   // The irregular rows' entries, contiguous and in their order: read where they lie among all the
   // rows' entries, the product spent 70 % of its time on the 9 % of the rows that are irregular
   // (3D, 8³ + 2 levels of ratio 4: 725 056 entries, 15 per row at the coarse–fine interface, read at
@@ -179,8 +206,44 @@ void CsrOperator::apply(double alpha, const double* x, double beta, double* y) c
         run(std::false_type{});
     }
   };
+  // The pattern runs: the CSR loop's sum with the row's offsets and values taken from the pattern.
+  const auto patterns = [&](auto with_beta) {
+    for (const PatternRun& w : pattern_runs_) {
+      const int* o = po_.data() + w.e0;
+      const double* v = pv_.data() + w.e0;
+      const auto run = [&](auto m) {
+        constexpr int M = decltype(m)::value;
+        for (int r = w.r0; r < w.r1; ++r) {
+          double s = 0;
+          for (int q = 0; q < M; ++q) s += v[q] * x[r + o[q]];
+          if constexpr (decltype(with_beta)::value)
+            y[r] = alpha * s + beta * y[r];
+          else
+            y[r] = alpha * s;
+        }
+      };
+      switch (w.m) {
+        case 5:
+          run(std::integral_constant<int, 5>{});
+          break;
+        case 7:
+          run(std::integral_constant<int, 7>{});
+          break;
+        default:
+          for (int r = w.r0; r < w.r1; ++r) {
+            double s = 0;
+            for (int q = 0; q < w.m; ++q) s += v[q] * x[r + o[q]];
+            if constexpr (decltype(with_beta)::value)
+              y[r] = alpha * s + beta * y[r];
+            else
+              y[r] = alpha * s;
+          }
+      }
+    }
+  };
   const auto rows = [&](auto with_beta, auto with_offd) {
     stencils(with_beta);
+    patterns(with_beta);
     const int* ip = ip_.data();
     const int* ic = ic_.data();
     const double* iv = iv_.data();
@@ -210,6 +273,14 @@ void CsrOperator::apply(double alpha, const double* x, double beta, double* y) c
     else
       rows(F{}, F{});
   }
+}
+
+CsrOperator::Census CsrOperator::census() const {
+  Census c;
+  for (const Run& w : runs_) c.stencil_rows += w.r1 - w.r0;
+  for (const PatternRun& w : pattern_runs_) c.pattern_rows += w.r1 - w.r0;
+  c.csr_rows = static_cast<long long>(irregular_.size());
+  return c;
 }
 
 HYPRE_Solver CsrOperator::create_gmres() {

@@ -37,20 +37,36 @@ class CsrOperator {
   static HYPRE_Solver create_gmres();
   static HYPRE_Solver create_bicgstab();
 
+  // How this rank's rows are applied: as a symmetric constant stencil, as a run of one entry pattern,
+  // or as a CSR row.
+  struct Census {
+    long long stencil_rows = 0, pattern_rows = 0, csr_rows = 0;
+  };
+  Census census() const;
+
  private:
   void find_runs();
   // Rows [r0, r1) that are one constant-coefficient stencil: c[0] x_r + Σ_j c[j] (x_{r−s_j} + x_{r+s_j}),
   // j = 1..k (k = 2 in 2D, 3 in 3D): the interior of every box region, run by a loop the compiler
   // vectorises; the other rows (next to box edges, coarse–fine and physical boundaries, off-rank
-  // columns) by the CSR loop.
+  // columns) by the pattern runs or the CSR loop.
   struct Run {
     int r0, r1, k;
     int s[3];
     double c[4];
   };
+  // Rows [r0, r1) whose entries have one pattern: Σ_q v_q x_{r+o_q}, q = 0..m−1 in the order of the
+  // row's entries (the CSR loop's sum, so the same bits): a face of a box beside another box of its
+  // level, whose neighbours across that face are numbered in the other box, at an offset of its own.
+  struct PatternRun {
+    int r0, r1, m, e0;  // the pattern: offsets po_[e0 .. e0 + m), values pv_[e0 .. e0 + m)
+  };
   HYPRE_ParCSRMatrix A_;
   int n_ = 0;
   std::vector<Run> runs_;
+  std::vector<PatternRun> pattern_runs_;
+  std::vector<int> po_;
+  std::vector<double> pv_;
   std::vector<int> irregular_;          // rows not in a run, increasing
   std::vector<int> ip_, ic_;            // their entries (diagonal block), row by row: starts, columns
   std::vector<double> iv_;              // and values

@@ -37,9 +37,11 @@ struct TestMatrix {
 
 // N global rows over the ranks in equal blocks. Row r: in blocks of 3 of every 8 rows irregular
 // (random columns and values), else a stencil with strides 1, s1 (and s2 when k = 3); every row
-// diagonally dominant, whose coefficients change every 40 rows (so that runs end); out-of-range columns dropped
-// (those rows become irregular).
-inline void build(TestMatrix& m, int N, int k, int s1, int s2, const Comm& comm) {
+// diagonally dominant, whose coefficients change every 40 rows (so that runs end); out-of-range columns
+// dropped (those rows become irregular). With `asymmetric`, in every other band of 40 rows the stencil's +s1
+// neighbour is at +s1 + 3 (a box face whose neighbours are numbered in another box): runs of one
+// entry pattern that is not a symmetric stencil.
+inline void build(TestMatrix& m, int N, int k, int s1, int s2, const Comm& comm, bool asymmetric = false) {
   const int per = N / comm.size();
   m.ilower = comm.rank() * per;
   m.n = comm.rank() == comm.size() - 1 ? N - m.ilower : per;
@@ -65,7 +67,7 @@ inline void build(TestMatrix& m, int N, int k, int s1, int s2, const Comm& comm)
       cols.push_back(r), vals.push_back(2.6 * k * c + 1);
       for (int j = 0; j < k; ++j)
         for (int sg : {-1, 1}) {
-          const int q = r + sg * s[j];
+          const int q = r + sg * s[j] + (asymmetric && j == 1 && sg > 0 && (r / 40) % 2 == 1 ? 3 : 0);
           if (q >= 0 && q < N) cols.push_back(q), vals.push_back(-c * (1 + 0.1 * j));
         }
     }
@@ -89,11 +91,22 @@ inline double* local(HYPRE_ParVector v) {
   return hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(v)));
 }
 
-inline void expect_same_product(int N, int k, int s1, int s2) {
+inline void expect_same_product(int N, int k, int s1, int s2, bool asymmetric = false) {
   const Comm comm;
   TestMatrix m;
-  build(m, N, k, s1, s2, comm);
+  build(m, N, k, s1, s2, comm, asymmetric);
   CsrOperator op(m.parA);
+  // Every row is applied one way, and each way has rows: the symmetric bands by stencil runs, the
+  // asymmetric ones (when asked for) by pattern runs, the random rows by the CSR loop. Without
+  // asymmetric bands, only the rows at the ends whose columns were dropped form pattern runs.
+  const CsrOperator::Census c = op.census();
+  EXPECT_EQ(c.stencil_rows + c.pattern_rows + c.csr_rows, m.n);
+  EXPECT_GT(c.stencil_rows, m.n / 5);
+  EXPECT_GT(c.csr_rows, m.n / 4);
+  if (asymmetric)
+    EXPECT_GT(c.pattern_rows, m.n / 5);
+  else
+    EXPECT_LT(c.pattern_rows, m.n / 10);
   std::mt19937 rng(3 + comm.rank());
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<double> x(m.n), y0(m.n), mine(m.n);

@@ -7,6 +7,7 @@ using namespace valveflow::fluid::testing;
 TEST(CsrOperatorTwoRanks, TheProductIsHypresIn2DAnd3DStencils) {
   expect_same_product(4000, 2, 37, 0);
   expect_same_product(6000, 3, 23, 23 * 19);
+  expect_same_product(6000, 3, 23, 23 * 19, true);
 }
 
 TEST(CsrOperatorTwoRanks, GmresAndBicgstabThroughItTakeHypresIterations) {

@@ -9,4 +9,9 @@ TEST(CsrOperator, TheProductIsHypresIn2DAnd3DStencils) {
   expect_same_product(6000, 3, 23, 23 * 19);
 }
 
+TEST(CsrOperator, RowsOfOneAsymmetricPatternAreHypresProductToo) {
+  expect_same_product(4000, 2, 37, 0, true);
+  expect_same_product(6000, 3, 23, 23 * 19, true);
+}
+
 TEST(CsrOperator, GmresAndBicgstabThroughItTakeHypresIterations) { expect_same_solves(3000, 2, 41, 0); }

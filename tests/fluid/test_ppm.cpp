@@ -2,6 +2,7 @@
 // limiting occurs, and bounded edge values and face states on monotone data with jumps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -164,6 +165,39 @@ TEST(Ppm, XsPpm7EdgesAreContinuousWhereTheSeventhOrderValuesStartToBeLimited) {
   EXPECT_LT(largest, 20 * step);
 }
 
+// xsPPM7 as §7.2 states it, taking its branches (the form of fluid/Ppm.h before its limiter computed
+// every branch and selected): the reference of the branch-free kernels' bits.
+EdgeValues xsppm7_branching(const double* a, std::ptrdiff_t s) {
+  const auto slope = [&](const double* b) {
+    const double dl = b[0] - b[-s], dr = b[s] - b[0], dc = 0.5 * (b[s] - b[-s]);
+    if (dl * dr <= 0) return 0.0;
+    return std::copysign(std::min({std::abs(dc), 2 * std::abs(dl), 2 * std::abs(dr)}), dc);
+  };
+  const auto mono = [&](EdgeValues e) {
+    const double c = a[0];
+    const double l = median(c, e.left, a[-s]);
+    const double r = median(c, e.right, a[s]);
+    return EdgeValues{median(c, l, 3 * c - 2 * r), median(c, r, 3 * c - 2 * l)};
+  };
+  const EdgeValues e7 = ppm7_unlimited_edges(a, s);
+  EdgeValues m = mono(e7);
+  if (m.left == e7.left && m.right == e7.right) return e7;
+  const double bound =
+      xsppm7_departure_bound * std::max(std::abs(m.left - e7.left), std::abs(m.right - e7.right));
+  const double c = a[0];
+  EdgeValues w{weno5_edge(a, -s), weno5_edge(a, s)};
+  if (m.left == c || m.right == c) {
+    w = {median(c, w.left, e7.left), median(c, w.right, e7.right)};
+    m = mono(w);
+  } else {
+    const double dm = slope(a - s), d0 = slope(a), dp = slope(a + s);
+    const EdgeValues e4{0.5 * (a[-s] + a[0]) - (d0 - dm) / 6, 0.5 * (a[0] + a[s]) - (dp - d0) / 6};
+    m = mono({median(e4.left, w.left, e7.left), median(e4.right, w.right, e7.right)});
+  }
+  const double left = median(w.left, m.left, e7.left), right = median(w.right, m.right, e7.right);
+  return {median(e7.left - bound, left, e7.left + bound), median(e7.right - bound, right, e7.right + bound)};
+}
+
 TEST(Ppm, XsPpm7RowKernelEqualsTheCellByCellEdgesToTheBit) {
   // A 2D array of 40 × 12 cells, x fastest, of smooth waves, extrema, jumps and plateaus: the row
   // kernel along x (stride 1) and along y (stride 40) gives the bits of xsppm7_edges in every cell,
@@ -180,7 +214,7 @@ TEST(Ppm, XsPpm7RowKernelEqualsTheCellByCellEdgesToTheBit) {
       if ((i * 7 + j * 3) % 29 == 0) v += noise(gen);  // isolated spikes
       a[j * nx + i] = v;
     }
-  int limited = 0, total = 0;
+  int limited = 0, extrema = 0, total = 0;
   for (const std::ptrdiff_t s : {std::ptrdiff_t{1}, std::ptrdiff_t{nx}}) {
     const int ilo = s == 1 ? 3 : 0, ihi = s == 1 ? nx - 3 : nx;  // the row's cells with a full stencil
     const int jlo = s == 1 ? 0 : 3, jhi = s == 1 ? ny : ny - 3;
@@ -192,13 +226,23 @@ TEST(Ppm, XsPpm7RowKernelEqualsTheCellByCellEdgesToTheBit) {
       xsppm7_edges_row(row, s, n, left.data(), right.data(), fails.data());
       for (int i = 0; i < n; ++i) {
         const EdgeValues e = xsppm7_edges(row + i, s), e7 = ppm7_unlimited_edges(row + i, s);
+        const EdgeValues ref = xsppm7_branching(row + i, s);
         EXPECT_EQ(left[i], e.left) << "stride " << s << " row " << j << " cell " << i;
         EXPECT_EQ(right[i], e.right) << "stride " << s << " row " << j << " cell " << i;
-        limited += e.left != e7.left || e.right != e7.right;
+        EXPECT_EQ(e.left, ref.left) << "stride " << s << " row " << j << " cell " << i;
+        EXPECT_EQ(e.right, ref.right) << "stride " << s << " row " << j << " cell " << i;
+        const double c = row[i];
+        const EdgeValues m = monotonize(row + i, s, e7);
+        const bool lim = e.left != e7.left || e.right != e7.right;
+        limited += lim;
+        extrema += lim && (m.left == c || m.right == c);
         ++total;
       }
     }
   }
   EXPECT_GT(limited, total / 20);
   EXPECT_LT(limited, total);
+  // Both branches of the limiter, steps 4 and 5, were taken.
+  EXPECT_GT(extrema, 5);
+  EXPECT_GT(limited - extrema, 5);
 }
