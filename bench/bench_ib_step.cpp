@@ -20,10 +20,12 @@
 //               ibamr: the settings of IBAMR's inputs (examples/IB/explicit/ex1 input2d and input3d):
 //               Δt = 0.016 h_finest and μ = 0.01 in 2D, Δt = 0.16 h_finest and μ = 0.005 in 3D,
 //               relative residual 1e-5 (the default of its Stokes solver, FGMRES, which those inputs
-//               leave as it is), boxes of at most 512 per side;
+//               leave as it is), boxes of at most 512 per side, IBAMR's refined region (the coarse
+//               cells holding a node and one more around them: our structure's tags with no tag
+//               buffer of the hierarchy's) and its alignment (a blocking factor of 4);
 //               then any of dt=F (Δt = F h_finest), tol=T, box=N, mu=M, eff=E (the clustering
-//               efficiency, default the hierarchy's 0.7), bf=B (the blocking factor, default 8),
-//               tb=T (the hierarchy's tag buffer, default 1) to change one of them.
+//               efficiency, default the hierarchy's 0.7), bf=B (the blocking factor, default 8, 4 with
+//               ibamr), tb=T (the hierarchy's tag buffer, default 1, 0 with ibamr) to change one of them.
 //     Δt is the structure's stable estimate where that is less.
 #include <algorithm>
 #include <chrono>
@@ -70,6 +72,13 @@ struct Settings {
   int box() const {
     return max_box > 0 ? max_box : ibamr ? 512 : D == 2 ? 64 : 32;
   }
+  // IBAMR tags the coarse cells that hold a node and grows them by its tag buffer of one coarse cell;
+  // our structure's tags (its nodes ± the kernel's half-width ± the regrid buffer of 2 finest cells,
+  // coarsened) are that region already at ratio 4 (and one coarse cell more at ratio 2), so the
+  // hierarchy's own tag buffer adds none. SAMRAI aligns boxes to the coarser level's cells only: a
+  // blocking factor of 4 finest cells.
+  int tag_buffer_or(int fallback) const { return tag_buffer >= 0 ? tag_buffer : ibamr ? 0 : fallback; }
+  int blocking_factor_or(int fallback) const { return bf > 0 ? bf : ibamr ? 4 : fallback; }
 };
 
 template <int D>
@@ -80,8 +89,8 @@ void row(const char* name, int n, int levels, int ratio, Structure<D> s, int war
   p.ratios.assign(std::max(0, levels - 1), ratio);
   p.max_box_size = set.box<D>();
   p.efficiency = set.efficiency();
-  if (set.bf > 0) p.blocking_factor = set.bf;
-  if (set.tag_buffer >= 0) p.tag_buffer = set.tag_buffer;
+  p.blocking_factor = set.blocking_factor_or(p.blocking_factor);
+  p.tag_buffer = set.tag_buffer_or(p.tag_buffer);
   Box<D> dom(IntVect<D>::constant(0), IntVect<D>::constant(n - 1));
   std::array<double, D> lo{}, hi{};
   std::array<bool, D> per{};

@@ -91,6 +91,7 @@ struct CompositePoisson<D>::Impl {
   std::unique_ptr<CsrOperator> op;       // the product of the Krylov solvers and of fac's residuals
   HYPRE_Solver krylov = nullptr, amg = nullptr;
   bool jacobi = false;  // diagonal scaling instead of BoomerAMG (CompositePoissonOptions::preconditioner)
+  bool jacobi_iteration = false;  // the Jacobi iteration before any Krylov solve (jacobi_iteration_max_ratio)
   std::unique_ptr<CellPoisson<D>> level_solver;  // one level with level_pfmg
   std::int64_t level_cells = 0;
 
@@ -435,6 +436,8 @@ void CompositePoisson<D>::Impl::setup_solver(double time) {
     setup_amg();
   }
   create_krylov(pre_solve, pre_setup);
+  jacobi_iteration = jacobi && opt.jacobi_iteration_max_ratio > 0 &&
+                     comm.max(op->max_offdiagonal_ratio()) <= opt.jacobi_iteration_max_ratio;
 }
 
 template <int D>
@@ -657,37 +660,60 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
   SolveInfo info;
   HYPRE_Int its = 0, code = 0;
   const double* norms = nullptr;
-  switch (s.opt.krylov) {
-    case CompositePoissonOptions::Krylov::gmres:
-      code = HYPRE_ParCSRGMRESSolve(s.krylov, s.parA, s.parb, s.parx);
-      HYPRE_ParCSRGMRESGetNumIterations(s.krylov, &its);
-      HYPRE_ParCSRGMRESGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
-      norms = reinterpret_cast<const hypre_GMRESData*>(s.krylov)->norms;
-      break;
-    case CompositePoissonOptions::Krylov::flexgmres:
-      code = HYPRE_ParCSRFlexGMRESSolve(s.krylov, s.parA, s.parb, s.parx);
-      HYPRE_ParCSRFlexGMRESGetNumIterations(s.krylov, &its);
-      HYPRE_ParCSRFlexGMRESGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
-      norms = reinterpret_cast<const hypre_FlexGMRESData*>(s.krylov)->norms;
-      break;
-    case CompositePoissonOptions::Krylov::bicgstab:
-      code = HYPRE_ParCSRBiCGSTABSolve(s.krylov, s.parA, s.parb, s.parx);
-      HYPRE_ParCSRBiCGSTABGetNumIterations(s.krylov, &its);
-      HYPRE_ParCSRBiCGSTABGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
-      norms = reinterpret_cast<const hypre_BiCGSTABData*>(s.krylov)->norms;
-      break;
-  }
-  info.iterations = its;
-  if (norms) {
-    double bn = 0;
-    for (std::size_t r = 0; r < n; ++r) bn += rhs[r] * rhs[r];
-    bn = std::sqrt(s.comm.sum(bn));
-    for (int k = 1; k <= its; ++k) info.history.push_back(bn > 0 ? norms[k] / bn : norms[k]);
-  }
-  if (code != 0) HYPRE_ClearAllErrors();
   double bnorm = 0;
   for (std::size_t r = 0; r < n; ++r) bnorm += rhs[r] * rhs[r];
   bnorm = std::sqrt(s.comm.sum(bnorm));
+  bool done = false;
+  if (s.jacobi_iteration) {
+    // x ← x + D⁻¹(b − Ax) until ||b − Ax|| meets the Krylov solvers' criterion; the iterate returned
+    // is the one whose residual was measured.
+    const double target = std::max(s.opt.rel_tol * bnorm, s.opt.abs_tol * s.vol_norm);
+    double* const x = par_vector_data(s.parx);
+    double* const r = par_vector_data(s.parr);
+    double last = HUGE_VAL;
+    for (int k = 0;; ++k) {
+      const double rn = std::sqrt(s.comm.sum(s.op->residual(rhs, x, r)));
+      info.rel_residual = bnorm > 0 ? rn / bnorm : rn;
+      if (k > 0) info.history.push_back(info.rel_residual);
+      if (rn <= target) {
+        info.iterations = k;
+        done = true;
+        break;
+      }
+      if (k == s.opt.max_iter || !(rn < 0.9 * last)) {  // stalled: the Krylov solver from here
+        info.iterations = k;
+        break;
+      }
+      s.op->jacobi_update(r, x);
+      last = rn;
+    }
+  }
+  if (!done) switch (s.opt.krylov) {
+      case CompositePoissonOptions::Krylov::gmres:
+        code = HYPRE_ParCSRGMRESSolve(s.krylov, s.parA, s.parb, s.parx);
+        HYPRE_ParCSRGMRESGetNumIterations(s.krylov, &its);
+        HYPRE_ParCSRGMRESGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
+        norms = reinterpret_cast<const hypre_GMRESData*>(s.krylov)->norms;
+        break;
+      case CompositePoissonOptions::Krylov::flexgmres:
+        code = HYPRE_ParCSRFlexGMRESSolve(s.krylov, s.parA, s.parb, s.parx);
+        HYPRE_ParCSRFlexGMRESGetNumIterations(s.krylov, &its);
+        HYPRE_ParCSRFlexGMRESGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
+        norms = reinterpret_cast<const hypre_FlexGMRESData*>(s.krylov)->norms;
+        break;
+      case CompositePoissonOptions::Krylov::bicgstab:
+        code = HYPRE_ParCSRBiCGSTABSolve(s.krylov, s.parA, s.parb, s.parx);
+        HYPRE_ParCSRBiCGSTABGetNumIterations(s.krylov, &its);
+        HYPRE_ParCSRBiCGSTABGetFinalRelativeResidualNorm(s.krylov, &info.rel_residual);
+        norms = reinterpret_cast<const hypre_BiCGSTABData*>(s.krylov)->norms;
+        break;
+    }
+  if (!done) {
+    info.iterations += its;
+    if (norms)
+      for (int k = 1; k <= its; ++k) info.history.push_back(bnorm > 0 ? norms[k] / bnorm : norms[k]);
+  }
+  if (code != 0) HYPRE_ClearAllErrors();
   const bool converged =
       info.rel_residual <= s.opt.rel_tol || info.rel_residual * bnorm <= s.opt.abs_tol * s.vol_norm;
   if (!converged) {
@@ -768,6 +794,10 @@ bool CompositePoisson<D>::singular() const {
 template <int D>
 bool CompositePoisson<D>::uses_jacobi() const {
   return impl_->jacobi;
+}
+template <int D>
+bool CompositePoisson<D>::uses_jacobi_iteration() const {
+  return impl_->jacobi_iteration;
 }
 template <int D>
 bool CompositePoisson<D>::uses_level_solver() const {

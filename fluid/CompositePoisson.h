@@ -67,6 +67,14 @@ struct CompositePoissonOptions {
   Preconditioner preconditioner = Preconditioner::boomeramg;
   double jacobi_max_condition = 8;
   Krylov jacobi_krylov = Krylov::bicgstab;
+  // With diagonal scaling on 2+ levels, where every row's off-diagonal sum Σ_{j≠r}|a_rj| is at most
+  // this fraction of its diagonal |a_rr| (so the error contracts by that factor per iteration in the
+  // maximum norm), the solve is the Jacobi iteration itself, x ← x + D⁻¹(b − Ax): one product and one
+  // norm per iteration, against BiCGSTAB's two products and five inner products, which overshoot the
+  // tolerance by a whole iteration at a time. It stops on the Krylov solvers' criterion (rel_tol of
+  // ||b||, or abs_tol), and hands over to jacobi_krylov from its iterate if it stalls (a residual not
+  // below 0.9 of the last) or reaches max_iter. 0: never.
+  double jacobi_iteration_max_ratio = 0.5;
   bool composite_multigrid = true;  // what `automatic` takes where it does not take Jacobi
   // fac: how many times a level refined by 4 takes its multigrid step per application (CompositeFAC.h):
   // 1 for the warm-started solves of a time step (16 % fewer instructions per step than 2), 2 for
@@ -123,6 +131,7 @@ class CompositePoisson {
   bool singular() const;
   // True when the solver is preconditioned by diagonal scaling rather than BoomerAMG or PFMG.
   bool uses_jacobi() const;
+  bool uses_jacobi_iteration() const;  // CompositePoissonOptions::jacobi_iteration_max_ratio
   // True when the solve is CellPoisson's on the one level (level_pfmg).
   bool uses_level_solver() const;
   std::int64_t num_unknowns() const;  // uncovered cells of all levels

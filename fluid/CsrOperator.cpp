@@ -5,6 +5,7 @@
 #include <krylov.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <type_traits>
@@ -62,6 +63,15 @@ CsrOperator::CsrOperator(HYPRE_ParCSRMatrix A) : A_(A) {
   };
   copy(d, di_, dj_, dv_);
   copy(o, oi_, oj_, ov_);
+  inv_diag_.assign(n_, 0.0);
+  for (int r = 0; r < n_; ++r) {
+    double diag = 0, off = 0;
+    for (int k = di_[r]; k < di_[r + 1]; ++k) (dj_[k] == r ? diag : off) += std::abs(dv_[k]);
+    for (int k = oi_[r]; k < oi_[r + 1]; ++k) off += std::abs(ov_[k]);
+    for (int k = di_[r]; k < di_[r + 1]; ++k)
+      if (dj_[k] == r) inv_diag_[r] = 1.0 / dv_[k];
+    max_ratio_ = std::max(max_ratio_, diag > 0 ? off / diag : HUGE_VAL);
+  }
   find_runs();
   const int ncols_offd = static_cast<int>(hypre_CSRMatrixNumCols(o));
   if (ncols_offd > 0) {
@@ -281,6 +291,19 @@ CsrOperator::Census CsrOperator::census() const {
   for (const PatternRun& w : pattern_runs_) c.pattern_rows += w.r1 - w.r0;
   c.csr_rows = static_cast<long long>(irregular_.size());
   return c;
+}
+
+double CsrOperator::residual(const double* b, const double* x, double* r) const {
+  std::copy(b, b + n_, r);
+  apply(-1.0, x, 1.0, r);
+  double s = 0;
+  for (int i = 0; i < n_; ++i) s += r[i] * r[i];
+  return s;
+}
+
+void CsrOperator::jacobi_update(const double* r, double* x) const {
+  const double* w = inv_diag_.data();
+  for (int i = 0; i < n_; ++i) x[i] += w[i] * r[i];
 }
 
 HYPRE_Solver CsrOperator::create_gmres() {

@@ -31,6 +31,14 @@ class CsrOperator {
   // has off-rank columns.
   void apply(double alpha, const double* x, double beta, double* y) const;
 
+  // r = b − Ax, and Σ_r r² on this rank (collective like apply).
+  double residual(const double* b, const double* x, double* r) const;
+  // x += D⁻¹ r, D the diagonal of A: the Jacobi iteration's update.
+  void jacobi_update(const double* r, double* x) const;
+  // The largest Σ_{j≠r} |a_rj| / |a_rr| of this rank's rows (Gershgorin: D⁻¹A's eigenvalues lie within
+  // that distance of 1, and the Jacobi iteration contracts the error by it in the maximum norm).
+  double max_offdiagonal_ratio() const { return max_ratio_; }
+
   // A GMRES or BiCGSTAB solver (to be used with the HYPRE_ParCSRGMRES* / HYPRE_ParCSRBiCGSTAB*
   // setters, Setup, Solve and Destroy) whose matrix–vector product is the CsrOperator of the matrix
   // it is set up with, or hypre's when there is none.
@@ -72,6 +80,8 @@ class CsrOperator {
   std::vector<double> iv_;              // and values
   std::vector<int> di_, dj_, oi_, oj_;  // the local rows (diagonal block: until the runs are found)
   std::vector<double> dv_, ov_;
+  std::vector<double> inv_diag_;  // 1 / a_rr
+  double max_ratio_ = 0;
   mutable std::vector<double> send_, xo_;  // the values sent to other ranks; the off-rank columns
 };
 

@@ -50,7 +50,9 @@ struct Result {
   double residual = 0;  // max |f − A φ| / max |f| through the matrix-free operator
   int iterations = 0;
   std::int64_t unknowns = 0;
-  bool jacobi = false;  // the solver chose diagonal scaling
+  bool jacobi = false;            // the solver chose diagonal scaling
+  bool jacobi_iteration = false;  // and the Jacobi iteration before any Krylov solve
+  double rel_residual = 0;        // the solver's ||b − Aφ|| / ||b||
 };
 
 // A Gaussian bump φ = exp(−|x − c|²/σ²), negligible (< 1e-15) at the domain sides: a solution whose
@@ -90,6 +92,8 @@ Result solve_manufactured(const Config<D>& c, int scale, const CompositePoissonO
   res.iterations = info.iterations;
   res.unknowns = solver.num_unknowns();
   res.jacobi = solver.uses_jacobi();
+  res.jacobi_iteration = solver.uses_jacobi_iteration();
+  res.rel_residual = info.rel_residual;
   // The exact solution of the singular periodic problem is fixed by zero mean, which φ has too.
   double fmax = 0, fmean = 0;
   if (solver.singular()) {
@@ -274,6 +278,43 @@ TEST(CompositePoisson, DiagonalScalingForANearlyDiagonalHelmholtzOperatorAgreesW
   std::printf("beta/alpha 1e-3, Jacobi asked for: %d iterations\n", forced.iterations);
   EXPECT_TRUE(forced.jacobi);
   EXPECT_LT(forced.residual, bound(forced));
+}
+
+TEST(CompositePoisson, TheJacobiIterationOfANearlyDiagonalOperatorMeetsTheKrylovSolversCriterion) {
+  // β/α = 1e-6 on three levels (finest h = 1/256): every row's off-diagonal sum is ≤ 0.5 of its
+  // diagonal, so the solve is the Jacobi iteration; it stops where BiCGSTAB would (||b − Aφ|| ≤ 1e-10
+  // ||b||) with the same solution, and the matrix-free operator agrees with its residual.
+  const Config<2> c = hierarchy_config<2>(3, {2, 4}, false);
+  CompositePoissonOptions automatic, krylov;
+  automatic.preconditioner = krylov.preconditioner = CompositePoissonOptions::Preconditioner::automatic;
+  krylov.jacobi_iteration_max_ratio = 0;
+  const Result j = solve_manufactured(c, 2, automatic, 1.0, 1e-6),
+               k = solve_manufactured(c, 2, krylov, 1.0, 1e-6);
+  std::printf(
+      "beta/alpha 1e-6: Jacobi iteration %d iterations (relative residual %.2e), BiCGSTAB %d (%.2e)\n",
+      j.iterations, j.rel_residual, k.iterations, k.rel_residual);
+  EXPECT_TRUE(j.jacobi && j.jacobi_iteration);
+  EXPECT_TRUE(k.jacobi);
+  EXPECT_FALSE(k.jacobi_iteration);
+  EXPECT_LE(j.rel_residual, 1e-10);
+  EXPECT_GT(j.rel_residual, 1e-13);  // it stops at the tolerance, not far past it
+  EXPECT_NEAR(j.err, k.err, 1e-9);
+  const auto bound = [](const Result& r) { return 1e-10 * std::sqrt(static_cast<double>(r.unknowns)) * 64; };
+  EXPECT_LT(j.residual, bound(j));
+  EXPECT_GT(j.iterations, 5);
+  EXPECT_LE(j.iterations, 30);
+  // At β/α = 1e-5 the rows' ratio is above 0.5: BiCGSTAB, as before.
+  EXPECT_FALSE(solve_manufactured(c, 2, automatic, 1.0, 1e-5).jacobi_iteration);
+  // Allowed on a stiff operator (β/α = 1e-3, ratios near 1), the iteration stalls and hands over to
+  // BiCGSTAB from its iterate, which converges.
+  CompositePoissonOptions forced;
+  forced.preconditioner = CompositePoissonOptions::Preconditioner::jacobi;
+  forced.jacobi_iteration_max_ratio = 10;
+  const Result s = solve_manufactured(c, 1, forced, 1.0, 1e-3);
+  std::printf("beta/alpha 1e-3, the Jacobi iteration forced: %d iterations\n", s.iterations);
+  EXPECT_TRUE(s.jacobi_iteration);
+  EXPECT_LE(s.rel_residual, 1e-10);
+  EXPECT_LT(s.residual, bound(s));
 }
 
 TEST(CompositePoisson, AbsoluteToleranceStopsARightHandSideAtRoundOff) {
