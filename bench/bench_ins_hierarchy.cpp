@@ -9,7 +9,8 @@
 //       one case: SCHEME centered | ppm | xsppm7, viscosity MU (default 0.01), `amg`: BoomerAMG instead
 //       of the composite multigrid, `vortex`: a Gaussian vortex added to the flow, LEVELS levels
 //       (default 2) of ratio RATIO (default 2), boxes of at most BOX cells per side (default 32);
-//       alternating with the same problem on the uniform grid of the finest spacing, twice.
+//       alternating with the same problem on the uniform grid of the finest spacing, twice, after a
+//       pair that is not printed.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,7 +45,7 @@ struct Case {
 
 template <int D>
 void run(const Case& cs, AdvectionScheme scheme, const char* scheme_name, const Comm& comm, double mu = 0.01,
-         bool multigrid = true) {
+         bool multigrid = true, bool print = true) {
   const int n = cs.n;
   const bool uniform = cs.uniform, vortex = cs.vortex;
   int fine = n;  // cells per axis at the finest spacing
@@ -131,7 +132,7 @@ void run(const Case& cs, AdvectionScheme scheme, const char* scheme_name, const 
   const double total = us(sum.advection_s + sum.mac_s + sum.helmholtz_s + sum.projection_s + sum.pressure_s);
   const double adv = us(sum.advection_s), mac = us(sum.mac_s), helm = us(sum.helmholtz_s),
                proj = us(sum.projection_s), pres = us(sum.pressure_s), ghost = us(sum.ghost_s);
-  if (comm.rank() == 0)
+  if (comm.rank() == 0 && print)
     std::printf(
         "| %s, μ %g%s | %.0f | %s | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | "
         "%.1f "
@@ -177,14 +178,16 @@ int main(int argc, char** argv) {
     k.ratio = argc >= 9 ? std::atoi(argv[8]) : 2;
     k.box = argc >= 10 ? std::atoi(argv[9]) : 32;
     // Alternating runs of the hierarchy and of the uniform grid of its finest spacing (the same
-    // problem, boxes and Δt), twice: the ratio of their µs per cell is the hierarchy's overhead.
-    for (int rep = 0; rep < 2; ++rep)
+    // problem, boxes and Δt), twice: the ratio of their µs per cell is the hierarchy's overhead. A
+    // first pair, not printed, warms the process: the first run of a process took 1.2–1.4× its
+    // repetition (2D, 3 levels: 1.21 then 0.86 µs per cell), its memory fresh from the kernel.
+    for (int rep = -1; rep < 2; ++rep)
       for (bool uniform : {false, true}) {
         k.uniform = uniform;
         if (dim == 2)
-          run<2>(k, scheme_of(s), s.c_str(), comm, mu, multigrid);
+          run<2>(k, scheme_of(s), s.c_str(), comm, mu, multigrid, rep >= 0);
         else
-          run<3>(k, scheme_of(s), s.c_str(), comm, mu, multigrid);
+          run<3>(k, scheme_of(s), s.c_str(), comm, mu, multigrid, rep >= 0);
       }
     return 0;
   }
