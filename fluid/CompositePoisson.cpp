@@ -560,7 +560,19 @@ CompositePoisson<D>::CompositePoisson(const amr::Hierarchy<D>& h, double alpha, 
   s.opt = options;
   s.comm = h.comm();
   for (int l = 0; l < h.num_levels(); ++l) s.layout_ids.push_back(h.level(l).layout.id());
-  if (h.num_levels() == 1 && options.level_pfmg) {
+  // A nearly diagonal operator on one level takes the assembled matrix and the Jacobi iteration
+  // (jacobi_iteration_max_ratio) instead of CellPoisson's diagonally scaled PCG: 3.2 against 6.1–6.9 ms
+  // for the Helmholtz solves of a 256² IB step (docs/performance.md). The interior rows' ratio bounds
+  // every row's: a Dirichlet face moves β/h² from the neighbours to the diagonal, a Neumann face drops it.
+  double inv_h2 = 0;
+  for (int d = 0; d < D; ++d) inv_h2 += 1.0 / (h.level(0).geom.dx(d) * h.level(0).geom.dx(d));
+  const double off = 2 * std::abs(beta) * inv_h2;
+  const bool jacobi_iteration_on_one_level =
+      alpha > 0 && options.jacobi_iteration_max_ratio > 0 &&
+      off / (alpha + off) <= options.jacobi_iteration_max_ratio &&
+      (options.preconditioner == CompositePoissonOptions::Preconditioner::automatic ||
+       options.preconditioner == CompositePoissonOptions::Preconditioner::jacobi);
+  if (h.num_levels() == 1 && options.level_pfmg && !jacobi_iteration_on_one_level) {
     PoissonOptions o;
     o.rel_tol = options.rel_tol;
     o.max_iter = options.max_iter;

@@ -73,7 +73,8 @@ struct CompositePoissonOptions {
   // norm per iteration, against BiCGSTAB's two products and five inner products, which overshoot the
   // tolerance by a whole iteration at a time. It stops on the Krylov solvers' criterion (rel_tol of
   // ||b||, or abs_tol), and hands over to jacobi_krylov from its iterate if it stalls (a residual not
-  // below 0.9 of the last) or reaches max_iter. 0: never.
+  // below 0.9 of the last) or reaches max_iter. On one level it is taken, instead of level_pfmg's
+  // CellPoisson, where the interior rows' ratio 2βΣ_d h_d⁻² / (α + 2βΣ_d h_d⁻²) is at most this. 0: never.
   double jacobi_iteration_max_ratio = 0.5;
   bool composite_multigrid = true;  // what `automatic` takes where it does not take Jacobi
   // fac: how many times a level refined by 4 takes its multigrid step per application (CompositeFAC.h):

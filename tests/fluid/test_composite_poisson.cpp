@@ -303,6 +303,27 @@ TEST(CompositePoisson, TheJacobiIterationOfANearlyDiagonalOperatorMeetsTheKrylov
   EXPECT_LT(j.residual, bound(j));
   EXPECT_GT(j.iterations, 5);
   EXPECT_LE(j.iterations, 30);
+  // On one level of 64² (β/α = 2e-5, the rows' ratio 0.25) the operator takes the assembled matrix and
+  // the Jacobi iteration, not CellPoisson, and agrees with CellPoisson's solve.
+  {
+    Config<2> one;
+    one.n0 = 64;
+    auto h = make_hierarchy(one, 1);
+    const Manufactured<2> m(one.periodic);
+    const ScalarBc<2> bc = [&m](int, int, const std::array<double, 2>& x, double) { return m.dirichlet(x); };
+    CompositePoisson<2> comp(*h, 1.0, 2e-5, bc, automatic);
+    EXPECT_FALSE(comp.uses_level_solver());
+    EXPECT_TRUE(comp.uses_jacobi_iteration());
+    CellPoisson<2> cell(h->level(0), 1.0, 2e-5, bc);
+    Field<2> a(*h, 1, 1), b(*h, 1, 1), f(*h, 1, 0);
+    f.set(*h, [&](const auto& x, int) { return m.rhs(x, 1.0, 2e-5); });
+    const SolveInfo info = comp.solve(a.ptrs(), f.ptrs(), 0.0);
+    cell.solve(b.data[0], f.data[0], 0.0);
+    EXPECT_LE(info.rel_residual, 1e-10);
+    EXPECT_LT(max_diff(a.data[0], b.data[0]), 1e-9);
+    // A stiffer one (β/α = 1e-4, ratio 0.62) keeps CellPoisson.
+    EXPECT_TRUE(CompositePoisson<2>(*h, 1.0, 1e-4, bc, automatic).uses_level_solver());
+  }
   // At β/α = 1e-5 the rows' ratio is above 0.5: BiCGSTAB, as before.
   EXPECT_FALSE(solve_manufactured(c, 2, automatic, 1.0, 1e-5).jacobi_iteration);
   // Allowed on a stiff operator (β/α = 1e-3, ratios near 1), the iteration stalls and hands over to

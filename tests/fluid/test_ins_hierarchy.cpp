@@ -72,15 +72,17 @@ void expect_second_order(const Config<2>& c) {
 // The one-level step's errors on the periodic vortex (32², t = 0.1, CFL 0.5), recorded when the
 // retired one-level integrator (a separate implementation of the same step) agreed with this one to
 // 1e-8 in u and 1e-7 in p: a change of the step that moves them by more than the solvers' tolerance
-// fails here, beside the convergence tests that catch a change of order.
+// fails here, beside the convergence tests that catch a change of order. Re-recorded when the
+// Helmholtz solves of a nearly diagonal operator on one level became the Jacobi iteration (it stops at
+// the tolerance, where PCG went past it): u moved by 1.0e-6 and 9.5e-8 relative, p by 1.9e-9 and 6.1e-9.
 TEST(INSHierarchy, OneLevelStepKeepsItsRecordedErrors) {
   struct Recorded {
     AdvectionScheme scheme;
     double u2, p2, div;
   };
   for (const Recorded& rec :
-       {Recorded{AdvectionScheme::centered, 1.566495506702e-04, 6.003570411704e-03, 5.590008e-04},
-        Recorded{AdvectionScheme::godunov_xsppm7, 2.528382114092e-04, 3.967288267315e-03, 3.510753e-03}}) {
+       {Recorded{AdvectionScheme::centered, 1.566497137247e-04, 6.003570422827e-03, 5.590008e-04},
+        Recorded{AdvectionScheme::godunov_xsppm7, 2.528382355196e-04, 3.967288291401e-03, 3.510753e-03}}) {
     Config<2> c;
     c.n0 = 32;
     TGRun r = tg_setup(c, 1, rec.scheme, 0.1);
