@@ -186,6 +186,10 @@ CsrOperator::~CsrOperator() {
 }
 
 void CsrOperator::apply(double alpha, const double* x, double beta, double* y) const {
+  apply_from(alpha, x, beta, y, y);
+}
+
+void CsrOperator::apply_from(double alpha, const double* x, double beta, const double* yin, double* y) const {
   const bool offd = !xo_.empty();
   if (offd) {
     auto* M = reinterpret_cast<hypre_ParCSRMatrix*>(A_);
@@ -195,7 +199,7 @@ void CsrOperator::apply(double alpha, const double* x, double beta, double* y) c
     hypre_ParCSRCommHandle* handle = hypre_ParCSRCommHandleCreate(1, pkg, send_.data(), xo_.data());
     hypre_ParCSRCommHandleDestroy(handle);
   }
-  // β = 0 must not read y (it may hold anything).
+  // β = 0 must not read yin (it may hold anything).
   const auto stencils = [&](auto with_beta) {
     for (const Run& w : runs_) {
       const int s1 = w.s[0], s2 = w.s[1], s3 = w.k == 3 ? w.s[2] : 0;
@@ -205,7 +209,7 @@ void CsrOperator::apply(double alpha, const double* x, double beta, double* y) c
           double s = c0 * x[r] + c1 * (x[r - s1] + x[r + s1]) + c2 * (x[r - s2] + x[r + s2]);
           if constexpr (decltype(three)::value) s += c3 * (x[r - s3] + x[r + s3]);
           if constexpr (decltype(with_beta)::value)
-            y[r] = alpha * s + beta * y[r];
+            y[r] = alpha * s + beta * yin[r];
           else
             y[r] = alpha * s;
         }
@@ -227,7 +231,7 @@ void CsrOperator::apply(double alpha, const double* x, double beta, double* y) c
           double s = 0;
           for (int q = 0; q < M; ++q) s += v[q] * x[r + o[q]];
           if constexpr (decltype(with_beta)::value)
-            y[r] = alpha * s + beta * y[r];
+            y[r] = alpha * s + beta * yin[r];
           else
             y[r] = alpha * s;
         }
@@ -244,7 +248,7 @@ void CsrOperator::apply(double alpha, const double* x, double beta, double* y) c
             double s = 0;
             for (int q = 0; q < w.m; ++q) s += v[q] * x[r + o[q]];
             if constexpr (decltype(with_beta)::value)
-              y[r] = alpha * s + beta * y[r];
+              y[r] = alpha * s + beta * yin[r];
             else
               y[r] = alpha * s;
           }
@@ -265,7 +269,7 @@ void CsrOperator::apply(double alpha, const double* x, double beta, double* y) c
       if constexpr (decltype(with_offd)::value)
         for (int j = oi_[r]; j < oi_[r + 1]; ++j) s += ov_[j] * xo_[oj_[j]];
       if constexpr (decltype(with_beta)::value)
-        y[r] = alpha * s + beta * y[r];
+        y[r] = alpha * s + beta * yin[r];
       else
         y[r] = alpha * s;
     }
@@ -294,8 +298,7 @@ CsrOperator::Census CsrOperator::census() const {
 }
 
 double CsrOperator::residual(const double* b, const double* x, double* r) const {
-  std::copy(b, b + n_, r);
-  apply(-1.0, x, 1.0, r);
+  apply_from(-1.0, x, 1.0, b, r);  // the bits of copying b into r and applying with β = 1
   double s = 0;
   for (int i = 0; i < n_; ++i) s += r[i] * r[i];
   return s;

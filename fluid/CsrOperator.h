@@ -54,6 +54,8 @@ class CsrOperator {
 
  private:
   void find_runs();
+  // y = αAx + β yin (yin may be y).
+  void apply_from(double alpha, const double* x, double beta, const double* yin, double* y) const;
   // Rows [r0, r1) that are one constant-coefficient stencil: c[0] x_r + Σ_j c[j] (x_{r−s_j} + x_{r+s_j}),
   // j = 1..k (k = 2 in 2D, 3 in 3D): the interior of every box region, run by a loop the compiler
   // vectorises; the other rows (next to box edges, coarse–fine and physical boundaries, off-rank
