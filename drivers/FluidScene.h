@@ -50,10 +50,11 @@ void validate_fluid_levels(const Scene& scene);
 
 // What every fluid kind validates (RunnerInfo::validate): validate_fluid_levels, and a grid that fits
 // in memory — the cells of level 0 and of the fixed refine regions at about kFluidBytesPerCell each
-// (measured: 1.05 kB per cell in 2D and 3D, docs/performance.md) against the memory the machine has
+// (measured: 0.99 kB per cell in 2D, 1.30 kB in 3D, where a one-level Helmholtz solve by the Jacobi
+// iteration holds an assembled matrix; docs/performance.md) against the memory the machine has
 // available (MemAvailable of /proc/meminfo), an InputError naming grid.n before anything is allocated.
 void validate_fluid_scene(const Scene& scene);
-inline constexpr double kFluidBytesPerCell = 1000;
+inline constexpr double kFluidBytesPerCell = 1400;
 // The estimate of validate_fluid_scene: the cells of level 0 and of the fixed refine regions.
 double estimated_fluid_cells(const Scene& scene);
 

@@ -61,7 +61,9 @@ CsrOperator::CsrOperator(HYPRE_ParCSRMatrix A) : A_(A) {
     J.assign(mj, mj + I[n_]);
     V.assign(mv, mv + I[n_]);
   };
-  copy(d, di_, dj_, dv_);
+  di_ = hypre_CSRMatrixI(d);
+  dj_ = hypre_CSRMatrixJ(d);
+  dv_ = hypre_CSRMatrixData(d);
   copy(o, oi_, oj_, ov_);
   inv_diag_.assign(n_, 0.0);
   for (int r = 0; r < n_; ++r) {
@@ -173,9 +175,8 @@ void CsrOperator::find_runs() {
     ip_.push_back(static_cast<int>(ic_.size()));
   }
   // The runs and the compact rows are all the product reads of the diagonal block.
-  std::vector<int>().swap(di_);
-  std::vector<int>().swap(dj_);
-  std::vector<double>().swap(dv_);
+  di_ = dj_ = nullptr;
+  dv_ = nullptr;
 }
 
 CsrOperator::~CsrOperator() {

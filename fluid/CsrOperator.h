@@ -77,11 +77,15 @@ class CsrOperator {
   std::vector<PatternRun> pattern_runs_;
   std::vector<int> po_;
   std::vector<double> pv_;
-  std::vector<int> irregular_;          // rows not in a run, increasing
-  std::vector<int> ip_, ic_;            // their entries (diagonal block), row by row: starts, columns
-  std::vector<double> iv_;              // and values
-  std::vector<int> di_, dj_, oi_, oj_;  // the local rows (diagonal block: until the runs are found)
-  std::vector<double> dv_, ov_;
+  std::vector<int> irregular_;  // rows not in a run, increasing
+  std::vector<int> ip_, ic_;    // their entries (diagonal block), row by row: starts, columns
+  std::vector<double> iv_;      // and values
+  // The diagonal block's rows, hypre's own arrays, read while the runs are found (not copied: at 64³ a
+  // copy added 22 MB to the peak); the off-diagonal block's, copied.
+  const HYPRE_Int *di_ = nullptr, *dj_ = nullptr;
+  const HYPRE_Complex* dv_ = nullptr;
+  std::vector<int> oi_, oj_;
+  std::vector<double> ov_;
   std::vector<double> inv_diag_;  // 1 / a_rr
   double max_ratio_ = 0;
   mutable std::vector<double> send_, xo_;  // the values sent to other ranks; the off-rank columns
