@@ -64,7 +64,7 @@ void fill_ghosts(LevelData<D>& data, const Level<D>& level, const LevelData<D>* 
                  const Level<D>* coarse_level, double time, const PhysicalBoundaryFill<D>& bc, int c0,
                  int nc) {
   if (data.ghost() == 0) return;
-  data.fill_boundary(level.geom);
+  data.fill_boundary(level.geom, c0, nc);  // the components asked for (all: 3× the copies of u's one)
   if (coarse && coarse_level) cf_interp(*coarse_level, level, data.ghost()).fill(*coarse, data, c0, nc);
   if (!bc) return;
   const Box<D>& dom = level.geom.domain;

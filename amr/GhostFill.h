@@ -22,6 +22,7 @@ using PhysicalBoundaryFill =
 template <int D>
 void extrapolate_boundary(CellData<D>& patch, const Geometry<D>& geom, double time, int c0, int nc);
 
+// The ghosts of components [c0, c0+nc): same-level copies, coarse–fine interpolation, then bc.
 // coarse/coarse_level may be null on level 0. bc may be empty (ghosts outside the domain untouched).
 template <int D>
 void fill_ghosts(LevelData<D>& data, const Level<D>& level, const LevelData<D>* coarse,

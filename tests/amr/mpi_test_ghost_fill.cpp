@@ -19,7 +19,8 @@ double field(const std::array<double, D>& x, int c) {
 }
 
 template <int D>
-void check(const std::array<bool, D>& periodic, int ghost, bool spread) {
+// only >= 0: fill_boundary of that component alone; the other's ghosts keep the sentinel.
+void check(const std::array<bool, D>& periodic, int ghost, bool spread, int only = -1) {
   Comm comm;
   Box<D> dom(IntVect<D>::zero(), IntVect<D>::constant(15));
   std::array<double, D> lo{}, hi;
@@ -33,7 +34,10 @@ void check(const std::array<bool, D>& periodic, int ghost, bool spread) {
   const double sentinel = -12345.0;
   f.fill(sentinel);
   f.set(geom, field<D>);
-  f.fill_boundary(geom);
+  if (only >= 0)
+    f.fill_boundary(geom, only, 1);
+  else
+    f.fill_boundary(geom);
   int checked = 0;
   for (int li = 0; li < f.num_local(); ++li) {
     const auto& p = f.patch(li);
@@ -49,8 +53,8 @@ void check(const std::array<bool, D>& periodic, int ghost, bool spread) {
           else if (w[d] < 0 || w[d] >= L)
             outside = true;
         }
-        if (outside) {
-          ASSERT_EQ(p(i, c), sentinel) << i;
+        if (outside || (only >= 0 && c != only && !p.box().contains(i))) {
+          ASSERT_EQ(p(i, c), sentinel) << i << " comp " << c;
         } else {
           ASSERT_EQ(p(i, c), field<D>(geom.center(w), c)) << i << " comp " << c;
           ++checked;
@@ -67,6 +71,10 @@ TEST(GhostFill, MixedPeriodicity2DOnTwoRanks) { check<2>({true, false}, 2, true)
 TEST(GhostFill, PeriodicImagesAndNeighboursIn3DOnOneRank) { check<3>({true, false, true}, 2, false); }
 TEST(GhostFill, PeriodicImagesAndNeighboursIn3DOnTwoRanks) { check<3>({true, false, true}, 2, true); }
 TEST(GhostFill, GhostWiderThanABoxIn3DOnTwoRanks) { check<3>({true, true, true}, 5, true); }
+TEST(GhostFill, OneComponentFillsThatComponentAloneOnTwoRanks) {
+  check<2>({true, false}, 2, true, 1);
+  check<3>({true, false, true}, 2, true, 0);
+}
 
 TEST(GhostFill, RankIndependentReductions) {
   Comm comm;
