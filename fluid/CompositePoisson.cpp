@@ -398,8 +398,7 @@ HYPRE_Int CompositePoisson<D>::Impl::fac_solve(HYPRE_Solver solver, HYPRE_ParCSR
   s.fac->apply(bd, xd, [&](const double*, double* out) {
     // out = b − A x: x is the correction being built (apply writes into x's data).
     if (s.op) {
-      std::copy(bd, bd + n, out);
-      s.op->apply(-1.0, xd, 1.0, out);
+      s.op->residual(bd, xd, out);
       return;
     }
     HYPRE_ParVectorCopy(b, s.parr);
@@ -689,7 +688,10 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
     double* const r = par_vector_data(s.parr);
     double last = HUGE_VAL;
     for (int k = 0;; ++k) {
-      const double rn = std::sqrt(s.comm.sum(s.op->residual(rhs, x, r)));
+      s.op->residual(rhs, x, r);
+      double r2 = 0;
+      for (std::size_t i = 0; i < n; ++i) r2 += r[i] * r[i];
+      const double rn = std::sqrt(s.comm.sum(r2));
       info.rel_residual = bnorm > 0 ? rn / bnorm : rn;
       if (k > 0) info.history.push_back(info.rel_residual);
       if (rn <= target) {

@@ -298,11 +298,8 @@ CsrOperator::Census CsrOperator::census() const {
   return c;
 }
 
-double CsrOperator::residual(const double* b, const double* x, double* r) const {
-  apply_from(-1.0, x, 1.0, b, r);  // the bits of copying b into r and applying with β = 1
-  double s = 0;
-  for (int i = 0; i < n_; ++i) s += r[i] * r[i];
-  return s;
+void CsrOperator::residual(const double* b, const double* x, double* r) const {
+  apply_from(-1.0, x, 1.0, b, r);
 }
 
 void CsrOperator::jacobi_update(const double* r, double* x) const {

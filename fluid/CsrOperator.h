@@ -31,8 +31,8 @@ class CsrOperator {
   // has off-rank columns.
   void apply(double alpha, const double* x, double beta, double* y) const;
 
-  // r = b − Ax, and Σ_r r² on this rank (collective like apply).
-  double residual(const double* b, const double* x, double* r) const;
+  // r = b − Ax in one pass (collective like apply); the bits of copying b into r and applying with β = 1.
+  void residual(const double* b, const double* x, double* r) const;
   // x += D⁻¹ r, D the diagonal of A: the Jacobi iteration's update.
   void jacobi_update(const double* r, double* x) const;
   // The largest Σ_{j≠r} |a_rj| / |a_rr| of this rank's rows (Gershgorin: D⁻¹A's eigenvalues lie within
