@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "amr/CopyPlan.h"
+#include "amr/Loop.h"
+#include "amr/Reduce.h"
 
 namespace valveflow::amr {
 
@@ -78,9 +80,9 @@ std::vector<double> per_box(const LevelData<D>& f, const std::function<double(co
 template <int D>
 double LevelData<D>::sum(int c) const {
   const auto v = per_box<D>(*this, [&](const CellData<D>& p) {
-    double s = 0;
-    for_each_cell(p.box(), [&](const IntVect<D>& i) { s += p(i, c); });
-    return s;
+    LaneSum s;
+    for_each_row(p.box(), [&](const IntVect<D>& i, int n) { s.add(p.data() + p.offset(i, c), n); });
+    return s.total();
   });
   double s = 0;
   for (double x : v) s += x;
@@ -91,7 +93,8 @@ template <int D>
 double LevelData<D>::max_abs(int c) const {
   const auto v = per_box<D>(*this, [&](const CellData<D>& p) {
     double m = 0;
-    for_each_cell(p.box(), [&](const IntVect<D>& i) { m = std::max(m, std::abs(p(i, c))); });
+    for_each_row(p.box(),
+                 [&](const IntVect<D>& i, int n) { m = amr::max_abs(p.data() + p.offset(i, c), n, m); });
     return m;
   });
   double m = 0;

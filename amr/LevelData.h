@@ -57,7 +57,8 @@ class LevelData {
   // ghosts no box covers (beyond a wall, at a coarse–fine interface) are dropped. Collective.
   void sum_boundary(const Geometry<D>& geom, int c0 = 0, int nc = -1);
 
-  // Reductions over valid cells, in box order, so they do not depend on the number of ranks.
+  // Reductions over valid cells, in box order, so they do not depend on the number of ranks (each
+  // box's rows in the fixed lane order of amr/Reduce.h).
   double sum(int c) const;
   double max_abs(int c) const;
 

@@ -9,6 +9,8 @@
 #include "amr/BoxList.h"
 #include "amr/BoxSearch.h"
 #include "amr/Error.h"
+#include "amr/Loop.h"
+#include "amr/Reduce.h"
 #include "fluid/Hypre.h"
 #include "fluid/Operators.h"
 
@@ -412,12 +414,18 @@ SolveInfo CellPoisson<D>::solve(amr::LevelData<D>& phi, const amr::LevelData<D>&
   if (const auto* data = reinterpret_cast<const hypre_PCGData*>(s.pcg); data->rel_norms)
     info.history.assign(data->rel_norms + 1, data->rel_norms + 1 + its);
   if (code != 0) HYPRE_ClearAllErrors();
-  double bnorm2 = 0;
-  for (int li = 0; li < s.rhs.num_local(); ++li) {
-    const auto& r = s.rhs.patch(li);
-    amr::for_each_cell(r.box(), [&](const amr::IntVect<D>& i) { bnorm2 += r(i) * r(i); });
+  // hypre's relative residual is global, so every rank takes the same branch (the sum is collective).
+  double abs_residual = 0;
+  if (!(info.rel_residual <= s.opt.rel_tol)) {
+    amr::LaneSum bnorm2;
+    for (int li = 0; li < s.rhs.num_local(); ++li) {
+      const auto& r = s.rhs.patch(li);
+      amr::for_each_row(r.box(), [&](const amr::IntVect<D>& i, int len) {
+        bnorm2.add_squares(r.data() + r.offset(i), len);
+      });
+    }
+    abs_residual = info.rel_residual * std::sqrt(s.level.comm.sum(bnorm2.total()));
   }
-  const double abs_residual = info.rel_residual * std::sqrt(s.level.comm.sum(bnorm2));
   if (!(info.rel_residual <= s.opt.rel_tol) && !(abs_residual <= s.opt.abs_tol)) {
     std::ostringstream m;
     m << s.describe() << ": PCG+PFMG did not reach the relative residual " << s.opt.rel_tol << " in "

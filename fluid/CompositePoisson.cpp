@@ -15,6 +15,7 @@
 #include "amr/CoarseFineInterp.h"
 #include "amr/Composite.h"
 #include "amr/Error.h"
+#include "amr/Reduce.h"
 #include "amr/Transfer.h"
 #include "fluid/CompositeFAC.h"
 #include "fluid/CsrOperator.h"
@@ -664,21 +665,14 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
   if (s.singular) {
     // The rows are volume-scaled and the operator conservative, so the range is Σ rows = 0: remove
     // the volume-weighted mean of the right-hand side (a constant shift of f on every level).
-    double sum = 0, vsum = 0;
-    for (std::size_t r = 0; r < n; ++r) {
-      sum += rhs[r];
-      vsum += s.vol[r];
-    }
-    const double mean = s.comm.sum(sum) / s.comm.sum(vsum);
+    const double mean = s.comm.sum(amr::sum(rhs, n)) / s.comm.sum(amr::sum(s.vol.data(), n));
     for (std::size_t r = 0; r < n; ++r) rhs[r] -= mean * s.vol[r];
   }
 
   SolveInfo info;
   HYPRE_Int its = 0, code = 0;
   const double* norms = nullptr;
-  double bnorm = 0;
-  for (std::size_t r = 0; r < n; ++r) bnorm += rhs[r] * rhs[r];
-  bnorm = std::sqrt(s.comm.sum(bnorm));
+  const double bnorm = std::sqrt(s.comm.sum(amr::sum_squares(rhs, n)));
   bool done = false;
   if (s.jacobi_iteration) {
     // x ← x + D⁻¹(b − Ax) until ||b − Ax|| meets the Krylov solvers' criterion; the iterate returned
@@ -689,9 +683,7 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
     double last = HUGE_VAL;
     for (int k = 0;; ++k) {
       s.op->residual(rhs, x, r);
-      double r2 = 0;
-      for (std::size_t i = 0; i < n; ++i) r2 += r[i] * r[i];
-      const double rn = std::sqrt(s.comm.sum(r2));
+      const double rn = std::sqrt(s.comm.sum(amr::sum_squares(r, n)));
       info.rel_residual = bnorm > 0 ? rn / bnorm : rn;
       if (k > 0) info.history.push_back(info.rel_residual);
       if (rn <= target) {
