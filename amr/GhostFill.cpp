@@ -61,11 +61,12 @@ const CoarseFineInterp<D>& cf_interp(const Level<D>& coarse, const Level<D>& fin
 
 template <int D>
 void fill_ghosts(LevelData<D>& data, const Level<D>& level, const LevelData<D>* coarse,
-                 const Level<D>* coarse_level, double time, const PhysicalBoundaryFill<D>& bc, int c0,
-                 int nc) {
-  if (data.ghost() == 0) return;
-  data.fill_boundary(level.geom, c0, nc);  // the components asked for (all: 3× the copies of u's one)
-  if (coarse && coarse_level) cf_interp(*coarse_level, level, data.ghost()).fill(*coarse, data, c0, nc);
+                 const Level<D>* coarse_level, double time, const PhysicalBoundaryFill<D>& bc, int c0, int nc,
+                 int depth) {
+  const int g = depth < 0 ? data.ghost() : std::min(depth, data.ghost());
+  if (g == 0) return;
+  data.fill_boundary(level.geom, c0, nc, g);  // the components asked for (all: 3× the copies of u's one)
+  if (coarse && coarse_level) cf_interp(*coarse_level, level, g).fill(*coarse, data, c0, nc);
   if (!bc) return;
   const Box<D>& dom = level.geom.domain;
   for (int li = 0; li < data.num_local(); ++li) {
@@ -81,7 +82,7 @@ void fill_ghosts(LevelData<D>& data, const Level<D>& level, const LevelData<D>* 
 #define VALVEFLOW_INSTANTIATE(D)                                                                             \
   template void extrapolate_boundary<D>(CellData<D>&, const Geometry<D>&, double, int, int);                 \
   template void fill_ghosts<D>(LevelData<D>&, const Level<D>&, const LevelData<D>*, const Level<D>*, double, \
-                               const PhysicalBoundaryFill<D>&, int, int);
+                               const PhysicalBoundaryFill<D>&, int, int, int);
 VALVEFLOW_INSTANTIATE(2)
 VALVEFLOW_INSTANTIATE(3)
 #undef VALVEFLOW_INSTANTIATE

@@ -24,9 +24,12 @@ void extrapolate_boundary(CellData<D>& patch, const Geometry<D>& geom, double ti
 
 // The ghosts of components [c0, c0+nc): same-level copies, coarse–fine interpolation, then bc.
 // coarse/coarse_level may be null on level 0. bc may be empty (ghosts outside the domain untouched).
+// depth >= 0 fills the copies and the interpolation of the first `depth` layers only (a stencil of
+// one cell each way needs one of a field's four): those layers get the same values as a fill of all;
+// bc still runs over the whole ghost box, so its cells beyond `depth` may come from older values.
 template <int D>
 void fill_ghosts(LevelData<D>& data, const Level<D>& level, const LevelData<D>* coarse,
-                 const Level<D>* coarse_level, double time, const PhysicalBoundaryFill<D>& bc, int c0,
-                 int nc);
+                 const Level<D>* coarse_level, double time, const PhysicalBoundaryFill<D>& bc, int c0, int nc,
+                 int depth = -1);
 
 }  // namespace valveflow::amr

@@ -51,10 +51,11 @@ void LevelData<D>::copy_from(const LevelData& src, int sc, int dc, int nc, bool 
 }
 
 template <int D>
-void LevelData<D>::fill_boundary(const Geometry<D>& geom, int c0, int nc) {
-  if (ghost_ == 0) return;
+void LevelData<D>::fill_boundary(const Geometry<D>& geom, int c0, int nc, int depth) {
+  const int g = depth < 0 ? ghost_ : std::min(depth, ghost_);
+  if (g == 0) return;
   if (nc < 0) nc = ncomp_ - c0;
-  CopyPlan<D>::ghost_plan(layout_, owners_, ghost_, geom, comm_).execute(*this, *this, c0, c0, nc);
+  CopyPlan<D>::ghost_plan(layout_, owners_, g, geom, comm_).execute(*this, *this, c0, c0, nc);
 }
 
 template <int D>

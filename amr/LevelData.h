@@ -48,8 +48,8 @@ class LevelData {
   void copy_from(const LevelData& src, int sc, int dc, int nc, bool into_ghosts = false,
                  const Geometry<D>* geom = nullptr);
   // Fills ghost cells covered by other boxes of the same level, periodic images included: components
-  // [c0, c0+nc) (all when nc < 0). Collective.
-  void fill_boundary(const Geometry<D>& geom, int c0 = 0, int nc = -1);
+  // [c0, c0+nc) (all when nc < 0), the first `depth` layers (all when depth < 0). Collective.
+  void fill_boundary(const Geometry<D>& geom, int c0 = 0, int nc = -1, int depth = -1);
   // The reverse, the additive exchange that spreading needs: adds the value of every ghost cell
   // covered by another box (or a periodic image, or the box itself across a period) into that valid
   // cell, components [c0, c0+nc) (all when nc < 0). Each cell takes its contributions in a fixed

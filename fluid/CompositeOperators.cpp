@@ -167,11 +167,11 @@ void average_down_faces(const FaceField<D>& fine, const amr::Level<D>& fine_leve
 
 template <int D>
 void fill_composite_ghosts(const amr::Hierarchy<D>& h, const LevelFields<D>& q, int c0, int nc,
-                           const amr::PhysicalBoundaryFill<D>& bc, double time) {
+                           const amr::PhysicalBoundaryFill<D>& bc, double time, int depth) {
   average_down_all(h, q, c0, nc);
   for (int l = 0; l < h.num_levels(); ++l)
     amr::fill_ghosts(*q[l], h.level(l), l > 0 ? q[l - 1] : nullptr, l > 0 ? &h.level(l - 1) : nullptr, time,
-                     bc, c0, nc);
+                     bc, c0, nc, depth);
 }
 
 template <int D>
@@ -180,7 +180,7 @@ void composite_laplacian(const amr::Hierarchy<D>& h, const LevelFields<D>& phi, 
                          double time) {
   check_levels(h, phi, "composite_laplacian");
   check_levels(h, lap, "composite_laplacian");
-  fill_composite_ghosts(h, phi, pc, 1, as_boundary_fill<D>(bc), time);
+  fill_composite_ghosts(h, phi, pc, 1, as_boundary_fill<D>(bc), time, 1);
   std::vector<FaceField<D>>& faces = scratch_faces(h);
   for (int l = 0; l < h.num_levels(); ++l) {
     // F = (φ_i − φ_{i−e_d})/h_d on every face.
@@ -199,7 +199,7 @@ void composite_divergence(const amr::Hierarchy<D>& h, const LevelFields<D>& u, i
                           double time) {
   check_levels(h, u, "composite_divergence");
   check_levels(h, div, "composite_divergence");
-  fill_composite_ghosts(h, u, uc, D, bc, time);
+  fill_composite_ghosts(h, u, uc, D, bc, time, 1);
   std::vector<FaceField<D>>& faces = scratch_faces(h);
   for (int l = 0; l < h.num_levels(); ++l) {
     if (u[l]->ghost() < 1) faces[l].fill(0.0);  // average_to_faces leaves the box's end faces alone
@@ -214,7 +214,7 @@ void composite_gradient(const amr::Hierarchy<D>& h, const LevelFields<D>& phi, i
                         double time) {
   check_levels(h, phi, "composite_gradient");
   check_levels(h, g, "composite_gradient");
-  fill_composite_ghosts(h, phi, pc, 1, as_boundary_fill<D>(bc), time);
+  fill_composite_ghosts(h, phi, pc, 1, as_boundary_fill<D>(bc), time, 1);
   // Martin–Colella's composite gradient: the average of the two face gradients of each cell, with
   // the faces of L^comp — fine faces at the interface from the quadratic CF ghosts, coarse faces
   // under a finer level refluxed to the fine average. Away from the interface this is the centred
@@ -240,7 +240,7 @@ void composite_gradient(const amr::Hierarchy<D>& h, const LevelFields<D>& phi, i
   template void average_down_faces(const FaceField<D>&, const amr::Level<D>&, FaceField<D>&,          \
                                    const amr::Level<D>&);                                             \
   template void fill_composite_ghosts(const amr::Hierarchy<D>&, const LevelFields<D>&, int, int,      \
-                                      const amr::PhysicalBoundaryFill<D>&, double);                   \
+                                      const amr::PhysicalBoundaryFill<D>&, double, int);              \
   template void composite_laplacian<D>(const amr::Hierarchy<D>&, const LevelFields<D>&, int,          \
                                        const LevelFields<D>&, int, const ScalarBc<D>&, double);       \
   template void composite_divergence(const amr::Hierarchy<D>&, const LevelFields<D>&, int,            \

@@ -32,12 +32,14 @@ template <int D>
 void average_down_faces(const FaceField<D>& fine, const amr::Level<D>& fine_level, FaceField<D>& coarse,
                         const amr::Level<D>& coarse_level);
 
-// Fills the ghosts (depth 1) of components [c0, c0+nc) on every level, coarse to fine, after the
-// covered coarse cells have been set to the average of the fine ones (so coarse stencils that reach
-// under a finer level read averages). `bc` sets ghosts beyond non-periodic sides.
+// Fills the ghosts of components [c0, c0+nc) on every level, coarse to fine, after the covered coarse
+// cells have been set to the average of the fine ones (so coarse stencils that reach under a finer
+// level read averages). `bc` sets ghosts beyond non-periodic sides. depth >= 0: the same-level and
+// coarse–fine ghosts of the first `depth` layers only (amr::fill_ghosts); the composite operators
+// below take one.
 template <int D>
 void fill_composite_ghosts(const amr::Hierarchy<D>& h, const LevelFields<D>& q, int c0, int nc,
-                           const amr::PhysicalBoundaryFill<D>& bc, double time);
+                           const amr::PhysicalBoundaryFill<D>& bc, double time, int depth = -1);
 
 // lap = L^comp φ (component pc of phi into lc of lap). Faces carry F = (φ_i − φ_{i−e_d})/h_d, coarse
 // faces under a finer level are refluxed, and (L φ)_i = Σ_d (F_{i+e_d} − F_i)/h_d; covered cells get

@@ -3,6 +3,7 @@
 // Run with boxes all on one rank and spread over both, so 1- and 2-rank fills are compared.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "amr/LevelData.h"
@@ -20,7 +21,8 @@ double field(const std::array<double, D>& x, int c) {
 
 template <int D>
 // only >= 0: fill_boundary of that component alone; the other's ghosts keep the sentinel.
-void check(const std::array<bool, D>& periodic, int ghost, bool spread, int only = -1) {
+// depth >= 0: the first `depth` ghost layers alone; the deeper ones keep the sentinel.
+void check(const std::array<bool, D>& periodic, int ghost, bool spread, int only = -1, int depth = -1) {
   Comm comm;
   Box<D> dom(IntVect<D>::zero(), IntVect<D>::constant(15));
   std::array<double, D> lo{}, hi;
@@ -35,9 +37,9 @@ void check(const std::array<bool, D>& periodic, int ghost, bool spread, int only
   f.fill(sentinel);
   f.set(geom, field<D>);
   if (only >= 0)
-    f.fill_boundary(geom, only, 1);
+    f.fill_boundary(geom, only, 1, depth);
   else
-    f.fill_boundary(geom);
+    f.fill_boundary(geom, 0, -1, depth);
   int checked = 0;
   for (int li = 0; li < f.num_local(); ++li) {
     const auto& p = f.patch(li);
@@ -53,7 +55,9 @@ void check(const std::array<bool, D>& periodic, int ghost, bool spread, int only
           else if (w[d] < 0 || w[d] >= L)
             outside = true;
         }
-        if (outside || (only >= 0 && c != only && !p.box().contains(i))) {
+        int layer = 0;  // the ghost layer of i (0 inside the box)
+        for (int d = 0; d < D; ++d) layer = std::max({layer, p.box().lo[d] - i[d], i[d] - p.box().hi[d]});
+        if (outside || (only >= 0 && c != only && layer > 0) || (depth >= 0 && layer > depth)) {
           ASSERT_EQ(p(i, c), sentinel) << i << " comp " << c;
         } else {
           ASSERT_EQ(p(i, c), field<D>(geom.center(w), c)) << i << " comp " << c;
@@ -74,6 +78,11 @@ TEST(GhostFill, GhostWiderThanABoxIn3DOnTwoRanks) { check<3>({true, true, true},
 TEST(GhostFill, OneComponentFillsThatComponentAloneOnTwoRanks) {
   check<2>({true, false}, 2, true, 1);
   check<3>({true, false, true}, 2, true, 0);
+}
+
+TEST(GhostFill, FirstLayersOnlyLeaveTheDeeperOnesOnTwoRanks) {
+  check<2>({true, true}, 3, true, -1, 1);
+  check<3>({true, false, true}, 4, true, 0, 2);
 }
 
 TEST(GhostFill, RankIndependentReductions) {

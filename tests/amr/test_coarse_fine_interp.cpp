@@ -3,6 +3,7 @@
 // third-order accurate on smooth fields, and every other ghost cell left untouched.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "amr/CoarseFineInterp.h"
@@ -170,6 +171,50 @@ TEST(CoarseFineInterp, RejectsFineBoxNotAlignedToRatio) {
   h.fine.layout = Layout<3>(BoxList<3>{Box<3>({16, 16, 16}, {29, 31, 31})});  // size 14 along x
   h.fine.owners = {0};
   EXPECT_THROW(CoarseFineInterp<3>(h.coarse, h.fine, 2), Error);
+}
+
+// An interpolator of depth 1 on data of 3 ghost layers (what fill_ghosts does for a one-cell stencil)
+// gives the first layer the same bits as one of depth 3, and leaves the deeper layers alone.
+template <int D>
+void expect_first_layer_as_full_fill(int R, const std::array<bool, D>& periodic) {
+  const auto h = make_two_levels<D>(16, R, l_shape<D>(), periodic);
+  constexpr double sentinel = -7.25e7;
+  Comm comm;
+  const auto f = quadratic<D>(periodic);
+  LevelData<D> cd(h.coarse.layout, h.coarse.owners, 2, 0, comm),
+      all(h.fine.layout, h.fine.owners, 2, 3, comm), one(h.fine.layout, h.fine.owners, 2, 3, comm);
+  cd.set(h.coarse.geom, f);
+  for (LevelData<D>* x : {&all, &one}) {
+    x->fill(sentinel);
+    x->set(h.fine.geom, f);
+  }
+  CoarseFineInterp<D>(h.coarse, h.fine, 3).fill(cd, all, 0, 2);
+  const CoarseFineInterp<D> first(h.coarse, h.fine, 1);
+  first.fill(cd, one, 0, 2);
+  std::int64_t same = 0;
+  for (int li = 0; li < all.num_local(); ++li)
+    for_each_cell(all.patch(li).ghost_box(), [&](const IntVect<D>& i) {
+      int layer = 0;
+      for (int d = 0; d < D; ++d)
+        layer = std::max({layer, all.patch(li).box().lo[d] - i[d], i[d] - all.patch(li).box().hi[d]});
+      for (int c = 0; c < 2; ++c) {
+        if (layer <= 1) {
+          EXPECT_EQ(one.patch(li)(i, c), all.patch(li)(i, c)) << i;
+          same += layer == 1 && all.patch(li)(i, c) != sentinel;
+        } else {
+          EXPECT_EQ(one.patch(li)(i, c), sentinel) << i;
+        }
+      }
+    });
+  EXPECT_EQ(same, 2 * first.num_cf_cells());
+  EXPECT_GT(same, 0);
+}
+
+TEST(CoarseFineInterp, FirstLayerAloneHasTheFullFillsValues) {
+  expect_first_layer_as_full_fill<2>(2, np2);
+  expect_first_layer_as_full_fill<2>(4, px2);
+  expect_first_layer_as_full_fill<3>(2, np3);
+  expect_first_layer_as_full_fill<3>(4, pxz3);
 }
 
 TEST(CoarseFineInterp, FillsOnlyRequestedComponents) {
