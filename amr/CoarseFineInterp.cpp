@@ -284,19 +284,34 @@ void CoarseFineInterp<D>::fill(const LevelData<D>& coarse_data, LevelData<D>& fi
   if (c0 < 0 || nc < 1 || c0 + nc > fine_data.ncomp() || c0 + nc > coarse_data.ncomp())
     throw Error("CoarseFineInterp::fill: components [" + std::to_string(c0) + ", " + std::to_string(c0 + nc) +
                 ") out of range");
-  LevelData<D> tmp(temp_layout_, fine_owners_, nc, 0, comm_);
-  plan_.execute(coarse_data, tmp, c0, 0, nc);
+  if (!tmp_.defined() || tmp_.ncomp() < nc) tmp_.define(temp_layout_, fine_owners_, nc, 0, comm_);
+  plan_.execute(coarse_data, tmp_, c0, 0, nc);
+  // Up to four components at once: each its own sum, in the same order of terms, so the chains of
+  // adds are independent (the bits are those of one component at a time).
+  constexpr int kBlock = 4;
   for (int li = 0; li < fine_data.num_local(); ++li) {
     const BoxStencils& s = local_[li];
-    const double* t = tmp.patch(li).data();
-    const std::ptrdiff_t cs = tmp.patch(li).comp_stride();
+    const double* t = tmp_.patch(li).data();
+    const std::ptrdiff_t cs = tmp_.patch(li).comp_stride();
     CellData<D>& f = fine_data.patch(li);
+    double* const fd = f.data();
+    const std::ptrdiff_t fcs = f.comp_stride();
     for (const Target& g : s.targets)
-      for (int c = 0; c < nc; ++c) {
-        double v = 0;
-        for (int i = g.begin; i < g.end; ++i) v += s.coarse[i].w * t[s.coarse[i].offset + c * cs];
-        for (int i = g.fbegin; i < g.fend; ++i) v += s.fine[i].w * f(s.fine[i].cell, c0 + c);
-        f(g.cell, c0 + c) = v;
+      for (int cb = 0; cb < nc; cb += kBlock) {
+        const int m = std::min(kBlock, nc - cb);
+        double v[kBlock] = {0, 0, 0, 0};
+        for (int i = g.begin; i < g.end; ++i) {
+          const double w = s.coarse[i].w;
+          const double* tc = t + s.coarse[i].offset + cb * cs;
+          for (int c = 0; c < m; ++c) v[c] += w * tc[c * cs];
+        }
+        for (int i = g.fbegin; i < g.fend; ++i) {
+          const double w = s.fine[i].w;
+          const double* fc = fd + f.offset(s.fine[i].cell, c0 + cb);
+          for (int c = 0; c < m; ++c) v[c] += w * fc[c * fcs];
+        }
+        double* out = fd + f.offset(g.cell, c0 + cb);
+        for (int c = 0; c < m; ++c) out[c * fcs] = v[c];
       }
   }
 }

@@ -82,6 +82,9 @@ class CoarseFineInterp {
   Comm comm_;
   CopyPlan<D> plan_;                // coarse valid cells -> temporary coarse patches
   std::vector<BoxStencils> local_;  // per locally owned fine box, in local order
+  // The temporary coarse patches, kept between fills (components grow to the most asked for): the
+  // stencils read only cells the plan writes, so older values elsewhere are never read.
+  mutable LevelData<D> tmp_;
   std::int64_t num_cf_cells_ = 0;
   std::int64_t num_degraded_ = 0;
 };
