@@ -63,10 +63,12 @@ template <int D>
 void fill_ghosts(LevelData<D>& data, const Level<D>& level, const LevelData<D>* coarse,
                  const Level<D>* coarse_level, double time, const PhysicalBoundaryFill<D>& bc, int c0, int nc,
                  int depth) {
+  if (data.ghost() == 0) return;
   const int g = depth < 0 ? data.ghost() : std::min(depth, data.ghost());
-  if (g == 0) return;
-  data.fill_boundary(level.geom, c0, nc, g);  // the components asked for (all: 3× the copies of u's one)
-  if (coarse && coarse_level) cf_interp(*coarse_level, level, g).fill(*coarse, data, c0, nc);
+  if (g > 0) {
+    data.fill_boundary(level.geom, c0, nc, g);  // the components asked for (all: 3× the copies of u's one)
+    if (coarse && coarse_level) cf_interp(*coarse_level, level, g).fill(*coarse, data, c0, nc);
+  }
   if (!bc) return;
   const Box<D>& dom = level.geom.domain;
   for (int li = 0; li < data.num_local(); ++li) {
