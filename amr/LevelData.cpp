@@ -76,18 +76,35 @@ std::vector<double> per_box(const LevelData<D>& f, const std::function<double(co
   MPI_Allreduce(mine.data(), all.data(), n, MPI_DOUBLE, MPI_SUM, f.comm().get());
   return all;
 }
-}  // namespace
 
+// Σ u (or Σ u²) of component c: each box's rows in LaneSum's lanes, the boxes' partials in box order.
 template <int D>
-double LevelData<D>::sum(int c) const {
-  const auto v = per_box<D>(*this, [&](const CellData<D>& p) {
+double box_ordered_sum(const LevelData<D>& f, int c, bool squares) {
+  const auto v = per_box<D>(f, [&](const CellData<D>& p) {
     LaneSum s;
-    for_each_row(p.box(), [&](const IntVect<D>& i, int n) { s.add(p.data() + p.offset(i, c), n); });
+    for_each_row(p.box(), [&](const IntVect<D>& i, int n) {
+      const double* x = p.data() + p.offset(i, c);
+      if (squares)
+        s.add_squares(x, n);
+      else
+        s.add(x, n);
+    });
     return s.total();
   });
   double s = 0;
   for (double x : v) s += x;
   return s;
+}
+}  // namespace
+
+template <int D>
+double LevelData<D>::sum(int c) const {
+  return box_ordered_sum(*this, c, false);
+}
+
+template <int D>
+double LevelData<D>::sum_squares(int c) const {
+  return box_ordered_sum(*this, c, true);
 }
 
 template <int D>

@@ -58,8 +58,9 @@ class LevelData {
   void sum_boundary(const Geometry<D>& geom, int c0 = 0, int nc = -1);
 
   // Reductions over valid cells, in box order, so they do not depend on the number of ranks (each
-  // box's rows in the fixed lane order of amr/Reduce.h).
+  // box's rows in the fixed lane order of amr/Reduce.h); sum_squares is Σ u².
   double sum(int c) const;
+  double sum_squares(int c) const;
   double max_abs(int c) const;
 
  private:

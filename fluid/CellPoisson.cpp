@@ -10,7 +10,6 @@
 #include "amr/BoxSearch.h"
 #include "amr/Error.h"
 #include "amr/Loop.h"
-#include "amr/Reduce.h"
 #include "fluid/Hypre.h"
 #include "fluid/Operators.h"
 
@@ -34,16 +33,6 @@ std::size_t linear_index(const amr::Box<D>& box, const amr::IntVect<D>& i) {
   std::size_t k = 0;
   for (int d = D - 1; d >= 0; --d) k = k * box.size(d) + (i[d] - box.lo[d]);
   return k;
-}
-
-// Σ u² over valid cells in box order (independent of the number of ranks).
-template <int D>
-double sum_squares(amr::LevelData<D>& u) {
-  for (int li = 0; li < u.num_local(); ++li) {
-    auto& p = u.patch(li);
-    amr::for_each_cell(p.box(), [&](const amr::IntVect<D>& i) { p(i) *= p(i); });
-  }
-  return u.sum(0);
 }
 
 }  // namespace
@@ -417,14 +406,7 @@ SolveInfo CellPoisson<D>::solve(amr::LevelData<D>& phi, const amr::LevelData<D>&
   // hypre's relative residual is global, so every rank takes the same branch (the sum is collective).
   double abs_residual = 0;
   if (!(info.rel_residual <= s.opt.rel_tol)) {
-    amr::LaneSum bnorm2;
-    for (int li = 0; li < s.rhs.num_local(); ++li) {
-      const auto& r = s.rhs.patch(li);
-      amr::for_each_row(r.box(), [&](const amr::IntVect<D>& i, int len) {
-        bnorm2.add_squares(r.data() + r.offset(i), len);
-      });
-    }
-    abs_residual = info.rel_residual * std::sqrt(s.level.comm.sum(bnorm2.total()));
+    abs_residual = info.rel_residual * std::sqrt(s.rhs.sum_squares(0));
   }
   if (!(info.rel_residual <= s.opt.rel_tol) && !(abs_residual <= s.opt.abs_tol)) {
     std::ostringstream m;
@@ -473,7 +455,7 @@ double CellPoisson<D>::relative_residual(const amr::LevelData<D>& phi, const amr
     const auto& fp = f.patch(li);
     amr::for_each_cell(r.box(), [&](const amr::IntVect<D>& i) { r(i) = fp(i, f_comp) - m - r(i); });
   }
-  const double rr = sum_squares(s.tmp), bb = sum_squares(s.rhs);
+  const double rr = s.tmp.sum_squares(0), bb = s.rhs.sum_squares(0);
   return bb > 0 ? std::sqrt(rr / bb) : std::sqrt(rr);
 }
 

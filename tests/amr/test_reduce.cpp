@@ -108,3 +108,20 @@ TEST(Reduce, LevelDataSumAndMaxAbsOverBoxesWithShortRows) {
   EXPECT_EQ(f.max_abs(1), emax);
   EXPECT_EQ(f.sum(0), 0.0);
 }
+
+TEST(Reduce, LevelDataSumSquaresIsTheSumOfTheSquaredField) {
+  BoxList<2> boxes;
+  boxes.push_back(Box<2>({0, 0}, {2, 4}));
+  boxes.push_back(Box<2>({3, 0}, {22, 1}));
+  const Layout<2> layout(boxes);
+  LevelData<2> f(layout, Owners(layout.size(), 0), 1, 1), sq(layout, Owners(layout.size(), 0), 1, 0);
+  f.fill(1e9);  // ghosts must not count
+  for (int li = 0; li < f.num_local(); ++li)
+    for_each_cell(f.patch(li).box(), [&](const IntVect<2>& i) {
+      const double v = 0.1 * (3 * i[0] - 7 * i[1] + 1);
+      f.patch(li)(i) = v;
+      sq.patch(li)(i) = v * v;
+    });
+  EXPECT_EQ(f.sum_squares(0), sq.sum(0));  // the same lanes over the same squares
+  EXPECT_GT(f.sum_squares(0), 0.0);
+}
