@@ -114,12 +114,12 @@ void CompositeFAC<D>::apply(const double* b, double* e, const Residual& residual
   correct(0, b, e);
   for (int k = 1; k <= L; ++k)
     for (int pass = 0; pass < (h_->ratio(k) == 4 ? ratio4_passes_ : 1); ++pass) {
-      residual(e, res_.data());
+      residual(e, res_.data(), first_[k]);
       correct(k, res_.data(), e);
     }
   if (symmetric_)
     for (int k = L - 1; k >= 1; --k) {
-      residual(e, res_.data());
+      residual(e, res_.data(), first_[k]);
       correct(k, res_.data(), e);
     }
 }

@@ -56,8 +56,10 @@ class CompositeFAC {
     int level, li;
     amr::IntVect<D> cell;
   };
-  // out = b − A e over this rank's rows (collective), for the e being built.
-  using Residual = std::function<void(const double* e, double* out)>;
+  // out = b − A e over this rank's rows from row0 on (collective), for the e being built: the
+  // correction of level k reads the rows of levels k and finer alone (row0 = their first), the
+  // other entries of out may be left as they are.
+  using Residual = std::function<void(const double* e, double* out, std::size_t row0)>;
 
   // rows: this rank's rows in the order of the composite vectors. `singular`: the composite problem
   // has a null space of constants (α = 0, no Dirichlet face). Collective.

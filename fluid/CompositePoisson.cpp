@@ -396,10 +396,10 @@ HYPRE_Int CompositePoisson<D>::Impl::fac_solve(HYPRE_Solver solver, HYPRE_ParCSR
   const double* bd = par_vector_data(b);
   double* xd = par_vector_data(x);
   const std::size_t n = s.vol.size();
-  s.fac->apply(bd, xd, [&](const double*, double* out) {
+  s.fac->apply(bd, xd, [&](const double*, double* out, std::size_t row0) {
     // out = b − A x: x is the correction being built (apply writes into x's data).
     if (s.op) {
-      s.op->residual(bd, xd, out);
+      s.op->residual(bd, xd, out, static_cast<int>(row0));
       return;
     }
     HYPRE_ParVectorCopy(b, s.parr);

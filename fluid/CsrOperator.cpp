@@ -190,7 +190,8 @@ void CsrOperator::apply(double alpha, const double* x, double beta, double* y) c
   apply_from(alpha, x, beta, y, y);
 }
 
-void CsrOperator::apply_from(double alpha, const double* x, double beta, const double* yin, double* y) const {
+void CsrOperator::apply_from(double alpha, const double* x, double beta, const double* yin, double* y,
+                             int row0) const {
   const bool offd = !xo_.empty();
   if (offd) {
     auto* M = reinterpret_cast<hypre_ParCSRMatrix*>(A_);
@@ -201,12 +202,18 @@ void CsrOperator::apply_from(double alpha, const double* x, double beta, const d
     hypre_ParCSRCommHandleDestroy(handle);
   }
   // β = 0 must not read yin (it may hold anything).
+  // The runs, the pattern runs and the irregular rows are each in increasing row order: start each at
+  // the first that ends after row0.
+  const auto first_run = [row0](const auto& runs) {
+    return std::partition_point(runs.begin(), runs.end(), [row0](const auto& w) { return w.r1 <= row0; });
+  };
   const auto stencils = [&](auto with_beta) {
-    for (const Run& w : runs_) {
+    for (auto it = first_run(runs_); it != runs_.end(); ++it) {
+      const Run& w = *it;
       const int s1 = w.s[0], s2 = w.s[1], s3 = w.k == 3 ? w.s[2] : 0;
       const double c0 = w.c[0], c1 = w.c[1], c2 = w.c[2], c3 = w.k == 3 ? w.c[3] : 0.0;
       const auto run = [&](auto three) {
-        for (int r = w.r0; r < w.r1; ++r) {
+        for (int r = std::max(w.r0, row0); r < w.r1; ++r) {
           double s = c0 * x[r] + c1 * (x[r - s1] + x[r + s1]) + c2 * (x[r - s2] + x[r + s2]);
           if constexpr (decltype(three)::value) s += c3 * (x[r - s3] + x[r + s3]);
           if constexpr (decltype(with_beta)::value)
@@ -223,12 +230,14 @@ void CsrOperator::apply_from(double alpha, const double* x, double beta, const d
   };
   // The pattern runs: the CSR loop's sum with the row's offsets and values taken from the pattern.
   const auto patterns = [&](auto with_beta) {
-    for (const PatternRun& w : pattern_runs_) {
+    for (auto it = first_run(pattern_runs_); it != pattern_runs_.end(); ++it) {
+      const PatternRun& w = *it;
+      const int r0 = std::max(w.r0, row0);
       const int* o = po_.data() + w.e0;
       const double* v = pv_.data() + w.e0;
       const auto run = [&](auto m) {
         constexpr int M = decltype(m)::value;
-        for (int r = w.r0; r < w.r1; ++r) {
+        for (int r = r0; r < w.r1; ++r) {
           double s = 0;
           for (int q = 0; q < M; ++q) s += v[q] * x[r + o[q]];
           if constexpr (decltype(with_beta)::value)
@@ -245,7 +254,7 @@ void CsrOperator::apply_from(double alpha, const double* x, double beta, const d
           run(std::integral_constant<int, 7>{});
           break;
         default:
-          for (int r = w.r0; r < w.r1; ++r) {
+          for (int r = r0; r < w.r1; ++r) {
             double s = 0;
             for (int q = 0; q < w.m; ++q) s += v[q] * x[r + o[q]];
             if constexpr (decltype(with_beta)::value)
@@ -263,7 +272,9 @@ void CsrOperator::apply_from(double alpha, const double* x, double beta, const d
     const int* ic = ic_.data();
     const double* iv = iv_.data();
     const int m = static_cast<int>(irregular_.size());
-    for (int q = 0; q < m; ++q) {
+    const int q0 =
+        static_cast<int>(std::lower_bound(irregular_.begin(), irregular_.end(), row0) - irregular_.begin());
+    for (int q = q0; q < m; ++q) {
       const int r = irregular_[q];
       double s = 0;
       for (int k = ip[q]; k < ip[q + 1]; ++k) s += iv[k] * x[ic[k]];
@@ -298,8 +309,8 @@ CsrOperator::Census CsrOperator::census() const {
   return c;
 }
 
-void CsrOperator::residual(const double* b, const double* x, double* r) const {
-  apply_from(-1.0, x, 1.0, b, r);
+void CsrOperator::residual(const double* b, const double* x, double* r, int row0) const {
+  apply_from(-1.0, x, 1.0, b, r, row0);
 }
 
 void CsrOperator::jacobi_update(const double* r, double* x) const {

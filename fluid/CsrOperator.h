@@ -32,7 +32,9 @@ class CsrOperator {
   void apply(double alpha, const double* x, double beta, double* y) const;
 
   // r = b − Ax in one pass (collective like apply); the bits of copying b into r and applying with β = 1.
-  void residual(const double* b, const double* x, double* r) const;
+  // Rows from row0 on only (the others of r are left as they are): FAC's correction of level k reads
+  // the residual of levels k and finer alone, whose rows come last.
+  void residual(const double* b, const double* x, double* r, int row0 = 0) const;
   // x += D⁻¹ r, D the diagonal of A: the Jacobi iteration's update.
   void jacobi_update(const double* r, double* x) const;
   // The largest Σ_{j≠r} |a_rj| / |a_rr| of this rank's rows (Gershgorin: D⁻¹A's eigenvalues lie within
@@ -54,8 +56,9 @@ class CsrOperator {
 
  private:
   void find_runs();
-  // y = αAx + β yin (yin may be y).
-  void apply_from(double alpha, const double* x, double beta, const double* yin, double* y) const;
+  // y = αAx + β yin (yin may be y) on the rows from row0 on.
+  void apply_from(double alpha, const double* x, double beta, const double* yin, double* y,
+                  int row0 = 0) const;
   // Rows [r0, r1) that are one constant-coefficient stencil: c[0] x_r + Σ_j c[j] (x_{r−s_j} + x_{r+s_j}),
   // j = 1..k (k = 2 in 2D, 3 in 3D): the interior of every box region, run by a loop the compiler
   // vectorises; the other rows (next to box edges, coarse–fine and physical boundaries, off-rank

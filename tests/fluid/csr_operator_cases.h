@@ -128,6 +128,39 @@ inline void expect_same_product(int N, int k, int s1, int s2, bool asymmetric = 
   }
 }
 
+// r = b − Ax from row0 on: the rows from row0 have the bits of the whole residual, the rows before it
+// are left as they were — for row0 at the start, inside stencil runs, pattern runs and irregular rows,
+// and at the end (FAC's corrections of the finer levels read only their rows, which come last).
+inline void expect_residual_from_row(int N, int k, int s1, int s2, bool asymmetric) {
+  const Comm comm;
+  TestMatrix m;
+  build(m, N, k, s1, s2, comm, asymmetric);
+  const CsrOperator op(m.parA);
+  std::mt19937 rng(5 + comm.rank());
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> x(m.n), b(m.n), whole(m.n);
+  for (auto& v : x) v = u(rng);
+  for (auto& v : b) v = u(rng);
+  op.residual(b.data(), x.data(), whole.data());
+  int checked = 0;
+  for (const int row0 : {0, 1, 2, 3, 5, 17, 41, 42, 85, 121, m.n / 3, m.n / 2 + 7, m.n - 3, m.n - 1, m.n}) {
+    std::vector<double> r(m.n, 1234.5);
+    op.residual(b.data(), x.data(), r.data(), row0);
+    int wrong = 0;
+    for (int q = 0; q < m.n; ++q) wrong += q < row0 ? r[q] != 1234.5 : r[q] != whole[q];
+    EXPECT_EQ(comm.max(wrong), 0) << "row0 " << row0 << " k " << k;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 15);
+  // The whole residual is b − Ax (hypre's product).
+  std::copy(x.begin(), x.end(), local(m.parx));
+  std::copy(b.begin(), b.end(), local(m.pary));
+  HYPRE_ParCSRMatrixMatvec(-1.0, m.parA, m.parx, 1.0, m.pary);
+  double err = 0;
+  for (int q = 0; q < m.n; ++q) err = std::max(err, std::abs(whole[q] - local(m.pary)[q]));
+  EXPECT_LE(comm.max(err), 1e-13);
+}
+
 // GMRES and BiCGSTAB with diagonal scaling through the operator and through hypre's own product: the
 // same iterations and solutions to round-off.
 inline void expect_same_solves(int N, int k, int s1, int s2) {

@@ -10,6 +10,11 @@ TEST(CsrOperatorTwoRanks, TheProductIsHypresIn2DAnd3DStencils) {
   expect_same_product(6000, 3, 23, 23 * 19, true);
 }
 
+TEST(CsrOperatorTwoRanks, TheResidualFromARowOnHasTheWholeOnesBitsThere) {
+  expect_residual_from_row(4000, 2, 37, 0, true);
+  expect_residual_from_row(6000, 3, 23, 23 * 19, false);
+}
+
 TEST(CsrOperatorTwoRanks, GmresAndBicgstabThroughItTakeHypresIterations) {
   expect_same_solves(3000, 2, 41, 0);
 }

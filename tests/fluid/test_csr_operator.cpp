@@ -14,4 +14,9 @@ TEST(CsrOperator, RowsOfOneAsymmetricPatternAreHypresProductToo) {
   expect_same_product(6000, 3, 23, 23 * 19, true);
 }
 
+TEST(CsrOperator, TheResidualFromARowOnHasTheWholeOnesBitsThereAndLeavesTheRest) {
+  expect_residual_from_row(4000, 2, 37, 0, true);
+  expect_residual_from_row(6000, 3, 23, 23 * 19, false);
+}
+
 TEST(CsrOperator, GmresAndBicgstabThroughItTakeHypresIterations) { expect_same_solves(3000, 2, 41, 0); }
