@@ -235,6 +235,70 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
         }
       });
     };
+    // A fine box of whole coarse cells whose T was filled everywhere (the usual case): the coarse
+    // cells row by row and each one's R^D fine cells through strides, with no box per coarse cell —
+    // the same slopes and terms, summed in the same order, as interpolate_cell (the same bits); that
+    // cost 450 instructions per coarse cell of a 2D level refined by 2, 11 % of a 3-level hierarchy
+    // step's (FAC's prolongations, callgrind).
+    bool aligned = true;
+    for (int d = 0; d < D; ++d)
+      aligned = aligned && (f.box().lo[d] % R + R) % R == 0 && ((f.box().hi[d] + 1) % R + R) % R == 0;
+    const auto strided = [&](auto ratio) {
+      constexpr int RR = decltype(ratio)::value;
+      std::array<std::ptrdiff_t, D> fs;
+      for (int d = 0; d < D; ++d) fs[d] = f.stride(d);
+      double tm[D][RR], cr[D][D][RR];
+      for (int c = 0; c < nc; ++c)
+        for_each_row(cbox, [&](const IntVect<D>& ic0, int n) {
+          const double* tp = t.data() + t.offset(ic0, c);
+          double* fp = f.data() + f.offset(ic0 * RR, c0 + c);
+          for (int x = 0; x < n; ++x, ++tp, fp += RR) {
+            const double u = *tp;
+            Slopes slope, curv{};
+            Mixed mixed{};
+            for (int d = 0; d < D; ++d) {
+              const double dl = u - tp[-st[d]], dr = tp[st[d]] - u;
+              slope[d] = limited_slope(dl, dr, limiter);
+            }
+            if (limiter == RefineLimiter::quadratic)
+              for (int d = 0; d < D; ++d) {
+                curv[d] = tp[st[d]] - 2 * u + tp[-st[d]];
+                for (int e = d + 1; e < D; ++e)
+                  mixed[d][e] = 0.25 * (tp[st[d] + st[e]] - tp[st[d] - st[e]] - tp[-st[d] + st[e]] +
+                                        tp[-st[d] - st[e]]);
+              }
+            for (int d = 0; d < D; ++d)
+              for (int k = 0; k < RR; ++k) {
+                tm[d][k] = slope[d] * xt[k] + 0.5 * curv[d] * (xt[k] * xt[k] + sub_var);
+                for (int e = d + 1; e < D; ++e) cr[d][e][k] = mixed[d][e] * xt[k];
+              }
+            const auto cell = [&](const std::array<int, D>& k) {
+              double v = u;
+              for (int d = 0; d < D; ++d) {
+                v += tm[d][k[d]];
+                for (int e = d + 1; e < D; ++e) v += cr[d][e][k[d]] * xt[k[e]];
+              }
+              return v;
+            };
+            if constexpr (D == 2) {
+              for (int k1 = 0; k1 < RR; ++k1)
+                for (int k0 = 0; k0 < RR; ++k0) fp[k0 + k1 * fs[1]] = cell({k0, k1});
+            } else {
+              for (int k2 = 0; k2 < RR; ++k2)
+                for (int k1 = 0; k1 < RR; ++k1)
+                  for (int k0 = 0; k0 < RR; ++k0) fp[k0 + k1 * fs[1] + k2 * fs[2]] = cell({k0, k1, k2});
+            }
+          }
+        });
+    };
+    if (all_filled && aligned && R == 2) {
+      strided(std::integral_constant<int, 2>{});
+      continue;
+    }
+    if (all_filled && aligned && R == 4) {
+      strided(std::integral_constant<int, 4>{});
+      continue;
+    }
     for (int c = 0; c < nc; ++c)
       for_each_cell(cbox, [&](const IntVect<D>& ic) {
         const double u = t(ic, c);
