@@ -29,6 +29,13 @@ class LaneSum {
       for (int k = 0; k < kLanes; ++k) a_[k] += x[i + k] * x[i + k];
     for (int k = 0; i < n; ++i, ++k) a_[k] += x[i] * x[i];
   }
+  // Adds x[i] y[i], i = 0..n.
+  void add_products(const double* x, const double* y, std::size_t n) {
+    std::size_t i = 0;
+    for (; i + kLanes <= n; i += kLanes)
+      for (int k = 0; k < kLanes; ++k) a_[k] += x[i + k] * y[i + k];
+    for (int k = 0; i < n; ++i, ++k) a_[k] += x[i] * y[i];
+  }
   double total() const { return ((a_[0] + a_[1]) + (a_[2] + a_[3])) + ((a_[4] + a_[5]) + (a_[6] + a_[7])); }
 
  private:
@@ -44,6 +51,12 @@ inline double sum(const double* x, std::size_t n) {
 inline double sum_squares(const double* x, std::size_t n) {
   LaneSum s;
   s.add_squares(x, n);
+  return s.total();
+}
+
+inline double dot(const double* x, const double* y, std::size_t n) {
+  LaneSum s;
+  s.add_products(x, y, n);
   return s.total();
 }
 

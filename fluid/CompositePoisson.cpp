@@ -434,7 +434,7 @@ void CompositePoisson<D>::Impl::setup_solver(double time) {
     pre_solve = fac_solve;
     pre_setup = fac_setup;
   } else if (jacobi) {
-    pre_solve = HYPRE_ParCSRDiagScale;
+    pre_solve = CsrOperator::diag_scale;  // HYPRE_ParCSRDiagScale's bits, in one loop
     pre_setup = HYPRE_ParCSRDiagScaleSetup;
     opt.krylov = opt.jacobi_krylov;  // every later dispatch on the Krylov method reads opt.krylov
   } else {

@@ -3,6 +3,7 @@
 #include <_hypre_parcsr_ls.h>
 #include <_hypre_parcsr_mv.h>
 #include <krylov.h>
+#include <mpi.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <utility>
 
 #include "amr/Error.h"
+#include "amr/Reduce.h"
 #include "fluid/Hypre.h"
 
 namespace valveflow::fluid {
@@ -43,6 +45,20 @@ HYPRE_Int matvec(void* data, HYPRE_Complex alpha, void* A, void* x, HYPRE_Comple
 
 HYPRE_Int matvec_destroy(void*) { return 0; }
 
+// ⟨x, y⟩ of hypre's Krylov solvers: the local sum in the eight lanes of amr/Reduce.h, then the sum over
+// the vector's ranks. hypre's own (hypre_SeqVectorInnerProdHost) is one chain of adds, each waiting for
+// the last: 12.5 % of a 2D 3-level hierarchy step's samples, the largest single cost, in the
+// Helmholtz solves' BiCGSTAB (five inner products per iteration) and GMRES's orthogonalisation.
+HYPRE_Real inner_prod(void* x, void* y) {
+  auto* px = static_cast<hypre_ParVector*>(x);
+  const hypre_Vector* lx = hypre_ParVectorLocalVector(px);
+  const hypre_Vector* ly = hypre_ParVectorLocalVector(static_cast<hypre_ParVector*>(y));
+  const std::size_t n = static_cast<std::size_t>(hypre_VectorSize(lx)) * hypre_VectorNumVectors(lx);
+  double local = amr::dot(hypre_VectorData(lx), hypre_VectorData(ly), n), total = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, hypre_ParVectorComm(px));
+  return total;
+}
+
 }  // namespace
 
 CsrOperator::CsrOperator(HYPRE_ParCSRMatrix A) : A_(A) {
@@ -66,12 +82,13 @@ CsrOperator::CsrOperator(HYPRE_ParCSRMatrix A) : A_(A) {
   dv_ = hypre_CSRMatrixData(d);
   copy(o, oi_, oj_, ov_);
   inv_diag_.assign(n_, 0.0);
+  diag_.assign(n_, 0.0);
   for (int r = 0; r < n_; ++r) {
     double diag = 0, off = 0;
     for (int k = di_[r]; k < di_[r + 1]; ++k) (dj_[k] == r ? diag : off) += std::abs(dv_[k]);
     for (int k = oi_[r]; k < oi_[r + 1]; ++k) off += std::abs(ov_[k]);
     for (int k = di_[r]; k < di_[r + 1]; ++k)
-      if (dj_[k] == r) inv_diag_[r] = 1.0 / dv_[k];
+      if (dj_[k] == r) inv_diag_[r] = 1.0 / dv_[k], diag_[r] = dv_[k];
     max_ratio_ = std::max(max_ratio_, diag > 0 ? off / diag : HUGE_VAL);
   }
   find_runs();
@@ -318,21 +335,37 @@ void CsrOperator::jacobi_update(const double* r, double* x) const {
   for (int i = 0; i < n_; ++i) x[i] += w[i] * r[i];
 }
 
+HYPRE_Int CsrOperator::diag_scale(HYPRE_Solver solver, HYPRE_ParCSRMatrix A, HYPRE_ParVector b,
+                                  HYPRE_ParVector x) {
+  const CsrOperator* op = nullptr;
+  {
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    const auto it = r.ops.find(A);
+    if (it != r.ops.end()) op = it->second;
+  }
+  if (!op) return HYPRE_ParCSRDiagScale(solver, A, b, x);
+  const double* bd = par_vector_data(b);
+  double* xd = par_vector_data(x);
+  const double* d = op->diag_.data();
+  for (int i = 0; i < op->n_; ++i) xd[i] = bd[i] / d[i];
+  return 0;
+}
+
 HYPRE_Solver CsrOperator::create_gmres() {
   hypre_GMRESFunctions* f = hypre_GMRESFunctionsCreate(
       hypre_ParKrylovCAlloc, hypre_ParKrylovFree, hypre_ParKrylovCommInfo, hypre_ParKrylovCreateVector,
       hypre_ParKrylovCreateVectorArray, hypre_ParKrylovDestroyVector, matvec_create, matvec, matvec_destroy,
-      hypre_ParKrylovInnerProd, hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector,
-      hypre_ParKrylovScaleVector, hypre_ParKrylovAxpy, hypre_ParKrylovIdentitySetup, hypre_ParKrylovIdentity);
+      inner_prod, hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector, hypre_ParKrylovScaleVector,
+      hypre_ParKrylovAxpy, hypre_ParKrylovIdentitySetup, hypre_ParKrylovIdentity);
   return static_cast<HYPRE_Solver>(hypre_GMRESCreate(f));
 }
 
 HYPRE_Solver CsrOperator::create_bicgstab() {
   hypre_BiCGSTABFunctions* f = hypre_BiCGSTABFunctionsCreate(
       hypre_ParKrylovCreateVector, hypre_ParKrylovDestroyVector, matvec_create, matvec, matvec_destroy,
-      hypre_ParKrylovInnerProd, hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector,
-      hypre_ParKrylovScaleVector, hypre_ParKrylovAxpy, hypre_ParKrylovCommInfo, hypre_ParKrylovIdentitySetup,
-      hypre_ParKrylovIdentity);
+      inner_prod, hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector, hypre_ParKrylovScaleVector,
+      hypre_ParKrylovAxpy, hypre_ParKrylovCommInfo, hypre_ParKrylovIdentitySetup, hypre_ParKrylovIdentity);
   return static_cast<HYPRE_Solver>(hypre_BiCGSTABCreate(f));
 }
 

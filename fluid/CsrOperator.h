@@ -41,9 +41,17 @@ class CsrOperator {
   // that distance of 1, and the Jacobi iteration contracts the error by it in the maximum norm).
   double max_offdiagonal_ratio() const { return max_ratio_; }
 
+  // The diagonal scaling preconditioner x = D⁻¹ b of the Krylov solvers (HYPRE_ParCSRDiagScale's
+  // arguments and bits: b_r / a_rr) as one loop over a copy of the diagonal, for the CsrOperator of
+  // A; hypre's own where A has none. hypre's read each row's first entry through the row starts, 5 %
+  // of a 2D 3-level hierarchy step's samples.
+  static HYPRE_Int diag_scale(HYPRE_Solver solver, HYPRE_ParCSRMatrix A, HYPRE_ParVector b,
+                              HYPRE_ParVector x);
+
   // A GMRES or BiCGSTAB solver (to be used with the HYPRE_ParCSRGMRES* / HYPRE_ParCSRBiCGSTAB*
   // setters, Setup, Solve and Destroy) whose matrix–vector product is the CsrOperator of the matrix
-  // it is set up with, or hypre's when there is none.
+  // it is set up with, or hypre's when there is none, and whose inner products sum in the lanes of
+  // amr/Reduce.h (not hypre's order: the iterates differ from hypre's at round-off).
   static HYPRE_Solver create_gmres();
   static HYPRE_Solver create_bicgstab();
 
@@ -90,6 +98,7 @@ class CsrOperator {
   std::vector<int> oi_, oj_;
   std::vector<double> ov_;
   std::vector<double> inv_diag_;  // 1 / a_rr
+  std::vector<double> diag_;      // a_rr
   double max_ratio_ = 0;
   mutable std::vector<double> send_, xo_;  // the values sent to other ranks; the off-rank columns
 };

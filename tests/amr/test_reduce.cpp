@@ -55,6 +55,29 @@ TEST(Reduce, SumsMatchALongDoubleReferenceToRoundOff) {
             bound * static_cast<double>(s2));
 }
 
+TEST(Reduce, DotIsExactOnIntegersAndMatchesALongDoubleReference) {
+  for (std::size_t n = 0; n <= 37; ++n) {
+    std::vector<double> x(n), y(n);
+    double exact = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] = static_cast<double>((i * 7919) % 101) - 50.0;
+      y[i] = static_cast<double>((i * 104729) % 31) - 15.0;
+      exact += x[i] * y[i];
+    }
+    EXPECT_EQ(dot(x.data(), y.data(), n), exact) << "n = " << n;
+  }
+  const auto x = random_values(100003, 7), y = random_values(100003, 8);
+  long double s = 0, abs_sum = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    s += static_cast<long double>(x[i]) * y[i];
+    abs_sum += std::abs(static_cast<long double>(x[i]) * y[i]);
+  }
+  const double bound = (100003.0 / 8 + 4) * std::numeric_limits<double>::epsilon();
+  EXPECT_LE(std::abs(dot(x.data(), y.data(), x.size()) - static_cast<double>(s)),
+            bound * static_cast<double>(abs_sum));
+  EXPECT_NE(dot(x.data(), y.data(), x.size()), 0.0);
+}
+
 TEST(Reduce, ElementKGoesToLaneKMod8) {
   // Above 2^53 doubles are 2 apart, so 2^53 + 1 rounds back to 2^53 (ties to even). Left to right,
   // {2^53, 0, 1, 1} loses both ones; in lanes 0–3 the ones meet each other first: 2^53 + 2.

@@ -161,6 +161,32 @@ inline void expect_residual_from_row(int N, int k, int s1, int s2, bool asymmetr
   EXPECT_LE(comm.max(err), 1e-13);
 }
 
+// CsrOperator::diag_scale has HYPRE_ParCSRDiagScale's bits (x = b / a_rr), and falls back to it for a
+// matrix with no operator.
+inline void expect_diag_scale_is_hypres(int N, int k, int s1, int s2) {
+  const Comm comm;
+  TestMatrix m;
+  build(m, N, k, s1, s2, comm);
+  std::mt19937 rng(11 + comm.rank());
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int r = 0; r < m.n; ++r) local(m.pary)[r] = u(rng);
+  std::vector<double> theirs(m.n), ours(m.n), fallback(m.n);
+  HYPRE_ParCSRDiagScale(nullptr, m.parA, m.pary, m.parx);
+  std::copy(local(m.parx), local(m.parx) + m.n, theirs.begin());
+  CsrOperator::diag_scale(nullptr, m.parA, m.pary, m.parx);  // no operator yet: hypre's
+  std::copy(local(m.parx), local(m.parx) + m.n, fallback.begin());
+  {
+    const CsrOperator op(m.parA);
+    std::fill(local(m.parx), local(m.parx) + m.n, NAN);
+    CsrOperator::diag_scale(nullptr, m.parA, m.pary, m.parx);
+    std::copy(local(m.parx), local(m.parx) + m.n, ours.begin());
+  }
+  int wrong = 0;
+  for (int r = 0; r < m.n; ++r) wrong += (ours[r] != theirs[r]) + (fallback[r] != theirs[r]);
+  EXPECT_EQ(comm.max(wrong), 0);
+  EXPECT_NE(theirs[0], 0.0);
+}
+
 // GMRES and BiCGSTAB with diagonal scaling through the operator and through hypre's own product: the
 // same iterations and solutions to round-off.
 inline void expect_same_solves(int N, int k, int s1, int s2) {

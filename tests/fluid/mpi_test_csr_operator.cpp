@@ -15,6 +15,11 @@ TEST(CsrOperatorTwoRanks, TheResidualFromARowOnHasTheWholeOnesBitsThere) {
   expect_residual_from_row(6000, 3, 23, 23 * 19, false);
 }
 
+TEST(CsrOperatorTwoRanks, TheDiagonalScalingHasHypresBits) {
+  expect_diag_scale_is_hypres(4000, 2, 37, 0);
+  expect_diag_scale_is_hypres(6000, 3, 23, 23 * 19);
+}
+
 TEST(CsrOperatorTwoRanks, GmresAndBicgstabThroughItTakeHypresIterations) {
   expect_same_solves(3000, 2, 41, 0);
 }

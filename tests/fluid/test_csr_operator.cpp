@@ -19,4 +19,9 @@ TEST(CsrOperator, TheResidualFromARowOnHasTheWholeOnesBitsThereAndLeavesTheRest)
   expect_residual_from_row(6000, 3, 23, 23 * 19, false);
 }
 
+TEST(CsrOperator, TheDiagonalScalingHasHypresBits) {
+  expect_diag_scale_is_hypres(4000, 2, 37, 0);
+  expect_diag_scale_is_hypres(6000, 3, 23, 23 * 19);
+}
+
 TEST(CsrOperator, GmresAndBicgstabThroughItTakeHypresIterations) { expect_same_solves(3000, 2, 41, 0); }
