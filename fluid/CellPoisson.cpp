@@ -1,7 +1,10 @@
 #include "fluid/CellPoisson.h"
 
 #include <HYPRE_struct_ls.h>
+#include <_hypre_struct_ls.h>  // hypre_StructKrylov*: the PCG's vector functions besides the inner product
+#include <_hypre_struct_mv.h>
 #include <krylov.h>  // hypre_PCGData: the per-iteration residual norms that hypre logs
+#include <mpi.h>
 
 #include <cmath>
 #include <sstream>
@@ -10,6 +13,7 @@
 #include "amr/BoxSearch.h"
 #include "amr/Error.h"
 #include "amr/Loop.h"
+#include "amr/Reduce.h"
 #include "fluid/Hypre.h"
 #include "fluid/Operators.h"
 
@@ -33,6 +37,52 @@ std::size_t linear_index(const amr::Box<D>& box, const amr::IntVect<D>& i) {
   std::size_t k = 0;
   for (int d = D - 1; d >= 0; --d) k = k * box.size(d) + (i[d] - box.lo[d]);
   return k;
+}
+
+// ⟨x, y⟩ over the boxes of a Struct vector (their cells, not the ghosts), box by box and row by row
+// in the lanes of amr/Reduce.h, then over the ranks. hypre's hypre_StructInnerProd sums in one chain
+// of adds, each waiting for the last: at 256² a PCG's two inner products per iteration took longer
+// than its product.
+HYPRE_Real struct_inner_prod(void* xv, void* yv) {
+  auto* x = static_cast<hypre_StructVector*>(xv);
+  auto* y = static_cast<hypre_StructVector*>(yv);
+  const hypre_BoxArray* boxes = hypre_StructGridBoxes(hypre_StructVectorGrid(x));
+  const int ndim = hypre_StructVectorNDim(x);
+  amr::LaneSum s;
+  for (int b = 0; b < hypre_BoxArraySize(boxes); ++b) {
+    const hypre_Box* box = hypre_BoxArrayBox(boxes, b);
+    const hypre_Box* xd = hypre_StructVectorBox(x, b);
+    const hypre_Box* yd = hypre_StructVectorBox(y, b);
+    const double* xp = hypre_StructVectorBoxData(x, b);
+    const double* yp = hypre_StructVectorBoxData(y, b);
+    // The cell (i, j, k) of the box at (i − lo0) + n0 ((j − lo1) + n1 (k − lo2)) in each data box.
+    const auto at = [&](const hypre_Box* d, int j, int k) {
+      std::ptrdiff_t o = hypre_BoxIMin(box)[0] - hypre_BoxIMin(d)[0];
+      std::ptrdiff_t row = j - hypre_BoxIMin(d)[1];
+      if (ndim == 3) row += static_cast<std::ptrdiff_t>(hypre_BoxSizeD(d, 1)) * (k - hypre_BoxIMin(d)[2]);
+      return o + static_cast<std::ptrdiff_t>(hypre_BoxSizeD(d, 0)) * row;
+    };
+    const int n = hypre_BoxSizeD(box, 0);
+    const int k0 = ndim == 3 ? hypre_BoxIMin(box)[2] : 0, k1 = ndim == 3 ? hypre_BoxIMax(box)[2] : 0;
+    for (int k = k0; k <= k1; ++k)
+      for (int j = hypre_BoxIMin(box)[1]; j <= hypre_BoxIMax(box)[1]; ++j)
+        s.add_products(xp + at(xd, j, k), yp + at(yd, j, k), static_cast<std::size_t>(n));
+  }
+  double local = s.total(), total = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, hypre_StructVectorComm(x));
+  return total;
+}
+
+// HYPRE_StructPCGCreate's solver with struct_inner_prod for hypre's inner product: the HYPRE_StructPCG*
+// functions take it as they take theirs (they forward to the generic PCG).
+HYPRE_StructSolver create_struct_pcg() {
+  hypre_PCGFunctions* f = hypre_PCGFunctionsCreate(
+      hypre_StructKrylovCAlloc, hypre_StructKrylovFree, hypre_StructKrylovCommInfo,
+      hypre_StructKrylovCreateVector, hypre_StructKrylovDestroyVector, hypre_StructKrylovMatvecCreate,
+      hypre_StructKrylovMatvec, hypre_StructKrylovMatvecDestroy, struct_inner_prod, hypre_StructKrylovCopyVector,
+      hypre_StructKrylovClearVector, hypre_StructKrylovScaleVector, hypre_StructKrylovAxpy,
+      hypre_StructKrylovIdentitySetup, hypre_StructKrylovIdentity);
+  return reinterpret_cast<HYPRE_StructSolver>(hypre_PCGCreate(f));
 }
 
 }  // namespace
@@ -243,7 +293,7 @@ CellPoisson<D>::Impl::Impl(const amr::Level<D>& lev, double a, double bt, Scalar
   }
 
   // PCG on ||r||₂ / ||b||₂, preconditioned by one PFMG V-cycle from a zero guess.
-  hypre_check(HYPRE_StructPCGCreate(comm, &pcg), "HYPRE_StructPCGCreate");
+  pcg = create_struct_pcg();
   HYPRE_StructPCGSetTol(pcg, opt.rel_tol);
   HYPRE_StructPCGSetAbsoluteTol(pcg, opt.abs_tol);
   HYPRE_StructPCGSetMaxIter(pcg, opt.max_iter);

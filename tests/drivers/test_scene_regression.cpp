@@ -6,7 +6,12 @@
 // its formulas round differently); here the errors and instruments are compared to 1e-6 relative: a
 // change of a solver within its tolerance (relative residual 1e-10) moves them far less (the composite
 // multigrid's relaxation-only correction of levels refined by 2 moved the 2-level Taylor–Green errors
-// by 7.7e-9 to 1.5e-8), a change of the scheme by 1e-3 and more.
+// by 7.7e-9 to 1.5e-8), a change of the scheme by 1e-3 and more. Errors that are zero but for the
+// solver's residual and round-off — the square duct's pressure, linear along the duct, which the scheme
+// reproduces: errors of 8.6e-11 — move by ulps of the field itself with any change of summation order
+// (1.1e-16 when the Krylov inner products went to eight lanes), so the comparison has a floor of 1e-14
+// absolute, a few hundred ulps of these O(1) fields; every other recorded error is above 3e-4, where
+// the relative 1e-6 is the larger.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,11 +33,16 @@ void expect_close(double now, double then, const std::string& what) {
   EXPECT_NEAR(now, then, 1e-6 * std::abs(then) + 1e-300) << what;
 }
 
+// An error against an exact solution: as expect_close, with the floor of round-off in the field.
+void expect_close_error(double now, double then, const std::string& what) {
+  EXPECT_NEAR(now, then, 1e-6 * std::abs(then) + 1e-14) << what;
+}
+
 void same_errors(const std::string& now, const std::string& then) {
   for (const char* f : {"u", "p"})
     for (const char* n : {"L1", "L2", "max"}) {
       ASSERT_GT(json_error(then, f, n), 0) << f << " " << n;
-      expect_close(json_error(now, f, n), json_error(then, f, n), std::string(f) + " " + n);
+      expect_close_error(json_error(now, f, n), json_error(then, f, n), std::string(f) + " " + n);
     }
   EXPECT_EQ(json_number(now, "steps"), json_number(then, "steps"));
   EXPECT_EQ(json_number(now, "cells"), json_number(then, "cells"));
