@@ -1,5 +1,6 @@
 #include "fluid/CompositeOperators.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <list>
 #include <tuple>
@@ -145,6 +146,36 @@ void average_down_faces(const FaceField<D>& fine, const amr::Level<D>& fine_leve
       // face, its R^(D−1) fine faces in storage order (x fastest), as a pass over the fine faces
       // would add them.
       const Box<D> fb = p.box();
+      // Where the fine faces start on a coarse face and fill whole coarse faces across (the usual
+      // case: boxes of whole coarse cells), each coarse face's fine faces are a fixed list of offsets
+      // from its first, in the same order: the same sums, with no box per coarse face (3.9 % of a 2D
+      // 3-level hierarchy step's samples went to those).
+      bool whole = true;
+      for (int e = 0; e < D; ++e)
+        whole = whole && (fb.lo[e] % R + R) % R == 0 && (e == d || ((fb.hi[e] + 1) % R + R) % R == 0);
+      if (whole) {
+        std::vector<std::ptrdiff_t> offs(1, 0);
+        for (int e = 0; e < D; ++e) {
+          if (e == d) continue;
+          const std::size_t m = offs.size();
+          for (int r = 1; r < R; ++r)
+            for (std::size_t q = 0; q < m; ++q) offs.push_back(offs[q] + r * p.stride(e));
+        }
+        // offs is in the order of the rows of the sub-box: x fastest, then the next axis, and so on.
+        std::sort(offs.begin(), offs.end());
+        const int m = static_cast<int>(offs.size());
+        amr::for_each_row(fb.coarsen(R), [&](const IntVect<D>& I, int n) {
+          double* ar = &a(I);
+          const double* base = p.data() + p.offset(I * R, 0);
+          for (int x = 0; x < n; ++x) {
+            const double* b = base + x * R;  // the next coarse face's fine faces, R cells on in x
+            double v = ar[x];
+            for (int q = 0; q < m; ++q) v += inv * b[offs[q]];
+            ar[x] = v;
+          }
+        });
+        continue;
+      }
       amr::for_each_cell(fb.coarsen(R), [&](const IntVect<D>& I) {
         Box<D> sub = Box<D>(I, I).refine(R);
         sub.lo[d] = sub.hi[d] = R * I[d];
