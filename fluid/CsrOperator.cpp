@@ -352,20 +352,47 @@ HYPRE_Int CsrOperator::diag_scale(HYPRE_Solver solver, HYPRE_ParCSRMatrix A, HYP
   return 0;
 }
 
+namespace {
+
+std::size_t local_size(void* v) {
+  const hypre_Vector* l = hypre_ParVectorLocalVector(static_cast<hypre_ParVector*>(v));
+  return static_cast<std::size_t>(hypre_VectorSize(l)) * hypre_VectorNumVectors(l);
+}
+
+// y += αx and x *= α of hypre's Krylov solvers, with hypre's arithmetic (the same bits): hypre's loops
+// (hypre_SeqVectorAxpyHost, ScaleHost) are not vectorised, since x and y might overlap there; ours
+// say they do not. 5 % and 1 % of a 2D 3-level hierarchy step's samples.
+HYPRE_Int axpy(HYPRE_Complex alpha, void* x, void* y) {
+  const std::size_t n = local_size(x);
+  const double* __restrict xd = par_vector_data(x);
+  double* __restrict yd = par_vector_data(y);
+  for (std::size_t i = 0; i < n; ++i) yd[i] += alpha * xd[i];
+  return 0;
+}
+
+HYPRE_Int scale(HYPRE_Complex alpha, void* x) {
+  const std::size_t n = local_size(x);
+  double* __restrict xd = par_vector_data(x);
+  for (std::size_t i = 0; i < n; ++i) xd[i] *= alpha;
+  return 0;
+}
+
+}  // namespace
+
 HYPRE_Solver CsrOperator::create_gmres() {
   hypre_GMRESFunctions* f = hypre_GMRESFunctionsCreate(
       hypre_ParKrylovCAlloc, hypre_ParKrylovFree, hypre_ParKrylovCommInfo, hypre_ParKrylovCreateVector,
       hypre_ParKrylovCreateVectorArray, hypre_ParKrylovDestroyVector, matvec_create, matvec, matvec_destroy,
-      inner_prod, hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector, hypre_ParKrylovScaleVector,
-      hypre_ParKrylovAxpy, hypre_ParKrylovIdentitySetup, hypre_ParKrylovIdentity);
+      inner_prod, hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector, scale, axpy,
+      hypre_ParKrylovIdentitySetup, hypre_ParKrylovIdentity);
   return static_cast<HYPRE_Solver>(hypre_GMRESCreate(f));
 }
 
 HYPRE_Solver CsrOperator::create_bicgstab() {
   hypre_BiCGSTABFunctions* f = hypre_BiCGSTABFunctionsCreate(
       hypre_ParKrylovCreateVector, hypre_ParKrylovDestroyVector, matvec_create, matvec, matvec_destroy,
-      inner_prod, hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector, hypre_ParKrylovScaleVector,
-      hypre_ParKrylovAxpy, hypre_ParKrylovCommInfo, hypre_ParKrylovIdentitySetup, hypre_ParKrylovIdentity);
+      inner_prod, hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector, scale, axpy, hypre_ParKrylovCommInfo,
+      hypre_ParKrylovIdentitySetup, hypre_ParKrylovIdentity);
   return static_cast<HYPRE_Solver>(hypre_BiCGSTABCreate(f));
 }
 
