@@ -468,13 +468,19 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
     // Each solve with the Brown–Cortez–Minion correction from the lagged φ of its projection.
     bs.set_phi_data(PhiData::increment, dt);
     build_tangential_correction(phi_inc_, dt);
-    for (int l = 0; l < nl; ++l) fields_(u_star_, l).copy_from(fields_(u_, l), 0, 0, D);
+    // The solves start from the explicit step u^n + (Δt/ρ)(μLu^n − ρN − Gp + f) = (Δt/ρ)(rhs + (μ/2)Lu^n),
+    // whose residual is (μΔt/2) L of the step's change: small for every smooth part of it, where
+    // the iteration is slowest. From u^n the residual is ρ/Δt times that change.
+    for (int l = 0; l < nl; ++l)
+      axpby(dt / rho, fields_(rhs_, l), 0, 0.5 * mu * dt / rho, fields_(lap_, l), 0, fields_(u_star_, l), 0,
+            D);
     for (int c = 0; c < D; ++c)
       stats_.helmholtz_iterations += helmholtz(c, dt).solve(F(u_star_), F(rhs_), t + dt, c, c).iterations;
     // (2.54): the same without the pressure gradient.
     for (int l = 0; l < nl; ++l) {
       axpby(1.0, fields_(rhs_, l), 0, 1.0, fields_(grad_, l), 0, fields_(rhs_, l), 0, D);
-      fields_(u_tilde_, l).copy_from(fields_(u_star_, l), 0, 0, D);
+      // From u* + (Δt/ρ) G p^{n−½}: the same explicit step for the added gradient.
+      axpby(1.0, fields_(u_star_, l), 0, dt / rho, fields_(grad_, l), 0, fields_(u_tilde_, l), 0, D);
     }
     bs.set_phi_data(PhiData::full, dt);
     build_tangential_correction(phi_full_, dt);

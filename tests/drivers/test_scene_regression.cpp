@@ -8,7 +8,7 @@
 // multigrid's relaxation-only correction of levels refined by 2 moved the 2-level Taylor–Green errors
 // by 7.7e-9 to 1.5e-8), a change of the scheme by 1e-3 and more. Errors that are zero but for the
 // solver's residual and round-off — the square duct's pressure, linear along the duct, which the scheme
-// reproduces: errors of 8.6e-11 — move by ulps of the field itself with any change of summation order
+// reproduces: errors below 1e-10 — move by ulps of the field itself with any change of summation order
 // (1.1e-16 when the Krylov inner products went to eight lanes), so the comparison has a floor of 1e-14
 // absolute, a few hundred ulps of these O(1) fields; every other recorded error is above 3e-4, where
 // the relative 1e-6 is the larger.

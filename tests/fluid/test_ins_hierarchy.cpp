@@ -74,15 +74,17 @@ void expect_second_order(const Config<2>& c) {
 // 1e-8 in u and 1e-7 in p: a change of the step that moves them by more than the solvers' tolerance
 // fails here, beside the convergence tests that catch a change of order. Re-recorded when the
 // Helmholtz solves of a nearly diagonal operator on one level became the Jacobi iteration (it stops at
-// the tolerance, where PCG went past it): u moved by 1.0e-6 and 9.5e-8 relative, p by 1.9e-9 and 6.1e-9.
+// the tolerance, where PCG went past it): u moved by 1.0e-6 and 9.5e-8 relative, p by 1.9e-9 and 6.1e-9;
+// and again when the Crank–Nicolson solves began from the explicit step instead of from u^n (each still
+// stopping at the relative residual 1e-10): u by 3.4e-6 and 2.7e-7, p by 1.7e-8 and 1.8e-8.
 TEST(INSHierarchy, OneLevelStepKeepsItsRecordedErrors) {
   struct Recorded {
     AdvectionScheme scheme;
     double u2, p2, div;
   };
   for (const Recorded& rec :
-       {Recorded{AdvectionScheme::centered, 1.566497137247e-04, 6.003570422827e-03, 5.590008e-04},
-        Recorded{AdvectionScheme::godunov_xsppm7, 2.528382355196e-04, 3.967288291401e-03, 3.510753e-03}}) {
+       {Recorded{AdvectionScheme::centered, 1.566491753960e-04, 6.003570526253e-03, 5.590007e-04},
+        Recorded{AdvectionScheme::godunov_xsppm7, 2.528383036621e-04, 3.967288363658e-03, 3.510753e-03}}) {
     Config<2> c;
     c.n0 = 32;
     TGRun r = tg_setup(c, 1, rec.scheme, 0.1);
