@@ -204,6 +204,21 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
           }
         }
     };
+    // Slopes, curvatures and mixed terms where every neighbour was filled, read through strides from
+    // the coarse cell's value u at tp.
+    const auto interior = [&](const double* tp, double u, Slopes& slope, Slopes& curv, Mixed& mixed) {
+      for (int d = 0; d < D; ++d) {
+        const double dl = u - tp[-st[d]], dr = tp[st[d]] - u;
+        slope[d] = limited_slope(dl, dr, limiter);
+      }
+      if (limiter == RefineLimiter::quadratic)
+        for (int d = 0; d < D; ++d) {
+          curv[d] = tp[st[d]] - 2 * u + tp[-st[d]];
+          for (int e = d + 1; e < D; ++e)
+            mixed[d][e] =
+                0.25 * (tp[st[d] + st[e]] - tp[st[d] - st[e]] - tp[-st[d] + st[e]] + tp[-st[d] - st[e]]);
+        }
+    };
     // Quadratic terms: the cell average of ½ u_dd ξ² over a fine cell is ½ u_dd (ξ² + 1/(12R²)),
     // over the coarse cell ½ u_dd / 12; their difference keeps the fine mean equal to u_c. The
     // mixed terms u_de ξ_d ξ_e have zero mean over the fine cells of a coarse cell.
@@ -256,17 +271,7 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
             const double u = *tp;
             Slopes slope, curv{};
             Mixed mixed{};
-            for (int d = 0; d < D; ++d) {
-              const double dl = u - tp[-st[d]], dr = tp[st[d]] - u;
-              slope[d] = limited_slope(dl, dr, limiter);
-            }
-            if (limiter == RefineLimiter::quadratic)
-              for (int d = 0; d < D; ++d) {
-                curv[d] = tp[st[d]] - 2 * u + tp[-st[d]];
-                for (int e = d + 1; e < D; ++e)
-                  mixed[d][e] = 0.25 * (tp[st[d] + st[e]] - tp[st[d] - st[e]] - tp[-st[d] + st[e]] +
-                                        tp[-st[d] - st[e]]);
-              }
+            interior(tp, u, slope, curv, mixed);
             for (int d = 0; d < D; ++d)
               for (int k = 0; k < RR; ++k) {
                 tm[d][k] = slope[d] * xt[k] + 0.5 * curv[d] * (xt[k] * xt[k] + sub_var);
@@ -305,18 +310,7 @@ void interpolate_from_coarse(const LevelData<D>& coarse, const Level<D>& coarse_
         Slopes slope, curv{};
         Mixed mixed{};
         if (all_filled) {
-          const double* tp = t.data() + t.offset(ic, c);
-          for (int d = 0; d < D; ++d) {
-            const double dl = u - tp[-st[d]], dr = tp[st[d]] - u;
-            slope[d] = limited_slope(dl, dr, limiter);
-          }
-          if (limiter == RefineLimiter::quadratic)
-            for (int d = 0; d < D; ++d) {
-              curv[d] = tp[st[d]] - 2 * u + tp[-st[d]];
-              for (int e = d + 1; e < D; ++e)
-                mixed[d][e] =
-                    0.25 * (tp[st[d] + st[e]] - tp[st[d] - st[e]] - tp[-st[d] + st[e]] + tp[-st[d] - st[e]]);
-            }
+          interior(t.data() + t.offset(ic, c), u, slope, curv, mixed);
         } else {
           general(ic, c, u, slope, curv, mixed);
         }
