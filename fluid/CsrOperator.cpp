@@ -373,6 +373,11 @@ HYPRE_Int axpy(HYPRE_Complex alpha, void* x, void* y) {
 HYPRE_Int scale(HYPRE_Complex alpha, void* x) {
   const std::size_t n = local_size(x);
   double* __restrict xd = par_vector_data(x);
+  if (alpha == 1.0) return 0;  // as hypre_SeqVectorScale: untouched for 1, zeroed for 0
+  if (alpha == 0.0) {
+    std::fill(xd, xd + n, 0.0);
+    return 0;
+  }
   for (std::size_t i = 0; i < n; ++i) xd[i] *= alpha;
   return 0;
 }
