@@ -41,8 +41,8 @@ std::size_t linear_index(const amr::Box<D>& box, const amr::IntVect<D>& i) {
 
 // ⟨x, y⟩ over the boxes of a Struct vector (their cells, not the ghosts), box by box and row by row
 // in the lanes of amr/Reduce.h, then over the ranks. hypre's hypre_StructInnerProd sums in one chain
-// of adds, each waiting for the last: at 256² a PCG's two inner products per iteration took longer
-// than its product.
+// of adds, each waiting for the last; in lanes the uniform 256² step went from 0.43 to 0.36 µs per
+// cell (docs/performance.md, eleventh session).
 HYPRE_Real struct_inner_prod(void* xv, void* yv) {
   auto* x = static_cast<hypre_StructVector*>(xv);
   auto* y = static_cast<hypre_StructVector*>(yv);
