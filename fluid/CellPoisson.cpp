@@ -79,9 +79,9 @@ HYPRE_StructSolver create_struct_pcg() {
   hypre_PCGFunctions* f = hypre_PCGFunctionsCreate(
       hypre_StructKrylovCAlloc, hypre_StructKrylovFree, hypre_StructKrylovCommInfo,
       hypre_StructKrylovCreateVector, hypre_StructKrylovDestroyVector, hypre_StructKrylovMatvecCreate,
-      hypre_StructKrylovMatvec, hypre_StructKrylovMatvecDestroy, struct_inner_prod, hypre_StructKrylovCopyVector,
-      hypre_StructKrylovClearVector, hypre_StructKrylovScaleVector, hypre_StructKrylovAxpy,
-      hypre_StructKrylovIdentitySetup, hypre_StructKrylovIdentity);
+      hypre_StructKrylovMatvec, hypre_StructKrylovMatvecDestroy, struct_inner_prod,
+      hypre_StructKrylovCopyVector, hypre_StructKrylovClearVector, hypre_StructKrylovScaleVector,
+      hypre_StructKrylovAxpy, hypre_StructKrylovIdentitySetup, hypre_StructKrylovIdentity);
   return reinterpret_cast<HYPRE_StructSolver>(hypre_PCGCreate(f));
 }
 
