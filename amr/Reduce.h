@@ -23,12 +23,7 @@ class LaneSum {
       for (int k = 0; k < kLanes; ++k) a_[k] += x[i + k];
     for (int k = 0; i < n; ++i, ++k) a_[k] += x[i];
   }
-  void add_squares(const double* x, std::size_t n) {
-    std::size_t i = 0;
-    for (; i + kLanes <= n; i += kLanes)
-      for (int k = 0; k < kLanes; ++k) a_[k] += x[i + k] * x[i + k];
-    for (int k = 0; i < n; ++i, ++k) a_[k] += x[i] * x[i];
-  }
+  void add_squares(const double* x, std::size_t n) { add_products(x, x, n); }
   // Adds x[i] y[i], i = 0..n.
   void add_products(const double* x, const double* y, std::size_t n) {
     std::size_t i = 0;

@@ -494,9 +494,12 @@ template <int D>
 void CompositePoisson<D>::Impl::create_krylov(HYPRE_PtrToParSolverFcn pre_solve,
                                               HYPRE_PtrToParSolverFcn pre_setup) {
   using O = CompositePoissonOptions;
-  HYPRE_Solver pre = jacobi ? nullptr : fac ? reinterpret_cast<HYPRE_Solver>(this) : amg;
-  // GMRES and BiCGSTAB multiply by the matrix through our own product (CsrOperator.h).
+  // GMRES and BiCGSTAB multiply by the matrix through our own product (CsrOperator.h), and the
+  // diagonal scaling reads its diagonal.
   op = std::make_unique<CsrOperator>(parA);
+  HYPRE_Solver pre = jacobi ? reinterpret_cast<HYPRE_Solver>(op.get())
+                     : fac  ? reinterpret_cast<HYPRE_Solver>(this)
+                            : amg;
   switch (opt.krylov) {
     case O::Krylov::gmres:
       krylov = CsrOperator::create_gmres();

@@ -337,14 +337,8 @@ void CsrOperator::jacobi_update(const double* r, double* x) const {
 
 HYPRE_Int CsrOperator::diag_scale(HYPRE_Solver solver, HYPRE_ParCSRMatrix A, HYPRE_ParVector b,
                                   HYPRE_ParVector x) {
-  const CsrOperator* op = nullptr;
-  {
-    Registry& r = registry();
-    std::lock_guard<std::mutex> lock(r.mutex);
-    const auto it = r.ops.find(A);
-    if (it != r.ops.end()) op = it->second;
-  }
-  if (!op) return HYPRE_ParCSRDiagScale(solver, A, b, x);
+  const auto* op = reinterpret_cast<const CsrOperator*>(solver);
+  if (!op) return HYPRE_ParCSRDiagScale(nullptr, A, b, x);
   const double* bd = par_vector_data(b);
   double* xd = par_vector_data(x);
   const double* d = op->diag_.data();

@@ -42,9 +42,10 @@ class CsrOperator {
   double max_offdiagonal_ratio() const { return max_ratio_; }
 
   // The diagonal scaling preconditioner x = D⁻¹ b of the Krylov solvers (HYPRE_ParCSRDiagScale's
-  // arguments and bits: b_r / a_rr) as one loop over a copy of the diagonal, for the CsrOperator of
-  // A; hypre's own where A has none. hypre's read each row's first entry through the row starts, 5 %
-  // of a 2D 3-level hierarchy step's samples.
+  // arguments and bits: b_r / a_rr) as one loop over a copy of the diagonal; `solver`, the
+  // preconditioner's data given to the Krylov solver, is the CsrOperator of A (hypre's own scaling
+  // when it is null). hypre's read each row's first entry through the row starts, 5 % of a 2D 3-level
+  // hierarchy step's samples.
   static HYPRE_Int diag_scale(HYPRE_Solver solver, HYPRE_ParCSRMatrix A, HYPRE_ParVector b,
                               HYPRE_ParVector x);
 

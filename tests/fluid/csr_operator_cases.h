@@ -161,8 +161,8 @@ inline void expect_residual_from_row(int N, int k, int s1, int s2, bool asymmetr
   EXPECT_LE(comm.max(err), 1e-13);
 }
 
-// CsrOperator::diag_scale has HYPRE_ParCSRDiagScale's bits (x = b / a_rr), and falls back to it for a
-// matrix with no operator.
+// CsrOperator::diag_scale has HYPRE_ParCSRDiagScale's bits (x = b / a_rr), and falls back to it when
+// given no operator.
 inline void expect_diag_scale_is_hypres(int N, int k, int s1, int s2) {
   const Comm comm;
   TestMatrix m;
@@ -173,12 +173,12 @@ inline void expect_diag_scale_is_hypres(int N, int k, int s1, int s2) {
   std::vector<double> theirs(m.n), ours(m.n), fallback(m.n);
   HYPRE_ParCSRDiagScale(nullptr, m.parA, m.pary, m.parx);
   std::copy(local(m.parx), local(m.parx) + m.n, theirs.begin());
-  CsrOperator::diag_scale(nullptr, m.parA, m.pary, m.parx);  // no operator yet: hypre's
+  CsrOperator::diag_scale(nullptr, m.parA, m.pary, m.parx);  // no operator: hypre's
   std::copy(local(m.parx), local(m.parx) + m.n, fallback.begin());
   {
-    const CsrOperator op(m.parA);
+    CsrOperator op(m.parA);
     std::fill(local(m.parx), local(m.parx) + m.n, NAN);
-    CsrOperator::diag_scale(nullptr, m.parA, m.pary, m.parx);
+    CsrOperator::diag_scale(reinterpret_cast<HYPRE_Solver>(&op), m.parA, m.pary, m.parx);
     std::copy(local(m.parx), local(m.parx) + m.n, ours.begin());
   }
   int wrong = 0;
