@@ -7,12 +7,15 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "amr/Error.h"
+#include "drivers/Expression.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
 #include "models/BoundaryModels.h"
+#include "models/TimeFunction.h"
 
 namespace valveflow::driver {
 
@@ -38,11 +41,15 @@ constexpr Applies kApplies[] = {
     {"velocity", "velocity", ""},
     {"profile", "velocity", ""},
     {"pressure", "pressure", ""},
+    {"flow_rate", "velocity", ""},
+    {"velocity_formula", "velocity", ""},
     {"waveform", "", ""},
-    {"sine", "", ""},
     {"table", "", ""},
+    {"period", "", ""},
     {"model", "", ""},
     {"model_parameters", "", ""},
+    {"outside", "", "disc rectangle"},
+    {"wall_band", "", "disc rectangle"},
 };
 
 // Set to a value other than its default: a resolved scene.toml lists every key with its default, and
@@ -60,51 +67,43 @@ bool listed(const char* list, const std::string& word) {
   return false;
 }
 
-// A (t, value) table read from a CSV file: optional header line, `#` comments, t increasing.
-struct Table {
-  std::vector<double> t, v;
-  double operator()(double s) const {
-    if (s <= t.front()) return v.front();
-    if (s >= t.back()) return v.back();
-    const auto k = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), s) - t.begin());
-    const double a = (s - t[k - 1]) / (t[k] - t[k - 1]);
-    return (1 - a) * v[k - 1] + a * v[k];
+// The time function of face (axis, side) (models/TimeFunction.h): the formula `waveform` in t or the
+// CSV `table`, repeated every `period` when that is positive; none for the default waveform "1"
+// without a table. Every mistake is an InputError naming the key.
+std::optional<models::TimeFunction> face_time_function(const Scene& scene, int a, int s) {
+  const std::string kw = key(a, s, "waveform"), kt = key(a, s, "table"), kp = key(a, s, "period");
+  const std::string wf = scene.get_string(kw);
+  if (wf == "constant" || wf == "sine" || wf == "table")
+    throw InputError(fmt::format(
+        "{}: key '{}' is a formula in t now, not \"{}\": write the factor itself, e.g. \"1\", "
+        "\"1 + 0.5*sin(2*pi*t/0.8)\" or \"ramp(t, 0, 0.05)\", or name a CSV file with '{}'",
+        scene.where(kw), kw, wf, kt));
+  std::optional<models::TimeFunction> f;
+  if (given(scene, kt)) {
+    if (given(scene, kw))
+      throw InputError(fmt::format("{}: keys '{}' and '{}' both set; the time factor is a formula or a table",
+                                   scene.where(kt), kw, kt));
+    f = models::TimeFunction::table(scene.get_file(kt), fmt::format("{}: key '{}'", scene.where(kt), kt));
+  } else if (given(scene, kw)) {
+    auto fn = [&]() -> std::function<double(double)> {
+      if (scene.dim() == 2)
+        return [e = std::make_shared<ScalarExpression<2>>(scalar_expression<2>(scene, kw))](double t) {
+          return (*e)({0.0, 0.0}, t);
+        };
+      return [e = std::make_shared<ScalarExpression<3>>(scalar_expression<3>(scene, kw))](double t) {
+        return (*e)({0.0, 0.0, 0.0}, t);
+      };
+    }();
+    f = models::TimeFunction::formula(std::move(fn), wf);
   }
-};
-
-Table read_table(const Scene& scene, const std::string& k) {
-  const std::filesystem::path file = scene.get_file(k);
-  std::ifstream in(file);
-  if (!in || std::filesystem::is_directory(file))
-    throw InputError(
-        fmt::format("{}: key '{}': cannot read the waveform table '{}' (a CSV file of t,value "
-                    "rows; a relative path is taken from the scene file's folder)",
-                    scene.where(k), k, file.string()));
-  Table tab;
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::stringstream ss(line);
-    double t = 0, v = 0;
-    std::string rest;
-    if (!(ss >> t >> v) || (ss >> rest)) {
-      if (tab.t.empty() && n == 1) continue;  // a header
-      throw InputError(fmt::format("{}: key '{}': line {} of '{}' must be two numbers t,value, got '{}'",
-                                   scene.where(k), k, n, file.string(), line));
-    }
-    if (!tab.t.empty() && !(t > tab.t.back()))
-      throw InputError(fmt::format("{}: key '{}': line {} of '{}': t = {} must exceed the previous t = {}",
-                                   scene.where(k), k, n, file.string(), t, tab.t.back()));
-    tab.t.push_back(t);
-    tab.v.push_back(v);
+  const double period = scene.get_double(kp);
+  if (period > 0) {
+    if (!f)
+      throw InputError(fmt::format("{}: key '{}' repeats the time factor, but '{}' and '{}' give none",
+                                   scene.where(kp), kp, kw, kt));
+    f = f->periodic(period);
   }
-  if (tab.t.empty())
-    throw InputError(fmt::format("{}: key '{}': the waveform table '{}' holds no t,value rows",
-                                 scene.where(k), k, file.string()));
-  return tab;
+  return f;
 }
 
 // The tangential coordinates of key k (dim − 1 entries) placed into a D-array around `axis`.
@@ -149,7 +148,7 @@ models::BoundaryModelInfo check_model(const Scene& scene, int a, int s, const st
   if (m.check)
     if (const std::string why = m.check(p); !why.empty())
       throw InputError(fmt::format("{}: key '{}': {}", scene.where(kp), kp, why));
-  for (const char* leaf : {"waveform", "pressure", "velocity"})
+  for (const char* leaf : {"waveform", "table", "period", "pressure", "velocity", "velocity_formula"})
     if (given(scene, key(a, s, leaf)))
       throw InputError(fmt::format("{}: key '{}': the model '{}' of this face gives its {}; drop '{}'",
                                    scene.where(key(a, s, leaf)), key(a, s, leaf), name,
@@ -194,23 +193,28 @@ void check_keys(const Scene& scene, bool takes_boundary) {
         throw InputError(fmt::format("{}: key '{}': face {} does not exist in {}D",
                                      scene.where(key(a, s, "kind")), key(a, s, "kind"), face_name(a, s), D));
       if (a >= D || kind == "wall") continue;
-      const std::string wf = scene.get_string(key(a, s, "waveform"));
-      if (wf == "table" && !given(scene, key(a, s, "table")))
-        throw InputError(fmt::format("{}: key '{}' is \"table\" but '{}' names no CSV file",
-                                     scene.where(key(a, s, "waveform")), key(a, s, "waveform"),
-                                     key(a, s, "table")));
-      if (wf != "table" && given(scene, key(a, s, "table")))
-        throw InputError(fmt::format("{}: key '{}' applies only to waveform \"table\"",
-                                     scene.where(key(a, s, "table")), key(a, s, "table")));
-      if (wf != "sine" && given(scene, key(a, s, "sine")))
-        throw InputError(fmt::format("{}: key '{}' applies only to waveform \"sine\"",
-                                     scene.where(key(a, s, "sine")), key(a, s, "sine")));
-      if (wf == "table") read_table(scene, key(a, s, "table"));
-      if (wf == "sine") {
-        const auto& sn = scene.get_doubles(key(a, s, "sine"));
-        if (sn.size() != 3 || !(sn[2] > 0))
-          throw InputError(fmt::format("{}: key '{}' must be [mean, amplitude, period] with period > 0",
-                                       scene.where(key(a, s, "sine")), key(a, s, "sine")));
+      face_time_function(scene, a, s);
+      if (kind == "velocity") {
+        std::vector<std::string> set;
+        for (const char* leaf : {"speed", "velocity", "flow_rate", "velocity_formula"})
+          if (given(scene, key(a, s, leaf))) set.push_back(key(a, s, leaf));
+        if (set.size() > 1)
+          throw InputError(fmt::format(
+              "{}: keys '{}' and '{}' both set; give one of speed (the normal inflow speed), velocity (the "
+              "vector), flow_rate (the volume per time) and velocity_formula (formulas in x and t)",
+              scene.where(set[1]), set[0], set[1]));
+        if (given(scene, key(a, s, "velocity_formula"))) {
+          for (const char* leaf : {"waveform", "table", "profile"})
+            if (given(scene, key(a, s, leaf)))
+              throw InputError(fmt::format(
+                  "{}: key '{}' does not apply with '{}' (the formulas give the velocity and its time "
+                  "dependence)",
+                  scene.where(key(a, s, leaf)), key(a, s, leaf), key(a, s, "velocity_formula")));
+          if (D == 2)
+            vector_expression<2>(scene, key(a, s, "velocity_formula"));
+          else
+            vector_expression<3>(scene, key(a, s, "velocity_formula"));
+        }
       }
       if (kind == "velocity" && given(scene, key(a, s, "speed")) && given(scene, key(a, s, "velocity")))
         throw InputError(
@@ -227,6 +231,11 @@ void check_keys(const Scene& scene, bool takes_boundary) {
         throw InputError(fmt::format("{}: key '{}' is given but '{}' names no model",
                                      scene.where(key(a, s, "model_parameters")),
                                      key(a, s, "model_parameters"), key(a, s, "model")));
+      if (given(scene, key(a, s, "wall_band")) && scene.get_string(key(a, s, "outside")) != "pressure")
+        throw InputError(fmt::format("{}: key '{}' applies only with {} = \"pressure\" (a wall surrounds the "
+                                     "region already)",
+                                     scene.where(key(a, s, "wall_band")), key(a, s, "wall_band"),
+                                     key(a, s, "outside")));
       const std::string region = scene.get_string(key(a, s, "region"));
       if (region == "disc") {
         tangential<D>(scene, key(a, s, "center"), a);
@@ -282,16 +291,24 @@ std::vector<KeyDecl> boundary_keys() {
       keys.push_back(double_key(k("pressure"), 0.0, "dyn/cm^2",
                                 "pressure: the prescribed pressure (normal "
                                 "traction −p, zero tangential velocity)"));
-      keys.push_back(string_key(k("waveform"), "constant",
-                                "time factor of the speed, velocity or pressure: 1, a sine, or a CSV table")
-                         .one_of({"constant", "sine", "table"}));
-      keys.push_back(
-          doubles_key(k("sine"), {1.0, 0.0, 1.0}, "-, -, s",
-                      "waveform sine: [mean, amplitude, period] of mean + amplitude·sin(2πt/period)"));
+      keys.push_back(double_key(k("flow_rate"), 0.0, "cm^3/s (2D: cm^2/s)",
+                                "velocity: the volume per time into the domain, instead of `speed`: the "
+                                "profile scaled so that its flux over the region's faces is flow_rate × the "
+                                "time factor"));
+      keys.push_back(strings_key(k("velocity_formula"), {},
+                                 "velocity: dim formulas in x, y, z, t (cm/s) of the velocity on the "
+                                 "region, instead of `speed` (no waveform, table or profile with it)"));
+      keys.push_back(string_key(k("waveform"), "1",
+                                "time factor of the speed, velocity, flow rate or pressure: a formula in t "
+                                "(see *Formulas*), e.g. \"ramp(t, 0, 0.05)\" or \"1 + 0.2*sin(2*pi*t)\""));
       keys.push_back(string_key(k("table"), "",
-                                "waveform table: CSV file of t,value rows (linear in between, end values "
-                                "held), relative to the scene file")
+                                "time factor from a CSV file of t,value rows (linear in between, end values "
+                                "held), relative to the scene file, instead of `waveform`")
                          .file_path());
+      keys.push_back(double_key(k("period"), 0.0, "s",
+                                "repeat the time factor (waveform or table) every period: f(mod(t, period)); "
+                                "0: no repeat")
+                         .in(Range::at_least(0)));
       keys.push_back(
           string_key(k("model"), "",
                      "a reduced model that gives the region's pressure (pressure) or the factor of "
@@ -299,6 +316,14 @@ std::vector<KeyDecl> boundary_keys() {
                      "resistance, or one registered in C++ (see *Boundary models*); empty: none"));
       keys.push_back(doubles_key(k("model_parameters"), {}, "-",
                                  "the model's parameters, in the order *Boundary models* gives them"));
+      keys.push_back(string_key(k("outside"), "wall",
+                                "what the face is outside its disc or rectangle: a no-slip wall, or zero "
+                                "pressure (traction-free: the fluid around a vessel, paper §4.2)")
+                         .one_of({"wall", "pressure"}));
+      keys.push_back(double_key(k("wall_band"), 0.0, "cm",
+                                "with outside = \"pressure\": a no-slip band this wide around the region "
+                                "(the vessel's end)")
+                         .in(Range::at_least(0)));
     }
   keys.push_back(int_key("boundary.fringe_width", 0, "cells",
                          "cells next to prescribed-velocity sides forced towards the boundary velocity "
@@ -308,17 +333,9 @@ std::vector<KeyDecl> boundary_keys() {
 }
 
 std::function<double(double)> face_waveform(const Scene& scene, int axis, int side) {
-  const std::string wf = scene.get_string(key(axis, side, "waveform"));
-  if (wf == "sine") {
-    const auto& sn = scene.get_doubles(key(axis, side, "sine"));
-    const double mean = sn[0], amp = sn[1], period = sn[2];
-    return [=](double t) { return mean + amp * std::sin(2 * M_PI * t / period); };
-  }
-  if (wf == "table") {
-    auto tab = std::make_shared<Table>(read_table(scene, key(axis, side, "table")));
-    return [tab](double t) { return (*tab)(t); };
-  }
-  return {};
+  auto f = face_time_function(scene, axis, side);
+  if (!f) return {};
+  return [f = std::move(*f)](double t) { return f(t); };
 }
 
 void validate_boundary_keys(const Scene& scene, bool takes_boundary) {
@@ -368,7 +385,18 @@ fluid::VelocityBoundary<D> scene_boundary(const Scene& scene, const amr::Geometr
         r.kind = BoundaryKind::velocity;
         r.parabolic = scene.get_string(key(a, s, "profile")) == "parabolic";
         const auto& vel = scene.get_doubles(key(a, s, "velocity"));
-        if (!vel.empty()) {
+        if (given(scene, key(a, s, "velocity_formula"))) {
+          r.velocity = [e = vector_expression<D>(scene, key(a, s, "velocity_formula"))](
+                           const std::array<double, D>& x, int c, double t) { return e(x, c, t); };
+        } else if (given(scene, key(a, s, "flow_rate"))) {
+          const double q = scene.get_double(key(a, s, "flow_rate"));
+          const double area = bc.profile_integral(a, s, r.shape, r.parabolic);
+          if (!(area > 0))
+            throw InputError(fmt::format("{}: key '{}': the region holds no boundary face of the grid, so no "
+                                         "profile can carry a flow rate",
+                                         scene.where(key(a, s, "flow_rate")), key(a, s, "flow_rate")));
+          r.speed = q / area;
+        } else if (!vel.empty()) {
           std::array<double, D> v{};
           for (int d = 0; d < D; ++d) v[d] = vel[d];
           const Shape shape = r.shape;
@@ -378,6 +406,26 @@ fluid::VelocityBoundary<D> scene_boundary(const Scene& scene, const amr::Geometr
           };
         } else {
           r.speed = scene.get_double(key(a, s, "speed"));
+        }
+      }
+      if (scene.get_string(key(a, s, "outside")) == "pressure") {
+        // Regions added later win: zero pressure over the face, the wall band, then the region.
+        fluid::BoundaryRegion<D> rest;
+        rest.kind = BoundaryKind::traction;
+        rest.key = fmt::format("{}: key '{}'", scene.where(key(a, s, "outside")), key(a, s, "outside"));
+        bc.add(a, s, rest);
+        if (const double w = scene.get_double(key(a, s, "wall_band")); w > 0) {
+          fluid::BoundaryRegion<D> band;
+          band.kind = BoundaryKind::wall;
+          band.key = fmt::format("{}: key '{}'", scene.where(key(a, s, "wall_band")), key(a, s, "wall_band"));
+          band.shape = r.shape;
+          band.shape.radius += w;
+          for (int d = 0; d < D; ++d) {
+            if (d == a || band.shape.kind != Shape::Kind::rectangle) continue;
+            band.shape.lo[d] = std::max(band.shape.lo[d] - w, geom.prob_lo[d]);
+            band.shape.hi[d] = std::min(band.shape.hi[d] + w, geom.prob_hi[d]);
+          }
+          bc.add(a, s, band);
         }
       }
       bc.add(a, s, std::move(r));

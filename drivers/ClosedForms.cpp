@@ -40,7 +40,7 @@ bool whole_pressure_duct(const Scene& scene) {
       const std::string f = "boundary." + face_name(a, s);
       const std::string kind = scene.get_string(f + ".kind");
       if (a == 0 && (kind != "pressure" || scene.get_string(f + ".region") != "whole" ||
-                     scene.get_string(f + ".waveform") != "constant"))
+                     scene.get_string(f + ".waveform") != "1" || !scene.get_string(f + ".table").empty()))
         return false;
       if (a > 0 && kind != "wall") return false;
     }

@@ -9,6 +9,8 @@
 #include <muParser.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "amr/Error.h"
@@ -20,7 +22,38 @@ namespace valveflow::driver {
 namespace {
 
 const std::vector<std::string> kAllVariables = {"x", "y", "z", "t"};
-const std::vector<std::string> kBuiltinConstants = {"pi", "_pi", "_e"};
+const std::vector<std::string> kBuiltinConstants = {"pi", "_pi", "_e", "mmHg"};
+
+// 1 mmHg in dyn/cm² (cgs, the units of every key): 133.3224 Pa.
+constexpr double kMmHg = 1333.224;
+
+// The functions of the time functions of a scene (docs/scenes.md, "Formulas"), beyond muParser's own.
+double f_ramp(double t, double t0, double t1) {  // 0 before t0, 1 after t1, linear between
+  if (t1 <= t0) return t >= t1 ? 1.0 : 0.0;
+  return std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
+}
+double f_smooth_ramp(double t, double t0, double t1) {  // the same with a continuous slope
+  return 0.5 * (1.0 - std::cos(std::numbers::pi * f_ramp(t, t0, t1)));
+}
+double f_pulse(double t, double t0, double t1) {  // sin² bump: 0 outside [t0, t1], 1 at its middle
+  if (!(t > t0 && t < t1)) return 0.0;
+  const double s = std::sin(std::numbers::pi * (t - t0) / (t1 - t0));
+  return s * s;
+}
+double f_mod(double a, double b) {  // a − b·floor(a/b): in [0, b) for b > 0
+  if (b == 0) return std::numeric_limits<double>::quiet_NaN();
+  const double r = a - b * std::floor(a / b);
+  return r >= b ? 0.0 : r;
+}
+double f_clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
+
+void define_scene_functions(mu::Parser& p) {
+  p.DefineFun("ramp", f_ramp);
+  p.DefineFun("smooth_ramp", f_smooth_ramp);
+  p.DefineFun("pulse", f_pulse);
+  p.DefineFun("mod", f_mod);
+  p.DefineFun("clamp", f_clamp);
+}
 
 bool is_name_char(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
@@ -62,7 +95,8 @@ bool followed_by_paren(const std::string& s, std::size_t pos) {
 
 const std::vector<std::string>& expression_functions() {
   static const std::vector<std::string> names = [] {
-    const mu::Parser parser;  // named: GetFunDef() returns a reference into it
+    mu::Parser parser;  // named: GetFunDef() returns a reference into it
+    define_scene_functions(parser);
     std::vector<std::string> n;
     for (const auto& [name, callback] : parser.GetFunDef()) n.push_back(name);
     return n;
@@ -80,7 +114,7 @@ std::string constant_name_problem(std::string_view name) {
     return fmt::format("'{}' would shadow the variable {} of the formulas (x, y, z, t); choose another name",
                        name, name);
   if (contains(kBuiltinConstants, name))
-    return fmt::format("'{}' would shadow the built-in constant {} (pi, _pi, _e); choose another name", name,
+    return fmt::format("'{}' would shadow the built-in constant {} (pi, _pi, _e, mmHg); choose another name", name,
                        name);
   if (contains(expression_functions(), name))
     return fmt::format("'{}' would shadow the function {}(); choose another name", name, name);
@@ -116,6 +150,8 @@ ScalarExpression<D>::ScalarExpression(std::string text, std::map<std::string, do
     // muParser 2.3.3 defines _pi as 3.141592653589 (12 decimals, 2.6e-13 off): both get the double nearest π.
     p.DefineConst("pi", std::numbers::pi);
     p.DefineConst("_pi", std::numbers::pi);
+    p.DefineConst("mmHg", kMmHg);
+    define_scene_functions(p);
     for (const auto& [name, value] : constants_) p.DefineConst(name, value);
   } catch (const mu::ParserError& e) {
     fail(fmt::format("cannot set up the formula \"{}\": {}", text_, e.GetMsg()));

@@ -382,14 +382,17 @@ std::string keys_markdown() {
       "The `[boundary.x_lo]` … `[boundary.z_hi]` tables give each domain face one region (the whole\n"
       "face, a disc or a rectangle, in the face's tangential coordinates in increasing axis order) of\n"
       "prescribed velocity or pressure, with a no-slip wall around it; a face left out is a wall. Only\n"
-      "the scene kinds that say so read them. For example, a parabolic inflow of peak 10 cm/s through\n"
-      "a disc on x = lo, modulated by a measured waveform, and a sinusoidal pressure on a disc at x = hi:\n\n"
+      "the scene kinds that say so read them. Each datum (speed, velocity, flow rate, pressure) is a\n"
+      "number times a time factor: the formula `waveform` in t or a CSV `table` of t,value rows,\n"
+      "repeated every `period` when that is positive. For example, a parabolic inflow of 80 cm^3/s\n"
+      "through a disc on x = lo, modulated by a measured waveform that repeats every 0.75 s, and a\n"
+      "pressure on a disc at x = hi that rises to 100 dyn/cm^2 over 0.05 s and then oscillates:\n\n"
       "```toml\n[boundary.x_lo]\nkind = \"velocity\"\nregion = \"disc\"\ncenter = [0.5, 0.5]\n"
-      "radius = 0.3\nspeed = 10.0\nprofile = \"parabolic\"\nwaveform = \"table\"\n"
-      "table = \"inflow.csv\"   # rows t,value\n\n[boundary.x_hi]\nkind = \"pressure\"\n"
-      "region = \"disc\"\ncenter = [0.5, 0.5]\nradius = 0.3\npressure = 100.0\nwaveform = \"sine\"\n"
-      "sine = [1.0, 0.2, 0.8]   # mean, amplitude, period\n```\n\n"
-      "`valveflow run` writes the resolved scene (every key, defaults filled) to `DIR/scene.toml`.\n";
+      "radius = 0.3\nflow_rate = 80.0\nprofile = \"parabolic\"\n"
+      "table = \"inflow.csv\"   # rows t,value\nperiod = 0.75\n\n[boundary.x_hi]\nkind = \"pressure\"\n"
+      "region = \"disc\"\ncenter = [0.5, 0.5]\nradius = 0.3\npressure = 100.0\n"
+      "waveform = \"ramp(t, 0, 0.05)*(1 + 0.2*sin(2*pi*t/0.8))\"\n```\n\n"
+"`valveflow run` writes the resolved scene (every key, defaults filled) to `DIR/scene.toml`.\n";
   std::vector<std::string> tables;
   for (const auto& k : scene_keys())
     if (k.kind.empty() && std::find(tables.begin(), tables.end(), k.table()) == tables.end())
@@ -407,7 +410,7 @@ std::string keys_markdown() {
       "defines one; the names are the scene's own, declared nowhere else, and `--set constants.NAME=VALUE`\n"
       "sets one or adds a new one. A name starts with a letter or `_` and holds only letters, digits and\n"
       "`_`; it may not be a variable of the formulas (`x`, `y`, `z`, `t`), a built-in constant (`pi`,\n"
-      "`_pi`, `_e`) or a function. In a scene of kind `fluid` every formula also has the fluid's own\n"
+      "`_pi`, `_e`, `mmHg` = 1333.224 dyn/cm², so that `120*mmHg` is a pressure in cgs) or a function. In a scene of kind `fluid` every formula also has the fluid's own\n"
       "`rho` (fluid.rho), `mu` (fluid.mu) and `nu` (mu/rho) and the box's sides `Lx`, `Ly` (and `Lz` in\n"
       "3D; domain.hi − domain.lo), so that `--set fluid.mu=...` or `--set domain.hi=...` changes an exact\n"
       "solution with the flow; the [constants] of a fluid scene may not name them.\n\n"
@@ -418,7 +421,12 @@ std::string keys_markdown() {
       "`-(k^2)`), comparisons `< <= > >= == !=`, `&&`, `||`, `c ? a : b`, and the functions\n\n"
       "`{}`\n\n"
       "(`log` and `ln` are the natural logarithm, `rint` rounds halves up, `min`, `max`, `sum` and `avg`\n"
-      "take any number of arguments). An unknown name or a syntax error in a formula is an input error\n"
+      "take any number of arguments). Five are the scene's own, for time functions: `ramp(t, t0, t1)` is 0\n"
+      "before t0, 1 after t1 and linear between; `smooth_ramp(t, t0, t1)` the same with a continuous slope\n"
+      "(½(1 − cos π·ramp)); `pulse(t, t0, t1)` the bump sin²(π(t − t0)/(t1 − t0)) on [t0, t1], 0 outside;\n"
+      "`mod(a, b)` is a − b·floor(a/b), in [0, b) (so `f(mod(t, 0.8))` repeats every 0.8 s); `clamp(v, lo,\n"
+      "hi)`. A ventricular pressure of 120 mmHg for 0.2 s between 0.1 s ramps, every 0.8 s, is\n"
+      "`\"120*mmHg*(ramp(mod(t,0.8),0,0.1) - ramp(mod(t,0.8),0.3,0.4))\"`. An unknown name or a syntax error in a formula is an input error\n"
       "naming the key.\n",
       fmt::join(expression_functions(), "`, `"));
   md +=

@@ -4,13 +4,14 @@
 // a pressure source with a valve model. A region gets one through BoundaryRegion::model; the
 // integrator (INSHierarchyIntegrator) measures the flux and advances it, and checkpoints its state.
 //
-// Coupling (NUMERICS §5.1): explicit and lagged by one step. During the step from t^n to t^{n+1} the
+// Coupling (docs/numerics.md §5.1): explicit and lagged by one step. During the step from t^n to t^{n+1} the
 // model answers value(t) for the times the step asks (t^{n−½}, t^{n+½}, t^{n+1}) from its state after
 // the previous step; then advance(t^{n+1}, Δt, Q^{n+1}) with the flux just computed. A model may keep
 // the values it gave and interpolate in them for times before its last advance.
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace valveflow::fluid {
@@ -27,6 +28,9 @@ class BoundaryModel {
   // state() gave (InputError when its size is not the model's).
   virtual std::vector<double> state() const = 0;
   virtual void set_state(const std::vector<double>& s) = 0;
+  // Named quantities of its state for the time series (a Windkessel's capacitor pressure, a source's
+  // ejected volume), as (name, value); the names must not change during a run. None by default.
+  virtual std::vector<std::pair<std::string, double>> records() const { return {}; }
 };
 
 }  // namespace valveflow::fluid

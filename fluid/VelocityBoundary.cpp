@@ -179,6 +179,16 @@ double VelocityBoundary<D>::net_outflow(double t) const {
 }
 
 template <int D>
+double VelocityBoundary<D>::profile_integral(int axis, int side, const RegionShape<D>& shape,
+                                             bool parabolic) const {
+  double q = 0;
+  for_each_side_face([&](int a, int s, const std::array<double, D>& x, double dA) {
+    if (a == axis && s == side && shape.contains(x, a)) q += (parabolic ? shape.parabola(x, a) : 1.0) * dA;
+  });
+  return q;
+}
+
+template <int D>
 ScalarBc<D> VelocityBoundary<D>::velocity_bc(int c) const {
   return [this, c](int axis, int side, const std::array<double, D>& x, double t) -> FaceBc {
     if (kind(axis, side, x) == BoundaryKind::traction && c == axis) return {BcType::neumann, 0.0};

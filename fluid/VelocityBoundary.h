@@ -4,10 +4,10 @@
 // fluid has either
 //   a prescribed velocity  u = u_b(x, t)            (profile × waveform, or an exact-solution callback)
 //   a prescribed pressure  −n·σ·n = p_b(x, t), u_τ = 0 (normal traction −p_b, zero tangential velocity)
-// From it come the scalar conditions of the Navier–Stokes step (NUMERICS §9):
+// From it come the scalar conditions of the Navier–Stokes step (docs/numerics.md §9):
 //   velocity component c   Dirichlet u_b·e_c on wall and velocity faces and for the tangential
 //                          components on traction faces; on a traction face the normal component gets
-//                          ∂u_n/∂n = −∂u_τ/∂τ (divergence-free, §9.1), which is 0 because u_τ ≡ 0 there;
+//                          ∂u_n/∂n = −∂u_τ/∂τ (divergence-free, §9.2), which is 0 because u_τ ≡ 0 there;
 //   projection φ, pressure Neumann 0 on wall and velocity faces, Dirichlet (the pressure datum, or its
 //                          increment) on traction faces (§9.1, §9.2 with ∂u_n/∂n = 0 on the face).
 #pragma once
@@ -81,6 +81,10 @@ class VelocityBoundary {
   double pressure(int axis, int side, const std::array<double, D>& x, double t) const;
   // ∫ u_b·n_out dA over all non-periodic sides at time t (midpoint rule on the cell faces).
   double net_outflow(double t) const;
+  // ∫ profile dA over the cell faces of side (axis, side) that `shape` contains (midpoint rule): the
+  // inflow through a region of that shape per unit `speed` — the factor that turns a prescribed flow
+  // rate into a speed (drivers/BoundaryKeys.cpp, `flow_rate`).
+  double profile_integral(int axis, int side, const RegionShape<D>& shape, bool parabolic) const;
   // The region that decides the face at x of side (axis, side): the last added that contains x, or
   // none (a wall).
   const BoundaryRegion<D>* region(int axis, int side, const std::array<double, D>& x) const;

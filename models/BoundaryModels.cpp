@@ -2,6 +2,7 @@
 
 #include "amr/Error.h"
 #include "amr/Registry.h"
+#include "models/Circulation.h"
 
 namespace valveflow::models {
 
@@ -28,8 +29,44 @@ BoundaryModelInfo resistance_info() {
   return m;
 }
 
+BoundaryModelInfo windkessel3_info() {
+  BoundaryModelInfo m;
+  m.name = "windkessel3";
+  m.doc =
+      "the three-element Windkessel C dP_Wk/dt = Q − P_Wk/R_p, p = P_Wk + R_c·Q at an outlet (trapezoidal "
+      "rule, lagged by one step); with ramp_end > ramp_start p rises linearly from 0 to P_Wk0 between them "
+      "(pre-pressurization) and the Windkessel starts after";
+  m.parameters = {"R_c (dyn s/cm^5)", "R_p (dyn s/cm^5)", "C (cm^5/dyn)",
+                  "P_Wk0 (dyn/cm^2)", "ramp_start (s)",   "ramp_end (s)"};
+  m.regions = "pressure";
+  m.check = windkessel3_problem;
+  m.make = [](const std::vector<double>& p) {
+    return std::make_shared<Windkessel3>(Windkessel3::Parameters{p[0], p[1], p[2], p[3], p[4], p[5]});
+  };
+  return m;
+}
+
+BoundaryModelInfo ventricle_info() {
+  BoundaryModelInfo m;
+  m.name = "ventricle";
+  m.doc =
+      "a ventricular pressure: P_max·(0 → 1 over t_rise, 1 for t_hold, 1 → 0 over t_fall), 0 before "
+      "start, repeated every period from start (period 0: once); records the volume it ejects";
+  m.parameters = {"P_max (dyn/cm^2)", "t_rise (s)", "t_hold (s)", "t_fall (s)", "period (s)", "start (s)"};
+  m.regions = "pressure";
+  m.check = ventricle_problem;
+  m.make = [](const std::vector<double>& p) {
+    return std::make_shared<PressureSource>(PressureSource::Parameters{p[0], p[1], p[2], p[3], p[4], p[5]});
+  };
+  return m;
+}
+
 Registry<BoundaryModelInfo>& registry() {
-  static Registry<BoundaryModelInfo> r([](auto& m) { m["resistance"] = resistance_info(); });
+  static Registry<BoundaryModelInfo> r([](auto& m) {
+    m["resistance"] = resistance_info();
+    m["windkessel3"] = windkessel3_info();
+    m["ventricle"] = ventricle_info();
+  });
   return r;
 }
 

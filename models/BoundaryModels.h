@@ -4,7 +4,9 @@
 // its parameters (names with units, for the docs and the messages), a check of their values and a
 // factory; register_boundary_model adds one of one's own (docs/extending.md). The registry is filled on
 // first use with the models of this directory:
-//   resistance  p = R·Q, the pressure of an outlet proportional to its outflow (one parameter R).
+//   resistance   p = R·Q, the pressure of an outlet proportional to its outflow (one parameter R);
+//   windkessel3  the three-element Windkessel with a pre-pressurization ramp (models/Circulation.h);
+//   ventricle    a ventricular pressure of ramps, repeated every beat (models/Circulation.h).
 #pragma once
 
 #include <functional>
@@ -17,7 +19,7 @@
 namespace valveflow::models {
 
 // p = R·Q: the pressure of a traction region proportional to the outflow through it, lagged by one step
-// (NUMERICS §5.1): value(t) is R times the flux of the last advance, p0 before the first.
+// (docs/numerics.md §5.1): value(t) is R times the flux of the last advance, p0 before the first.
 class ResistanceModel : public fluid::BoundaryModel {
  public:
   explicit ResistanceModel(double R, double p0 = 0.0) : R_(R), p_(p0) {}

@@ -157,7 +157,7 @@ TEST(Expression, UnknownVariableIsFoundAtConstructionWithASuggestion) {
   // Nothing close: the list of what there is.
   expect_names(
       error_of<2>("viscosity*x", kTG),
-      {"unknown variable 'viscosity'", "the variables are x, y, t and the constants pi, _pi, _e, k, nu"});
+      {"unknown variable 'viscosity'", "the variables are x, y, t and the constants pi, _pi, _e, mmHg, k, nu"});
 }
 
 TEST(Expression, UnknownFunctionIsNamedWithASuggestion) {
