@@ -23,6 +23,7 @@
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
 #include "drivers/StructureModule.h"
+#include "drivers/ValveRecords.h"
 #include "fluid/FlowErrors.h"
 #include "fluid/StepExtensions.h"
 
@@ -62,22 +63,27 @@ FluidExtras model_records(const VelocityBoundary<D>& bc, INSHierarchyIntegrator<
   struct Face {
     int axis, side;
     std::shared_ptr<BoundaryModel> model;
+    const BoundaryRegion<D>* region;  // in bc
   };
   std::vector<Face> faces;
   FluidExtras x;
   bc.for_each_region([&](int a, int s, const BoundaryRegion<D>& r) {
     if (!r.model) return;
-    faces.push_back({a, s, r.model});
+    faces.push_back({a, s, r.model, &r});
     x.columns.push_back(face_name(a, s) + "_model_value");
     x.columns.push_back(face_name(a, s) + "_model_outflow");
+    for (const auto& [name, value] : r.model->records()) x.columns.push_back(face_name(a, s) + "_model_" + name);
   });
   if (faces.empty()) return {};
-  x.values = [faces, &ins] {
+  x.values = [faces, &ins, &bc] {
     std::vector<double> v;
     for (const Face& f : faces) {
       v.push_back(f.model->value(ins.time()));
-      const double q = ins.boundary_flux(f.axis, f.side);
+      // Through the faces the region decides (the face may have other regions: `outside`).
+      const double q = ins.boundary_flux(
+          f.axis, f.side, [&](const std::array<double, D>& at) { return bc.region(f.axis, f.side, at) == f.region; });
       v.push_back(f.side == 1 ? q : -q);
+      for (const auto& [name, value] : f.model->records()) v.push_back(value);
     }
     return v;
   };
@@ -160,9 +166,11 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   std::int64_t step = 0;
   double t = 0;
   // The immersed structure joins before the levels are made (its tags make them, its state restarts).
-  const FluidExtras extras =
+  FluidExtras extras =
       merge_extras(has_structure(scene) ? attach_structure<D>(scene, ctx, *ins, S.finest_dx) : FluidExtras{},
                    merge_extras(flux_planes<D>(scene, *ins), model_records<D>(bc, *ins)));
+  // The valve's records read the structures' stretch columns (drivers/ValveRecords.h).
+  if (has_valve(scene)) extras = valve_records<D>(scene, ctx, *ins, std::move(extras));
   // A Courant-chosen Δt is lowered to the structures' stable estimate (a time.dt above it was
   // refused by validate_structure, unless structure.dt_check = "allow").
   if (dt > extras.dt_max) {
@@ -224,6 +232,7 @@ void validate_fluid(const Scene& scene) {
   validate_fluid_scene(scene);
   validate_structure(scene);
   validate_flux_planes(scene);
+  validate_valve(scene);
   auto check = [&](auto dim) {
     constexpr int D = decltype(dim)::value;
     vector_expression<D>(scene, "flow.u");
@@ -345,6 +354,7 @@ RunnerInfo fluid_runner() {
   };
   r.keys.push_back(flux_planes_key());
   for (KeyDecl& k : structure_keys()) r.keys.push_back(std::move(k));
+  for (KeyDecl& k : valve_keys()) r.keys.push_back(std::move(k));
   r.validate = validate_fluid;
   r.probe_fields = fluid_probe_fields();
   r.boundary_keys = true;

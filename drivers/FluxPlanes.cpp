@@ -18,47 +18,39 @@ KeyDecl flux_planes_key() {
       "[0, 0.5, 0.0, 0.25] for x = 0.5, 0 ≤ y ≤ 0.25");
 }
 
-namespace {
-
-struct Plane {
-  int axis = 0;
-  double at = 0;
-  std::vector<double> lo, hi;  // tangential axes in increasing order
-};
-
-std::vector<Plane> planes(const Scene& scene) {
+std::vector<FluxPlane> parse_flux_planes(const Scene& scene, const std::string& key) {
   const int D = scene.dim();
-  const auto& v = scene.get_doubles("flow.flux_planes");
+  const auto& v = scene.get_doubles(key);
   const std::size_t per = 2 + 2 * static_cast<std::size_t>(D - 1);
-  const std::string where = scene.where("flow.flux_planes");
+  const std::string where = scene.where(key);
   if (v.size() % per != 0)
     throw InputError(
-        fmt::format("{}: flow.flux_planes holds {} numbers per region (axis, position, {} lower "
+        fmt::format("{}: {} holds {} numbers per region (axis, position, {} lower "
                     "and {} upper tangential coordinates), got {} numbers",
-                    where, per, D - 1, D - 1, v.size()));
+                    where, key, per, D - 1, D - 1, v.size()));
   const auto& lo = scene.get_doubles("domain.lo");
   const auto& hi = scene.get_doubles("domain.hi");
-  std::vector<Plane> out;
+  std::vector<FluxPlane> out;
   for (std::size_t r = 0; r < v.size(); r += per) {
-    Plane p;
+    FluxPlane p;
     const double a = v[r];
     if (a != std::round(a) || a < 0 || a >= D)
       throw InputError(
-          fmt::format("{}: flux plane {} has axis {}; it must be 0 … {}", where, r / per, a, D - 1));
+          fmt::format("{}: {}: region {} has axis {}; it must be 0 … {}", where, key, r / per, a, D - 1));
     p.axis = static_cast<int>(a);
     p.at = v[r + 1];
     if (p.at < lo[p.axis] || p.at > hi[p.axis])
-      throw InputError(fmt::format("{}: flux plane {} lies at {} = {}, outside the domain [{}, {}]", where,
-                                   r / per, "xyz"[p.axis], p.at, lo[p.axis], hi[p.axis]));
+      throw InputError(fmt::format("{}: {}: region {} lies at {} = {}, outside the domain [{}, {}]", where,
+                                   key, r / per, "xyz"[p.axis], p.at, lo[p.axis], hi[p.axis]));
     int t = 0;
     for (int d = 0; d < D; ++d) {
       if (d == p.axis) continue;
       const double l = v[r + 2 + t], h = v[r + 2 + (D - 1) + t];
       if (!(h > l) || l < lo[d] || h > hi[d])
         throw InputError(
-            fmt::format("{}: flux plane {} spans [{}, {}] along {}; it must be a non-empty interval "
+            fmt::format("{}: {}: region {} spans [{}, {}] along {}; it must be a non-empty interval "
                         "inside the domain [{}, {}]",
-                        where, r / per, l, h, "xyz"[d], lo[d], hi[d]));
+                        where, key, r / per, l, h, "xyz"[d], lo[d], hi[d]));
       p.lo.push_back(l);
       p.hi.push_back(h);
       ++t;
@@ -68,15 +60,11 @@ std::vector<Plane> planes(const Scene& scene) {
   return out;
 }
 
-}  // namespace
-
-void validate_flux_planes(const Scene& scene) { planes(scene); }
+void validate_flux_planes(const Scene& scene) { parse_flux_planes(scene, "flow.flux_planes"); }
 
 template <int D>
-FluidExtras flux_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<D>& ins) {
-  FluidExtras e;
-  const std::vector<Plane> ps = planes(scene);
-  if (ps.empty()) return e;
+std::function<std::vector<double>()> plane_fluxes(const std::vector<FluxPlane>& ps,
+                                                  const fluid::INSHierarchyIntegrator<D>& ins) {
   // Sample points and their area weights, plane after plane.
   struct Samples {
     std::vector<std::array<double, D>> x;
@@ -87,8 +75,7 @@ FluidExtras flux_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<
   const auto& h = ins.hierarchy();
   const double dxf = h.geometry(h.max_levels() - 1).dx(0);
   for (std::size_t k = 0; k < ps.size(); ++k) {
-    e.columns.push_back(fmt::format("flux_plane_{}", k));
-    const Plane& p = ps[k];
+    const FluxPlane& p = ps[k];
     std::array<int, D> m{};
     std::array<double, D> step{};
     m.fill(1);
@@ -121,7 +108,7 @@ FluidExtras flux_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<
   }
   const fluid::INSHierarchyIntegrator<D>* in = &ins;
   const auto n = ps.size();
-  e.values = [s, in, n] {
+  return [s, in, n] {
     const auto& hh = in->hierarchy();
     std::vector<const amr::Level<D>*> levels;
     std::vector<const amr::LevelData<D>*> u;
@@ -135,9 +122,22 @@ FluidExtras flux_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<
     for (std::size_t j = 0; j < s->x.size(); ++j) q[s->plane[j]] += s->w[j] * v[j * D + s->axis[j]];
     return q;
   };
+}
+
+template <int D>
+FluidExtras flux_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<D>& ins) {
+  FluidExtras e;
+  const std::vector<FluxPlane> ps = parse_flux_planes(scene, "flow.flux_planes");
+  if (ps.empty()) return e;
+  for (std::size_t k = 0; k < ps.size(); ++k) e.columns.push_back(fmt::format("flux_plane_{}", k));
+  e.values = plane_fluxes<D>(ps, ins);
   return e;
 }
 
+template std::function<std::vector<double>()> plane_fluxes<2>(const std::vector<FluxPlane>&,
+                                                              const fluid::INSHierarchyIntegrator<2>&);
+template std::function<std::vector<double>()> plane_fluxes<3>(const std::vector<FluxPlane>&,
+                                                              const fluid::INSHierarchyIntegrator<3>&);
 template FluidExtras flux_planes<2>(const Scene&, const fluid::INSHierarchyIntegrator<2>&);
 template FluidExtras flux_planes<3>(const Scene&, const fluid::INSHierarchyIntegrator<3>&);
 

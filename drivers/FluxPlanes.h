@@ -6,6 +6,8 @@
 // The time series and summary.json get flux_plane_<k> (cm²/s in 2D, cm³/s in 3D).
 #pragma once
 
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "drivers/FluidScene.h"
@@ -16,6 +18,22 @@
 namespace valveflow::driver {
 
 KeyDecl flux_planes_key();
+
+// A planar region normal to `axis` at `at`, with its tangential extent [lo, hi] (axes in increasing
+// order).
+struct FluxPlane {
+  int axis = 0;
+  double at = 0;
+  std::vector<double> lo, hi;
+};
+// The regions of the doubles key `key` of scene (2 + 2(dim − 1) numbers each), InputError naming the
+// key as validate_flux_planes says.
+std::vector<FluxPlane> parse_flux_planes(const Scene& scene, const std::string& key);
+// The volume fluxes Q_k = ∫ u·e_axis dA through the planes (the midpoint rule at half the finest
+// spacing on the finest level that holds each sample; collective, the same on every rank).
+template <int D>
+std::function<std::vector<double>()> plane_fluxes(const std::vector<FluxPlane>& planes,
+                                                  const fluid::INSHierarchyIntegrator<D>& ins);
 // InputError naming the key: a wrong count of numbers, an axis that is not 0 … dim − 1, a position or
 // region outside the domain, an empty region.
 void validate_flux_planes(const Scene& scene);

@@ -1,6 +1,7 @@
 #include "drivers/StructureModule.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -37,6 +38,11 @@ std::vector<KeyDecl> structure_keys() {
                    "structure_file"}),
       string_key("structure.name", "membrane",
                  "the structure's name (prefix of its time-series columns; unique in the scene)"),
+      string_key("structure.family", "",
+                 "the name of the structure's fiber family (the springs and beams of a structure of one "
+                 "family), for the stretch records NAME_FAMILY_stretch_min/max and valve.stretch.FAMILY; "
+                 "structures that share a family name share its valve.stretch record; empty: the kind's "
+                 "own (fiber, wall, membrane, springs)"),
       doubles_key("structure.center", {0.5, 0.5, 0.5}, "cm", "ellipse, ellipsoid, thick_ellipse: centre")
           .axis(),
       doubles_key("structure.semi_axes", {0.25, 0.25, 0.25}, "cm",
@@ -228,6 +234,16 @@ Structure<D> build(const Keys& k, double finest_dx) {
       s = read_ibamr_structure<D>(k.scene.get_file(k("files")), name);
       s.families[0] = "springs";
     }
+  }
+  if (const std::string f = k.str("family"); !f.empty()) {
+    if (s.families.size() != 1)
+      throw InputError(fmt::format("{}: key '{}' renames the one fiber family of a structure, but '{}' has {} ({})",
+                                   k.where("family"), k("family"), name, s.families.size(),
+                                   fmt::join(s.families, ", ")));
+    if (f.find_first_of(" \t/\\.,\"") != std::string::npos)
+      throw InputError(fmt::format("{}: key '{}': '{}' is not a family name (letters, digits, '_' and '-')",
+                                   k.where("family"), k("family"), f));
+    s.families[0] = f;
   }
   if (const double kt = k.num("target_stiffness"); kt > 0) {
     std::set<int> taken(s.anchors.begin(), s.anchors.end());

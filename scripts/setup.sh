@@ -12,11 +12,13 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ninja-build git ca-certificates pkg-config python3
   libeigen3-dev libhdf5-openmpi-dev libopenmpi-dev openmpi-bin libhypre-dev
-  libgtest-dev libbenchmark-dev libtomlplusplus-dev libfmt-dev libcli11-dev libmuparser-dev)
-# Plots in docs/, the work-precision plot of `valveflow study` and the optional ParaView reader test use
-# these when present (VALVEFLOW_VIZ=1 installs them); nothing else needs them.
+  libgtest-dev libbenchmark-dev libtomlplusplus-dev libfmt-dev libcli11-dev libmuparser-dev
+  python3-matplotlib)
+# matplotlib draws the plots a run writes at its end (valve.png of the valve scenes) and the
+# work-precision plot of `valveflow study`. The optional ParaView reader test and the scripts that read
+# viz/ files use these when present (VALVEFLOW_VIZ=1 installs them); nothing else needs them.
 if [ "${VALVEFLOW_VIZ:-0}" = 1 ]; then
-  packages+=(paraview python3-paraview xvfb xauth hdf5-tools python3-matplotlib python3-h5py)
+  packages+=(paraview python3-paraview xvfb xauth hdf5-tools python3-h5py)
 fi
 
 missing=()

@@ -290,9 +290,9 @@ TEST(IBScenes, BadFluxPlanesAreInputErrorsNamingTheKey) {
   TempDir dir;
   for (const auto& [set, expect] : std::vector<std::pair<std::string, std::string>>{
            {"[0, 0.5, 0.0]", "flow.flux_planes holds 4 numbers per region"},
-           {"[2, 0.5, 0.0, 0.4]", "flux plane 0 has axis 2; it must be 0 … 1"},
-           {"[0, 2.5, 0.0, 0.4]", "flux plane 0 lies at x = 2.5, outside the domain [0, 2]"},
-           {"[0, 0.5, 0.0, 0.4, 1, 0.5, 0.3, 0.2]", "flux plane 1 spans [0.3, 0.2] along x"}}) {
+           {"[2, 0.5, 0.0, 0.4]", "flow.flux_planes: region 0 has axis 2; it must be 0 … 1"},
+           {"[0, 2.5, 0.0, 0.4]", "flow.flux_planes: region 0 lies at x = 2.5, outside the domain [0, 2]"},
+           {"[0, 0.5, 0.0, 0.4, 1, 0.5, 0.3, 0.2]", "flow.flux_planes: region 1 spans [0.3, 0.2] along x"}}) {
     std::string err;
     EXPECT_EQ(run_err(valveflow_exe + " check " + scenes +
                           "flap_channel_2d.toml --set 'flow.flux_planes=" + set + "'",
