@@ -191,7 +191,7 @@ void CoarseFineInterp<D>::build_box(int b, const Level<D>& coarse, const Level<D
           depth = side ? g[d] - B.hi[d] : B.lo[d] - g[d];
         }
       }
-      // Normal step (NUMERICS §8.1 step 2) for ghosts in the first coarse layer beside one face;
+      // Normal step (docs/numerics.md §8.1 step 2) for ghosts in the first coarse layer beside one face;
       // full coarse interpolation elsewhere (deeper layers, edges, corners).
       const bool normal = nout == 1 && depth <= R;
       const IntVect<D> cg = coarsen(g, R);

@@ -1,5 +1,5 @@
 // CoarseFineInterp<D>: fills the coarse-fine (CF) ghost cells of a fine level from the next coarser
-// level by quadratic interpolation after Martin & Colella 2000 (NUMERICS §8.1). Everything that
+// level by quadratic interpolation after Martin & Colella 2000 (docs/numerics.md §8.1). Everything that
 // depends only on the two layouts (the copy plan that brings coarse data next to each fine box, the
 // list of CF ghost cells and the stencil of each) is built once by the constructor; fill() is then a
 // copy followed by one weighted sum per ghost cell.

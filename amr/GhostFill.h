@@ -1,5 +1,5 @@
 // Ghost fill of one level, in one call: same-level copy (periodic images included), then
-// coarse–fine interpolation from the next coarser level (quadratic, Martin–Colella; NUMERICS §CF),
+// coarse–fine interpolation from the next coarser level (quadratic, Martin–Colella; docs/numerics.md §8.1),
 // then physical boundaries through a callback.
 #pragma once
 

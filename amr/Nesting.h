@@ -1,6 +1,7 @@
 // Proper nesting: a fine level must lie at least `buffer` coarse cells inside the next coarser level,
 // so that coarse-fine interpolation stencils and the IB kernel support near the fine boundary find
-// coarse data (DESIGN.md, amr/). Distances are in the max norm: a diagonal neighbour counts.
+// coarse data (docs/amr.md, "Tagging, clustering, nesting, load balance"; docs/ib.md, "Levels that
+// follow the structure, and restarts"). Distances are in the max norm: a diagonal neighbour counts.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// Visualization files that ParaView 5.11 opens (docs/visualization.md; formats in TOOLCHAIN.md):
+// Visualization files that ParaView 5.11 opens (docs/visualization.md, which also describes the formats):
 //  - write_vtkhdf_amr: one VTKHDF OverlappingAMR file (.hdf) with all levels and cell fields;
 //  - write_xdmf_uniform: XDMF2 + HDF5 for one uniform level (2DCoRectMesh / 3DCoRectMesh);
 //  - write_xdmf_series: a temporal Collection that lists per-step XDMF files;

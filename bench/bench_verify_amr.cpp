@@ -1,5 +1,5 @@
 // Accuracy tables of the amr/ interpolation operators for docs/verification.md: quadratic
-// coarse–fine (CF) ghost interpolation (NUMERICS §8.1), interpolate_from_coarse and average_down.
+// coarse–fine (CF) ghost interpolation (docs/numerics.md §8.1), interpolate_from_coarse and average_down.
 // Prints CSV tables; with a directory argument also writes them there as
 //   amr_cf_exactness.csv    max CF ghost error on quadratics (round-off expected), ratios 2 and 4, 2D/3D
 //   amr_cf_convergence.csv  max error against h on smooth fields, with the fitted order of each case

@@ -1,4 +1,4 @@
-// Summary: DIR/summary.json, what a run did in the fields DESIGN.md fixes — dim, levels, cells, steps,
+// Summary: DIR/summary.json, what a run did in the fields docs/cli.md lists — dim, levels, cells, steps,
 // t_end, wall_s, errors (scenes with an exact solution), max_div_u (optional), instruments (the last
 // value of each instrument of the time series) and state_digest — plus any extra numbers a scene
 // reports. Written atomically (temporary file, then rename), so a reader never sees half a file.

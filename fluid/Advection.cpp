@@ -60,9 +60,9 @@ void check_inputs(AdvectionScheme scheme, const CellData<D>& q, const CellData<D
   }
 }
 
-// Corner transport upwind face states (Colella 1990), (1) the normal predictor: edge values along d
-// traced with ν = u_d Δt / Δx_d (NUMERICS §7.1 steps 4–5) in every cell of the patch grown by one, for
-// every component.
+// Corner transport upwind face states (Colella 1990), (1) the normal predictor: edge values along d traced
+// with ν = u_d Δt / Δx_d (docs/numerics.md §7.1 steps 4–5) in every cell of the patch grown by one, for every
+// component.
 // The traced states of a row of n cells (trace_parabola) into lo and hi, which alias no input.
 inline void trace_row(int n, const double* a, const double* left, const double* right, const double* ud,
                       double nu_per_u, double* __restrict lo, double* __restrict hi) {

@@ -1,6 +1,6 @@
 // Explicit second-order Godunov advection on one level (paper §2.5, N^{n+½} in (2.52) and (2.54)):
 // face states q^{n+½} by a normal predictor (xsPPM7 or PPM edge values traced with the cell-centred
-// normal velocity, NUMERICS §7) plus the transverse corrections of corner transport upwind (Colella
+// normal velocity, docs/numerics.md §7) plus the transverse corrections of corner transport upwind (Colella
 // 1990), upwinded with the advective face velocity u_adv at t^{n+½}; then the advection term
 // N = ∇·(u_adv q) or (u_adv·∇) q as a cell-centred array. A centred second-order scheme and `none`
 // share the entry point.

@@ -1,7 +1,7 @@
 // Scalar physical boundary conditions, evaluated per boundary face so that regions of one domain side
 // (a disc where a vessel meets the wall, a rectangle) can carry different conditions. Periodic axes
 // come from the Geometry and are never asked. Cell-centred ghosts are set at second order from the
-// face-centred datum g (NUMERICS §9):
+// face-centred datum g (docs/numerics.md §9):
 //   Dirichlet  φ(face) = g          ghost = 2g − φ_inside
 //   Neumann    ∂φ/∂n (outward) = g  ghost = φ_inside + h g
 #pragma once

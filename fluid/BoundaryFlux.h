@@ -2,7 +2,7 @@
 // on one level or over the composite grid of a hierarchy — the flow-rate record of a vessel's inlet or
 // outlet (the paper's Figs. of flow rate, §4). The face value of the normal velocity is the average
 // of the cell beside the face and its ghost, filled by the physical conditions: the boundary value on
-// a velocity side, the divergence-free extrapolation on a traction side (NUMERICS §9).
+// a velocity side, the divergence-free extrapolation on a traction side (docs/numerics.md §9).
 #pragma once
 
 #include <array>

@@ -134,7 +134,7 @@ void BoundaryState<D>::begin_correction(const amr::Geometry<D>& finest) {
 template <int D>
 void BoundaryState<D>::add_correction(const LevelData<D>& phi_lag, const amr::Geometry<D>& geom, double dt,
                                       double rho) {
-  // NUMERICS §9.1: u*·τ = u_b·τ + (Δt/ρ) ∂φ/∂τ, the centred tangential difference of the lagged φ in
+  // docs/numerics.md §9.1: u*·τ = u_b·τ + (Δt/ρ) ∂φ/∂τ, the centred tangential difference of the lagged φ in
   // the cell next to the face, so that u^{n+1} = u* − (Δt/ρ)Gφ keeps u·τ ≈ u_b·τ.
   for (int li = 0; li < phi_lag.num_local(); ++li) {
     const CellData<D>& phi = phi_lag.patch(li);

@@ -1,6 +1,6 @@
-// BoundaryState<D>: the physical boundary logic of the Navier–Stokes step (paper §2.1, §2.5; NUMERICS
-// §9), applied by INSHierarchyIntegrator on every level of a hierarchy. It holds a VelocityBoundary and the
-// scalar conditions derived from it:
+// BoundaryState<D>: the physical boundary logic of the Navier–Stokes step (paper §2.1, §2.5;
+// docs/numerics.md §9), applied by INSHierarchyIntegrator on every level of a hierarchy. It holds a
+// VelocityBoundary and the scalar conditions derived from it:
 //   velocity   per component, Dirichlet u_b·e_c (Neumann for u_n on traction faces);
 //   pressure   Neumann 0, Dirichlet p_b on traction faces (§9.2);
 //   φ          the same types; on traction faces the datum depends on the projection solved

@@ -2,7 +2,7 @@
 // L the standard 2D+1-point Laplacian and physical boundary conditions folded into the matrix and the
 // right-hand side at second order (BoundaryConditions.h). α = 0 is Poisson, the projection's solve
 // (paper 2.53, 2.55); α = 1, β = μΔt/(2ρ) is the Crank–Nicolson momentum solve (2.52) and the
-// pressure update of NUMERICS §9.1.
+// pressure update of docs/numerics.md §9.1.
 //
 // The solve runs in hypre's Struct interface: PCG preconditioned by one symmetric PFMG V-cycle. The
 // grid, matrix and preconditioner are set up once, in the constructor, and reused by every solve while
@@ -39,7 +39,7 @@ struct PoissonOptions {
   // A level that does not cover the domain (the level solves of CompositeFAC): what stands beyond a
   // face of its boxes that is neither a physical side nor another box's. 0: a ghost of zero. R ≥ 2: the
   // coarse–fine ghost of the composite operator on a level refined by R with a zero coarse value, the
-  // normal quadratic of NUMERICS §8.1 through the cell and the next one inside,
+  // normal quadratic of docs/numerics.md §8.1 through the cell and the next one inside,
   //   φ_g = w1 φ_i + w2 φ_{i−n},  w1 = 2(R−1)/(R+1),  w2 = −(R−1)/(R+3)
   // (6/5 and −3/7 at R = 4), so that the level's rows beside the interface are the composite matrix's
   // fine rows with the coarse correction held at zero (not symmetric: for PFMG V-cycles, not PCG).

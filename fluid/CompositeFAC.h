@@ -1,5 +1,5 @@
 // CompositeFAC<D>: a fast adaptive composite (FAC) multigrid preconditioner for the composite operator
-// V(α − βL^comp) of CompositePoisson (reference/MULTIGRID.md, "FAC"; McCormick's FAC as IBAMR's
+// V(α − βL^comp) of CompositePoisson (docs/numerics.md §10; McCormick's FAC as IBAMR's
 // FACPreconditioner and AMReX's MLMG arrange it): one application, coarse to fine, is for each level k
 //   1. the composite residual r − A e (the assembled composite matrix: refluxing and the quadratic
 //      coarse–fine stencils are in it),

@@ -1,10 +1,10 @@
-// Composite (AMR) operators after Martin & Colella 2000 (NUMERICS §8.2) on levels 0..L of a hierarchy:
-// the composite Laplacian L^comp, the composite divergence D· of a cell-centred vector and the
-// composite gradient G. Each level computes its own face data with coarse–fine ghosts from
-// amr::fill_ghosts (quadratic, §8.1); the coarse faces under a finer level then take the average of
-// the R^{D−1} fine faces covering them (refluxing, average_down_faces), so that every face of the
-// composite grid carries one flux and Σ (D·u)·V over the composite grid is the boundary flux exactly.
-// Covered coarse cells receive the volume average of the fine results (amr::average_down).
+// Composite (AMR) operators after Martin & Colella 2000 (docs/numerics.md §8.2) on levels 0..L of a
+// hierarchy: the composite Laplacian L^comp, the composite divergence D· of a cell-centred vector and the
+// composite gradient G. Each level computes its own face data with coarse–fine ghosts from amr::fill_ghosts
+// (quadratic, §8.1); the coarse faces under a finer level then take the average of the R^{D−1} fine faces
+// covering them (refluxing, average_down_faces), so that every face of the composite grid carries one flux
+// and Σ (D·u)·V over the composite grid is the boundary flux exactly. Covered coarse cells receive the volume
+// average of the fine results (amr::average_down).
 #pragma once
 
 #include <vector>

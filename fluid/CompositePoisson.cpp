@@ -280,7 +280,7 @@ void CompositePoisson<D>::Impl::for_each_local_row(F&& f) const {
 }
 
 // Row i of V·(α I − β L^comp): with O the outward difference through a face (the flux of φ out of
-// the cell), (L φ)_i = Σ_faces O / h_d (NUMERICS §8.2), where O is
+// the cell), (L φ)_i = Σ_faces O / h_d (docs/numerics.md §8.2), where O is
 //   (φ_n − φ_i)/h                     between two cells of the composite grid on one level,
 //   (φ_g − φ_i)/h, φ_g the CF ghost   on a fine cell at the coarse–fine interface (§8.1),
 //   R^{1−D} Σ (φ_f − φ_g)/h_f          on a coarse cell whose neighbour is covered (refluxing),

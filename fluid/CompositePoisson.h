@@ -1,12 +1,12 @@
-// CompositePoisson<D>: the composite Helmholtz/Poisson solve (α I − β L^comp) φ = f over all levels of
-// a hierarchy at once (DESIGN.md fluid/: never level by level), with L^comp the Martin–Colella
-// composite Laplacian of CompositeOperators.h (NUMERICS §8.2): one unknown per uncovered cell of every
-// level, numbered rank by rank; fine rows at the coarse–fine interface read the quadratic CF ghosts of
-// amr::CoarseFineInterp as the linear combinations of coarse and fine unknowns they are, and coarse
-// rows next to the interface take the average of the fine fluxes through their face (refluxing), so
-// the matrix is exactly the matrix-free operator. Physical conditions are folded in as in CellPoisson
-// (BoundaryConditions.h). Each row is scaled by its cell volume (the finite-volume form, which makes
-// the coefficients of the uniform parts level-independent in 2D).
+// CompositePoisson<D>: the composite Helmholtz/Poisson solve (α I − β L^comp) φ = f over all levels of a
+// hierarchy at once (never level by level; docs/numerics.md §10), with L^comp the Martin–Colella composite
+// Laplacian of CompositeOperators.h (docs/numerics.md §8.2): one unknown per uncovered cell of every level,
+// numbered rank by rank; fine rows at the coarse–fine interface read the quadratic CF ghosts of
+// amr::CoarseFineInterp as the linear combinations of coarse and fine unknowns they are, and coarse rows next
+// to the interface take the average of the fine fluxes through their face (refluxing), so the matrix is
+// exactly the matrix-free operator. Physical conditions are folded in as in CellPoisson
+// (BoundaryConditions.h). Each row is scaled by its cell volume (the finite-volume form, which makes the
+// coefficients of the uniform parts level-independent in 2D).
 //
 // The matrix is not symmetric (the CF stencils), so it is solved by hypre ParCSR GMRES (FlexGMRES, BiCGSTAB)
 // preconditioned by one BoomerAMG V-cycle, or by diagonal scaling when the operator is nearly diagonal

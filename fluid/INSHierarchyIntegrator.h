@@ -9,7 +9,7 @@
 //   u*        Crank–Nicolson with the lagged pressure gradient (2.52), each component one composite
 //             Helmholtz solve (α = ρ/Δt, β = μ/2);
 //   u^{n+1} = P̃ u*, the approximate projection of Lai (2.53), (2.48): one composite Poisson solve,
-//             G and D· composite (Martin–Colella, CompositeOperators.h, NUMERICS §8.2);
+//             G and D· composite (Martin–Colella, CompositeOperators.h, docs/numerics.md §8.2);
 //   ũ*        the same momentum solve without any pressure gradient (2.54);
 //   p^{n+½}   from L φ̃ = (ρ/Δt) D·ũ* and p = (I − (Δt/ρ)(μ/2) L) φ̃ (2.55), (2.56) — (2.55) is
 //             written in the paper without the factor ρ/Δt, which makes φ̃ a pressure; (2.56) needs
@@ -19,10 +19,10 @@
 //
 // The integrator is the data side of the hierarchy's regrid hooks: its fields live in a FieldSet
 // (new fine velocity cells by conservative quadratic refinement), and regrid() re-projects the
-// velocity once the new levels are made (DESIGN.md fluid/: "after a
-// regrid the interpolated velocity is projected again").
+// velocity once the new levels are made, so that a new fine level starts divergence-free (only when a
+// level covers other cells than before; docs/amr.md, "Grids, owners and fields").
 //
-// Physical boundaries (VelocityBoundary.h, NUMERICS §9) come through BoundaryState, applied on every
+// Physical boundaries (VelocityBoundary.h, docs/numerics.md §9) come through BoundaryState, applied on every
 // level with that level's geometry (a fine level may touch a side or not): velocity ghosts beyond the
 // sides from the Dirichlet/traction data (wide, for the Godunov stencils); the scalar conditions in
 // every composite solve (Helmholtz per component; φ Neumann on velocity faces and Dirichlet on

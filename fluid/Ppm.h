@@ -1,6 +1,6 @@
 // Edge values and time-centred face states of the piecewise parabolic method on one strided line of
-// cell averages: classic PPM (Colella & Woodward 1984; NUMERICS §7.1) and xsPPM7 (Rider, Greenough &
-// Kamm 2007, as in Griffith's IBAMR; NUMERICS §7.2). Every kernel takes `a`, a pointer to the cell
+// cell averages: classic PPM (Colella & Woodward 1984; docs/numerics.md §7.1) and xsPPM7 (Rider, Greenough &
+// Kamm 2007, as in Griffith's IBAMR; docs/numerics.md §7.2). Every kernel takes `a`, a pointer to the cell
 // average a_i, and `s`, the distance between neighbouring cells, so a[k * s] is a_{i+k}. No allocation,
 // no branches beyond the limiter's own.
 #pragma once
@@ -107,7 +107,7 @@ inline constexpr double xsppm7_departure_bound = 4.0;
 // monotonization of step 2 makes to them. Stencil i−3 … i+3 (4 ghost cells with the tracing and
 // transverse steps).
 //
-// The bound makes the edge values continuous across the switch of step 2, which §7.2 (and IBAMR) do
+// The bound makes the edge values continuous across the switch of step 2, which IBAMR's xsPPM7 does
 // not: where a⁽⁷⁾ only just fails the test (δ → 0) the hybrid of steps 4–6 can still differ from it by
 // O(Δa) (step 5 starts from the fourth-order PPM values), so an edge value jumped by that much for an
 // arbitrarily small change of the data. A steady state is a fixed point of the limited scheme; with

@@ -1,5 +1,5 @@
 // The ways other layers join the Navier–Stokes step of INSHierarchyIntegrator without editing it
-// (DESIGN.md fluid/, docs/extending.md): small interfaces, several of each, each kind called in the
+// (docs/extending.md): small interfaces, several of each, each kind called in the
 // order it was registered.
 //
 // One step of INSHierarchyIntegrator::step(t, Δt), in order:
@@ -10,7 +10,7 @@
 //      cells take the fine average; it enters the predictor of the advective velocity and (2.52),
 //      and through (2.52) also (2.54) — once per step, also during the initial-pressure iterations;
 //   4. the fluid step (2.52)–(2.56), its pressure boundary data from the boundary models (the values
-//      of their state after the previous step: the coupling is lagged by one step, NUMERICS §5.1);
+//      of their state after the previous step: the coupling is lagged by one step, docs/numerics.md §5.1);
 //   5. every BoundaryModel advances with the flow rate through its region at t + Δt;
 //   6. StepObserver::after_step of every observer (the IB corrector (2.57), records); a halt throws
 //      StepHalted, after the fluid state has advanced.

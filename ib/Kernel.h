@@ -1,4 +1,4 @@
-// Regularized delta functions of the immersed boundary method (paper §2.3; NUMERICS §4): the 1D
+// Regularized delta functions of the immersed boundary method (paper §2.3; docs/numerics.md §4): the 1D
 // functions φ(r) of the distance r in meshwidths, and the weights of a Lagrangian point on one axis of
 // the grid, δ_h(x, X) = (1/h) φ̃ or φ, Eq. (2.15). The 3D delta function is their tensor product, Eq.
 // (2.14): a point's weight at cell (i, j, k) is w_x[i] w_y[j] w_z[k] / (h_x h_y h_z). Spreading (2.12)
@@ -76,7 +76,7 @@ struct Peskin4Truncated {
   static double phi(double r) { return Peskin4::phi(r); }
 };
 
-// NUMERICS §4: the six weights of the points r − 3 … r + 2 for r ∈ [0, 1), from one quadratic.
+// docs/numerics.md §4: the six weights of the points r − 3 … r + 2 for r ∈ [0, 1), from one quadratic.
 struct BaoKayePeskin6 {
   static constexpr int support = 6;
   static constexpr const char* name = "bao_kaye_peskin_6";

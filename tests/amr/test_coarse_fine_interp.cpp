@@ -1,4 +1,4 @@
-// Quadratic coarse-fine ghost interpolation (NUMERICS §8.1): exact on quadratics with mixed terms
+// Quadratic coarse-fine ghost interpolation (docs/numerics.md §8.1): exact on quadratics with mixed terms
 // for every CF ghost cell (faces, edges, corners, one-sided stencils beside walls and covered cells),
 // third-order accurate on smooth fields, and every other ghost cell left untouched.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Physical-boundary cases of the Navier–Stokes step on hierarchies (INSHierarchyIntegrator with a
-// VelocityBoundary): the exact Taylor–Green vortex of NUMERICS §2.2 on [0,1]² with its velocity on
+// VelocityBoundary): the exact Taylor–Green vortex of docs/numerics.md §2.2 on [0,1]² with its velocity on
 // every side, its composite errors, and a mixed boundary (walls, an inflow region, a traction side).
 #pragma once
 

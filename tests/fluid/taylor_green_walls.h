@@ -1,4 +1,4 @@
-// The 2D Taylor–Green vortex of NUMERICS §2.2 on the unit square with walls on the cell edges of
+// The 2D Taylor–Green vortex of docs/numerics.md §2.2 on the unit square with walls on the cell edges of
 // its cells: u = (−cos πx sin πy, sin πx cos πy) F(t), p = −¼(cos 2πx + cos 2πy) F(t)², F = e^{−2π²νt},
 // and the boundary that prescribes this velocity on every side; the channel of the fringe tests.
 #pragma once

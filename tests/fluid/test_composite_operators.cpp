@@ -1,4 +1,4 @@
-// The composite operators of NUMERICS §8.2: L^comp is the single-level L on one level, exact on
+// The composite operators of docs/numerics.md §8.2: L^comp is the single-level L on one level, exact on
 // quadratics with Neumann data across coarse-fine interfaces, and has local truncation error O(h) at
 // interface cells and O(h²) elsewhere; the composite divergence is conservative to round-off; the
 // composite gradient is exact on linear functions, covered cells included.

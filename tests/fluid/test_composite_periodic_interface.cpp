@@ -1,6 +1,6 @@
 // The composite divergence where a fine box touches a periodic side, so that the coarse–fine
 // interface runs on both sides of the periodic seam: on a smooth divergence-free periodic field it is
-// as small as with the same fine box away from the sides (O(h) at interface cells, NUMERICS §8.2,
+// as small as with the same fine box away from the sides (O(h) at interface cells, docs/numerics.md §8.2,
 // O(h²) elsewhere), and Σ (D·u)·V over the composite grid vanishes to round-off.
 #include <gtest/gtest.h>
 
@@ -112,7 +112,7 @@ TEST(CompositeDivergence, ConservativeAcrossPeriodicSeamWithRandomField) {
 
 // The Navier–Stokes step keeps max|D·u| as small with the fine box on the periodic seam as with the
 // same box in the interior (the composite divergence after a step is the approximate projection's
-// O(h) residual at the interface, NUMERICS §8.2).
+// O(h) residual at the interface, docs/numerics.md §8.2).
 TEST(INSHierarchy, PeriodicSeamInterfaceKeepsTheDivergenceOfTheInterior) {
   double div[3];
   int k = 0;

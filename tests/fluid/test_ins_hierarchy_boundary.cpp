@@ -112,7 +112,7 @@ TEST(INSHierarchyBoundary, TaylorGreenDirichletSecondOrderFineBoxAtTheWallsRatio
 }
 
 namespace {
-// Poiseuille flow (NUMERICS §2.4) in [0,2]×[0,1] driven through traction sides, Stokes (no advection:
+// Poiseuille flow (docs/numerics.md §2.4) in [0,2]×[0,1] driven through traction sides, Stokes (no advection:
 // N vanishes for the exact solution), with a fine level over [1/2, 3/2]×[0, 1/2] on the wall y = 0.
 // Relative flux error Q = ∫u dA / L_x against G H³/12μ after the start-up has decayed.
 double poiseuille_flux_error(int ny) {

@@ -1,4 +1,4 @@
-// Pressure-driven channel flow through traction boundaries (NUMERICS §2.4): prescribed pressure and
+// Pressure-driven channel flow through traction boundaries (docs/numerics.md §2.4): prescribed pressure and
 // zero tangential velocity on the x sides, no-slip walls on the y sides, started from rest. The run
 // must reach the steady Poiseuille profile; its flux converges at second order and its peak velocity
 // (centre-cell mean) is exact to the steady-state residual.

@@ -1,5 +1,5 @@
-// Edge values and traced face states of PPM and xsPPM7 (NUMERICS §7): polynomial reproduction where no
-// limiting occurs, and bounded edge values and face states on monotone data with jumps.
+// Edge values and traced face states of PPM and xsPPM7 (docs/numerics.md §7): polynomial reproduction where
+// no limiting occurs, and bounded edge values and face states on monotone data with jumps.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -145,7 +145,7 @@ TEST(Ppm, UpwindPicksTheStateFromUpstream) {
 // The stencil of the lid cavity cell whose edge flipped between branches (Re 400, 32², CFL 0.8: u along
 // x three cells below the lid and three from the downstream wall, the last value the wall's ghost). As
 // a_{i−1} sweeps through the value where a_L⁽⁷⁾ starts to overshoot it, the edge values must change by
-// O(the step of the sweep): the hybrid of §7.2 alone jumped by 0.02 there.
+// O(the step of the sweep): the hybrid of §7.2 steps 4–6 alone jumped by 0.02 there.
 TEST(Ppm, XsPpm7EdgesAreContinuousWhereTheSeventhOrderValuesStartToBeLimited) {
   std::vector<double> a{0.348241, 0.313447, 0.0, 0.185605, -0.002065, 0.007619, -0.007619};
   const double step = 1e-7;

@@ -85,9 +85,9 @@ TEST(TaylorGreen2D, SecondOrderWithGodunovXsPPM7) {
 }
 
 TEST(TaylorGreen2D, SecondOrderWithGodunovPPM) {
-  // Classic PPM clips smooth extrema (NUMERICS §7.1 step 3 sets both edge values to the cell average):
-  // from exact data the advection term then has a first-order max error (1.00) on the lines of extrema
-  // and order 1.5 in L2. The approximate projection passes that on to max|D·u|, measured at orders
+  // Classic PPM clips smooth extrema (docs/numerics.md §7.1 step 3 sets both edge values to the cell
+  // average): from exact data the advection term then has a first-order max error (1.00) on the lines of
+  // extrema and order 1.5 in L2. The approximate projection passes that on to max|D·u|, measured at orders
   // 1.46 and 1.53, and the velocity L1 order is 1.85. The other bands hold (u L2 1.97, max 2.17, p 2.03).
   OrderBands bands;
   bands.u_l1 = 1.8;

@@ -1,7 +1,7 @@
-// The Navier–Stokes step with Dirichlet velocity on every side of a unit square ([0,1]², or shifted),
-// against the exact 2D Taylor–Green vortex of NUMERICS §2.2 with its time-dependent boundary velocity:
-// fitted orders of u (L1, L2, max) and of p (mean removed, at t^{n+½}) over 32/64/128 cells, with the
-// Brown–Cortez–Minion tangential correction and the (I − (μΔt/2ρ)L) pressure update (NUMERICS §9.1).
+// The Navier–Stokes step with Dirichlet velocity on every side of a unit square ([0,1]², or shifted), against
+// the exact 2D Taylor–Green vortex of docs/numerics.md §2.2 with its time-dependent boundary velocity: fitted
+// orders of u (L1, L2, max) and of p (mean removed, at t^{n+½}) over 32/64/128 cells, with the
+// Brown–Cortez–Minion tangential correction and the (I − (μΔt/2ρ)L) pressure update (docs/numerics.md §9.1).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The regularized delta functions (ib/Kernel.h; paper §2.3, NUMERICS §4): the discrete moment
+// The regularized delta functions (ib/Kernel.h; paper §2.3, docs/numerics.md §4): the discrete moment
 // conditions (2.22), (2.23) and the sum of squares (2.24) to 1e-12 for points sweeping a periodic axis;
 // the boundary-modified Peskin kernel (2.25)–(2.37) for points sweeping a walled axis from one end to the
 // other — the moments everywhere, the sum of squares where the paper says it holds and not below —
@@ -70,7 +70,7 @@ void expect_interior(double sq, bool even_odd) {
 TEST(Kernels, InteriorMomentsAndSumOfSquares) {
   expect_interior<Peskin4>(3.0 / 8, true);  // (2.22)–(2.24), C = 3/8
   expect_interior<Roma3>(0.5, false);       // Σφ² = ½
-  // Σφ² constant: NUMERICS §4 gives 0.325777615 (9 digits); constant to 1e-12 around its value here.
+  // Σφ² constant: 0.32577761539 (docs/numerics.md §4), checked to 9 digits; constant to 1e-12 around it.
   const double c6 = moments<BaoKayePeskin6>(8.0, 32, true).sq;
   EXPECT_NEAR(c6, 0.325777615, 5e-10);
   expect_interior<BaoKayePeskin6>(c6, true);
