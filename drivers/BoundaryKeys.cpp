@@ -74,10 +74,10 @@ std::optional<models::TimeFunction> face_time_function(const Scene& scene, int a
   const std::string kw = key(a, s, "waveform"), kt = key(a, s, "table"), kp = key(a, s, "period");
   const std::string wf = scene.get_string(kw);
   if (wf == "constant" || wf == "sine" || wf == "table")
-    throw InputError(fmt::format(
-        "{}: key '{}' is a formula in t now, not \"{}\": write the factor itself, e.g. \"1\", "
-        "\"1 + 0.5*sin(2*pi*t/0.8)\" or \"ramp(t, 0, 0.05)\", or name a CSV file with '{}'",
-        scene.where(kw), kw, wf, kt));
+    throw InputError(
+        fmt::format("{}: key '{}' is a formula in t now, not \"{}\": write the factor itself, e.g. \"1\", "
+                    "\"1 + 0.5*sin(2*pi*t/0.8)\" or \"ramp(t, 0, 0.05)\", or name a CSV file with '{}'",
+                    scene.where(kw), kw, wf, kt));
   std::optional<models::TimeFunction> f;
   if (given(scene, kt)) {
     if (given(scene, kw))
@@ -232,10 +232,10 @@ void check_keys(const Scene& scene, bool takes_boundary) {
                                      scene.where(key(a, s, "model_parameters")),
                                      key(a, s, "model_parameters"), key(a, s, "model")));
       if (given(scene, key(a, s, "wall_band")) && scene.get_string(key(a, s, "outside")) != "pressure")
-        throw InputError(fmt::format("{}: key '{}' applies only with {} = \"pressure\" (a wall surrounds the "
-                                     "region already)",
-                                     scene.where(key(a, s, "wall_band")), key(a, s, "wall_band"),
-                                     key(a, s, "outside")));
+        throw InputError(
+            fmt::format("{}: key '{}' applies only with {} = \"pressure\" (a wall surrounds the "
+                        "region already)",
+                        scene.where(key(a, s, "wall_band")), key(a, s, "wall_band"), key(a, s, "outside")));
       const std::string region = scene.get_string(key(a, s, "region"));
       if (region == "disc") {
         tangential<D>(scene, key(a, s, "center"), a);
@@ -392,9 +392,10 @@ fluid::VelocityBoundary<D> scene_boundary(const Scene& scene, const amr::Geometr
           const double q = scene.get_double(key(a, s, "flow_rate"));
           const double area = bc.profile_integral(a, s, r.shape, r.parabolic);
           if (!(area > 0))
-            throw InputError(fmt::format("{}: key '{}': the region holds no boundary face of the grid, so no "
-                                         "profile can carry a flow rate",
-                                         scene.where(key(a, s, "flow_rate")), key(a, s, "flow_rate")));
+            throw InputError(
+                fmt::format("{}: key '{}': the region holds no boundary face of the grid, so no "
+                            "profile can carry a flow rate",
+                            scene.where(key(a, s, "flow_rate")), key(a, s, "flow_rate")));
           r.speed = q / area;
         } else if (!vel.empty()) {
           std::array<double, D> v{};

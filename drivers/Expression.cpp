@@ -114,8 +114,8 @@ std::string constant_name_problem(std::string_view name) {
     return fmt::format("'{}' would shadow the variable {} of the formulas (x, y, z, t); choose another name",
                        name, name);
   if (contains(kBuiltinConstants, name))
-    return fmt::format("'{}' would shadow the built-in constant {} (pi, _pi, _e, mmHg); choose another name", name,
-                       name);
+    return fmt::format("'{}' would shadow the built-in constant {} (pi, _pi, _e, mmHg); choose another name",
+                       name, name);
   if (contains(expression_functions(), name))
     return fmt::format("'{}' would shadow the function {}(); choose another name", name, name);
   return {};

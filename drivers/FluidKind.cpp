@@ -72,7 +72,8 @@ FluidExtras model_records(const VelocityBoundary<D>& bc, INSHierarchyIntegrator<
     faces.push_back({a, s, r.model, &r});
     x.columns.push_back(face_name(a, s) + "_model_value");
     x.columns.push_back(face_name(a, s) + "_model_outflow");
-    for (const auto& [name, value] : r.model->records()) x.columns.push_back(face_name(a, s) + "_model_" + name);
+    for (const auto& [name, value] : r.model->records())
+      x.columns.push_back(face_name(a, s) + "_model_" + name);
   });
   if (faces.empty()) return {};
   x.values = [faces, &ins, &bc] {
@@ -80,8 +81,9 @@ FluidExtras model_records(const VelocityBoundary<D>& bc, INSHierarchyIntegrator<
     for (const Face& f : faces) {
       v.push_back(f.model->value(ins.time()));
       // Through the faces the region decides (the face may have other regions: `outside`).
-      const double q = ins.boundary_flux(
-          f.axis, f.side, [&](const std::array<double, D>& at) { return bc.region(f.axis, f.side, at) == f.region; });
+      const double q = ins.boundary_flux(f.axis, f.side, [&](const std::array<double, D>& at) {
+        return bc.region(f.axis, f.side, at) == f.region;
+      });
       v.push_back(f.side == 1 ? q : -q);
       for (const auto& [name, value] : f.model->records()) v.push_back(value);
     }

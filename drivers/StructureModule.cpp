@@ -89,6 +89,17 @@ std::vector<KeyDecl> structure_keys() {
       strings_key("structure.target_motion", {},
                   "where the targets are at time t: one formula per axis in the target's first position x, y "
                   "(z) and t, e.g. [\"x + 0.1*sin(t)\", \"y\"]; empty: they stay"),
+      doubles_key("structure.tether", {}, "cm",
+                  "fiber: a point (dim numbers) to which a cable (spring law 2, slack when shorter than its "
+                  "rest length) ties the fiber's last node, through an anchor there: the 2D stand-in for "
+                  "the pull of a leaflet's free edge towards its commissures (docs/valves.md); empty: none"),
+      double_key("structure.tether_stiffness", 0.0, "dyn/cm",
+                 "fiber with tether: the cable's stiffness k (tension k(ℓ − L₀) when stretched)")
+          .in(Range::at_least(0)),
+      double_key("structure.tether_slack", 1.0, "-",
+                 "fiber with tether: the cable's rest length L₀ over the first distance from the last node "
+                 "to the tether point (1: taut from the start; above 1: slack until stretched that far)")
+          .in(Range::above(0)),
       string_key(
           "structure.files", "",
           "ibamr_files: BASE of BASE.vertex (.spring, .beam, .target, .anchor); structure_file: the .h5 file "
@@ -237,13 +248,44 @@ Structure<D> build(const Keys& k, double finest_dx) {
   }
   if (const std::string f = k.str("family"); !f.empty()) {
     if (s.families.size() != 1)
-      throw InputError(fmt::format("{}: key '{}' renames the one fiber family of a structure, but '{}' has {} ({})",
-                                   k.where("family"), k("family"), name, s.families.size(),
-                                   fmt::join(s.families, ", ")));
+      throw InputError(
+          fmt::format("{}: key '{}' renames the one fiber family of a structure, but '{}' has {} ({})",
+                      k.where("family"), k("family"), name, s.families.size(), fmt::join(s.families, ", ")));
     if (f.find_first_of(" \t/\\.,\"") != std::string::npos)
       throw InputError(fmt::format("{}: key '{}': '{}' is not a family name (letters, digits, '_' and '-')",
                                    k.where("family"), k("family"), f));
     s.families[0] = f;
+  }
+  if (const auto& P = k.nums("tether"); !P.empty()) {
+    if (kind != "fiber")
+      throw InputError(fmt::format("{}: key '{}' applies only to structure.kind = \"fiber\", not \"{}\"",
+                                   k.where("tether"), k("tether"), kind));
+    if (P.size() != static_cast<std::size_t>(D))
+      throw InputError(fmt::format("{}: key '{}' needs {} numbers (a point), found {}", k.where("tether"),
+                                   k("tether"), D, P.size()));
+    if (!(k.num("tether_stiffness") > 0))
+      throw InputError(
+          fmt::format("{}: key '{}' needs {} > 0", k.where("tether"), k("tether"), k("tether_stiffness")));
+    const int tip = s.size() - 1;
+    Vec<D> a{};
+    double L = 0;
+    for (int d = 0; d < D; ++d) {
+      a[d] = P[d];
+      L += (a[d] - s.X[tip][d]) * (a[d] - s.X[tip][d]);
+    }
+    L = std::sqrt(L);
+    if (!(L > 0))
+      throw InputError(fmt::format("{}: key '{}': the tether point is the fiber's last node",
+                                   k.where("tether"), k("tether")));
+    s.X.push_back(a);
+    s.anchors.push_back(tip + 1);
+    Spring cable{tip, tip + 1, k.num("tether_stiffness"), k.num("tether_slack") * L, 2};
+    cable.family = s.family("tether");
+    cable.ref = cable.rest;
+    s.springs.push_back(cable);
+  } else if (k.num("tether_stiffness") != 0 || k.num("tether_slack") != 1) {
+    const char* leaf = k.num("tether_stiffness") != 0 ? "tether_stiffness" : "tether_slack";
+    throw InputError(fmt::format("{}: key '{}' applies only with {}", k.where(leaf), k(leaf), k("tether")));
   }
   if (const double kt = k.num("target_stiffness"); kt > 0) {
     std::set<int> taken(s.anchors.begin(), s.anchors.end());

@@ -317,16 +317,14 @@ int run_study(const StudyPlan& plan, std::FILE* log, std::FILE* out) {
   std::fputs(md.c_str(), out);
 
   // The plot is optional: python3 or matplotlib may be missing, and then the tables are all there is.
-  const char* python = std::getenv("VALVEFLOW_PYTHON");
-  Command plot{{python ? python : "python3", plot_script().string(), plan.out_dir.string()},
-               plan.out_dir / "plot.log"};
+  Command plot{{plot_python(), plot_script().string(), plan.out_dir.string()}, plan.out_dir / "plot.log"};
   const int rc = run_command(plot);
   if (rc == 0)
     std::fprintf(log, "study: wrote %s/{study.csv, study.md, work_precision.png}\n", plan.out_dir.c_str());
   else if (rc == kNotStarted || rc == 3)
     std::fprintf(log,
-                 "study: wrote %s/{study.csv, study.md}; for work_precision.png, `pip install matplotlib` "
-                 "and run `python3 scripts/plot_study.py %s`\n",
+                 "study: wrote %s/{study.csv, study.md}; for work_precision.png, `apt-get install "
+                 "python3-matplotlib` and run `python3 scripts/plot_study.py %s`\n",
                  plan.out_dir.c_str(), plan.out_dir.c_str());
   else
     std::fprintf(log, "study: wrote %s/{study.csv, study.md}; the plot failed (see %s/plot.log)\n",

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <map>
 
 #include "amr/Error.h"
@@ -85,6 +86,13 @@ std::filesystem::path self_executable() {
   auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) throw Error("cannot find the running executable (/proc/self/exe is unreadable)");
   return p;
+}
+
+std::string plot_python() {
+  if (const char* p = std::getenv("VALVEFLOW_PYTHON")) return p;
+  for (const char* candidate : {"python3", "/usr/bin/python3"})
+    if (run_command(Command{{candidate, "-c", "import matplotlib"}, "/dev/null"}) == 0) return candidate;
+  return "python3";
 }
 
 }  // namespace valveflow::driver

@@ -26,6 +26,11 @@ int run_command(const Command& c);
 std::vector<int> run_commands(const std::vector<Command>& commands, int parallel,
                               const std::function<void(std::size_t, int)>& done = {});
 
+// The Python that draws a run's plots: $VALVEFLOW_PYTHON when set, else the first of `python3` on PATH
+// and /usr/bin/python3 (the Debian one, which scripts/setup.sh gives matplotlib, when PATH starts with
+// another) that imports matplotlib, else `python3` (whose failure the caller reports).
+std::string plot_python();
+
 // The path of the running executable (from /proc/self/exe).
 std::filesystem::path self_executable();
 

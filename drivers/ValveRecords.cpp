@@ -31,7 +31,8 @@ struct Accumulators {
   std::map<std::string, std::pair<double, double>> stretch;  // family → (min, max)
 
   std::vector<double> scalars() const {
-    return {last_t, volume, forward, regurgitant, peak_q, closed_time, closed_dp, closed_leak, peak_p, peak_p_time};
+    return {last_t,      volume,    forward,     regurgitant, peak_q,
+            closed_time, closed_dp, closed_leak, peak_p,      peak_p_time};
   }
   void set_scalars(const std::vector<double>& v) {
     last_t = v[0];
@@ -99,8 +100,8 @@ std::vector<double> point(const Scene& scene, const std::string& key) {
                                  scene.where(key), key, D, v.size()));
   for (std::size_t d = 0; d < D; ++d)
     if (!(v[d] >= lo[d] && v[d] <= hi[d]))
-      throw InputError(fmt::format("{}: key '{}': {} = {} is outside the domain [{}, {}]", scene.where(key), key,
-                                   "xyz"[d], v[d], lo[d], hi[d]));
+      throw InputError(fmt::format("{}: key '{}': {} = {} is outside the domain [{}, {}]", scene.where(key),
+                                   key, "xyz"[d], v[d], lo[d], hi[d]));
   return v;
 }
 
@@ -112,7 +113,8 @@ std::vector<KeyDecl> valve_keys() {
                   "the cross-section whose flow rate is the valve's: axis, position, tangential lower "
                   "corner, tangential upper corner (2 + 2(dim − 1) numbers, as flow.flux_planes), e.g. [0, "
                   "5.5, -1.25, 1.25]; positive along +axis; empty: no valve records"),
-      doubles_key("valve.upstream", {}, "cm", "the point whose pressure is the valve's upstream pressure (dim numbers)"),
+      doubles_key("valve.upstream", {}, "cm",
+                  "the point whose pressure is the valve's upstream pressure (dim numbers)"),
       doubles_key("valve.downstream", {}, "cm",
                   "the point whose pressure is the valve's downstream pressure (dim numbers)"),
       double_key("valve.closed_pressure", 10 * kMmHg, "dyn/cm^2",
@@ -244,24 +246,26 @@ FluidExtras valve_records(const Scene& scene, RunContext& ctx, fluid::INSHierarc
   e.at_end = [base_end = base.at_end, c] {
     if (base_end) base_end();
     if (!c->is_root()) return;
-    const char* python = std::getenv("VALVEFLOW_PYTHON");
-    const std::filesystem::path script = std::filesystem::path(VALVEFLOW_SOURCE_DIR) / "scripts" / "plot_valve.py";
-    const Command plot{{python ? python : "python3", script.string(), c->out_dir().string()},
-                       c->out_dir() / "plot.log"};
+    const std::filesystem::path script =
+        std::filesystem::path(VALVEFLOW_SOURCE_DIR) / "scripts" / "plot_valve.py";
+    const Command plot{{plot_python(), script.string(), c->out_dir().string()}, c->out_dir() / "plot.log"};
     const int rc = run_command(plot);
     if (rc == 0)
       c->log()("wrote {}", (c->out_dir() / "valve.png").string());
     else if (rc == kNotStarted || rc == 3)
-      c->log()("no valve.png: python3 with matplotlib is missing (apt-get install python3-matplotlib, then "
-               "`python3 {} {}`)",
-               script.string(), c->out_dir().string());
+      c->log()(
+          "no valve.png: python3 with matplotlib is missing (apt-get install python3-matplotlib, then "
+          "`python3 {} {}`)",
+          script.string(), c->out_dir().string());
     else
       c->log()("no valve.png: the plot failed (see {})", (c->out_dir() / "plot.log").string());
   };
   return e;
 }
 
-template FluidExtras valve_records<2>(const Scene&, RunContext&, fluid::INSHierarchyIntegrator<2>&, FluidExtras);
-template FluidExtras valve_records<3>(const Scene&, RunContext&, fluid::INSHierarchyIntegrator<3>&, FluidExtras);
+template FluidExtras valve_records<2>(const Scene&, RunContext&, fluid::INSHierarchyIntegrator<2>&,
+                                      FluidExtras);
+template FluidExtras valve_records<3>(const Scene&, RunContext&, fluid::INSHierarchyIntegrator<3>&,
+                                      FluidExtras);
 
 }  // namespace valveflow::driver

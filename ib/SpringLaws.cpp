@@ -1,4 +1,5 @@
-// The registry of spring tension laws (ib/Structure.h): 0 linear, 1 exponential, others registered.
+// The registry of spring tension laws (ib/Structure.h): 0 linear, 1 exponential, 2 cable, others
+// registered.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -33,12 +34,22 @@ std::string exp_check(double, double rest, const double* p) {
   return "";
 }
 
+// Law 2, a cable: the linear law in tension and nothing in compression, T = k max(ℓ − L₀, 0),
+// E = ½k max(ℓ − L₀, 0)²: a chord or tether that goes slack when its ends come closer than L₀.
+double cable_tension(double len, double k, double rest, const double*) {
+  return len > rest ? k * (len - rest) : 0.0;
+}
+double cable_energy(double len, double k, double rest, const double*) {
+  return len > rest ? 0.5 * k * (len - rest) * (len - rest) : 0.0;
+}
+
 struct Registry {
   std::mutex m;
   std::map<int, SpringLaw> laws;
   Registry() {
     laws[0] = SpringLaw{"linear", 0, linear_tension, linear_energy, nullptr};
     laws[1] = SpringLaw{"exponential", 1, exp_tension, exp_energy, exp_check};
+    laws[2] = SpringLaw{"cable", 0, cable_tension, cable_energy, nullptr};
   }
 };
 

@@ -4,8 +4,9 @@
 //   springs  between nodes a and b, tension T(|d|) along d = X_b − X_a by a law chosen by index
 //            (IBAMR's spring function index): law 0 linear, T = k(|d| − L₀) (L₀ = 0: a
 //            zero-rest-length spring, T = k|d|); law 1 exponential (collagen-like),
-//            T = k L₀ (e^{a ε} − 1)/a with the strain ε = (|d| − L₀)/L₀ and p[0] = a > 0; other laws
-//            registered with register_spring_law. E = ∫_{L₀}^{|d|} T.
+//            T = k L₀ (e^{a ε} − 1)/a with the strain ε = (|d| − L₀)/L₀ and p[0] = a > 0; law 2
+//            a cable, T = k max(|d| − L₀, 0) (slack in compression); other laws registered with
+//            register_spring_law. E = ∫_{L₀}^{|d|} T.
 //   beams    bending about a reference configuration (the paper's (3.71), IBAMR's beams): nodes
 //            prev, mid, next, E = ½ k |X_next − 2 X_mid + X_prev − C|², C the reference curvature
 //            (that difference in the configuration that carries no bending force).
@@ -46,7 +47,7 @@ struct SpringLaw {
   // "" when the parameters are acceptable for stiffness k and rest length L₀, else why not.
   std::string (*check)(double k, double rest, const double* p) = nullptr;
 };
-// The law of an index (0 linear, 1 exponential, others as registered); InputError for an unknown one.
+// The law of an index (0 linear, 1 exponential, 2 cable, others as registered); InputError for an unknown one.
 const SpringLaw& spring_law(int index);
 bool has_spring_law(int index);
 // "0 (linear), 1 (exponential), …": the registered laws, for messages.

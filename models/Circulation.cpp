@@ -54,7 +54,8 @@ void PressureSource::advance(double /*t*/, double dt, double Q) { volume_ -= Q *
 
 void PressureSource::set_state(const std::vector<double>& s) {
   if (s.size() != 1)
-    throw InputError(fmt::format("a ventricle model's state has 1 number (the ejected volume), got {}", s.size()));
+    throw InputError(
+        fmt::format("a ventricle model's state has 1 number (the ejected volume), got {}", s.size()));
   volume_ = s[0];
 }
 
@@ -65,8 +66,8 @@ std::string windkessel3_problem(const std::vector<double>& p) {
   if (!(p[1] > 0)) return fmt::format("the distal resistance R_p = {} must be positive", p[1]);
   if (!(p[2] > 0)) return fmt::format("the compliance C = {} must be positive", p[2]);
   if (p[5] < p[4])
-    return fmt::format("the pressurization ramp ends (ramp_end = {}) before it starts (ramp_start = {})", p[5],
-                       p[4]);
+    return fmt::format("the pressurization ramp ends (ramp_end = {}) before it starts (ramp_start = {})",
+                       p[5], p[4]);
   return {};
 }
 

@@ -39,8 +39,8 @@ TimeFunction TimeFunction::ramps(std::vector<double> t, std::vector<double> v, c
     if (!std::isfinite(t[k]) || !std::isfinite(v[k]))
       throw InputError(fmt::format("{}: point {} ({}, {}) is not finite", what, k, t[k], v[k]));
     if (k > 0 && !(t[k] > t[k - 1]))
-      throw InputError(
-          fmt::format("{}: the times must increase; point {} has t = {} after t = {}", what, k, t[k], t[k - 1]));
+      throw InputError(fmt::format("{}: the times must increase; point {} has t = {} after t = {}", what, k,
+                                   t[k], t[k - 1]));
   }
   TimeFunction f;
   f.kind_ = Kind::ramps;
@@ -71,8 +71,8 @@ TimeFunction TimeFunction::formula(std::function<double(double)> g, std::string 
 TimeFunction TimeFunction::table(const std::filesystem::path& file, const std::string& what) {
   std::ifstream in(file);
   if (!in || std::filesystem::is_directory(file))
-    throw InputError(fmt::format("{}: cannot read the table '{}' (a CSV file of t,value rows)", what,
-                                 file.string()));
+    throw InputError(
+        fmt::format("{}: cannot read the table '{}' (a CSV file of t,value rows)", what, file.string()));
   std::vector<double> t, v;
   std::string line;
   int n = 0;
@@ -97,7 +97,8 @@ TimeFunction TimeFunction::table(const std::filesystem::path& file, const std::s
     t.push_back(a);
     v.push_back(b);
   }
-  if (t.empty()) throw InputError(fmt::format("{}: the table '{}' holds no t,value rows", what, file.string()));
+  if (t.empty())
+    throw InputError(fmt::format("{}: the table '{}' holds no t,value rows", what, file.string()));
   TimeFunction f = ramps(std::move(t), std::move(v), what);
   f.text_ = "table " + file.filename().string();
   return f;

@@ -91,7 +91,8 @@ TEST(BoundaryKeys, FormulaAndTableTimeFactorsScaleTheInflowAndRepeatEveryPeriod)
   EXPECT_NEAR(b2.velocity(0, 0, {0.0, 0.5, 0.5}, 0, 0.75), 2.0 * 0.75, 1e-14);
   EXPECT_NEAR(b2.velocity(0, 0, {0.0, 0.5, 0.5}, 0, 3.0), 2.0 * 0.5, 1e-14);  // end value held
   // The same table every 1.2 s: t = 1.45 is 0.25 into the second period.
-  const Scene s4 = Scene::parse(box3(kDiscIn + "table = \"w.csv\"\nperiod = 1.2\n" + kDiscOut), (dir.path() / "a.toml").string());
+  const Scene s4 = Scene::parse(box3(kDiscIn + "table = \"w.csv\"\nperiod = 1.2\n" + kDiscOut),
+                                (dir.path() / "a.toml").string());
   const auto b4 = scene_boundary<3>(s4, scene_geometry<3>(s4));
   EXPECT_NEAR(b4.velocity(0, 0, {0.0, 0.5, 0.5}, 0, 1.45), 2.0 * 0.5, 1e-12);
   // A pressure time factor too, with the scene's own functions and mmHg.
@@ -103,8 +104,9 @@ TEST(BoundaryKeys, FormulaAndTableTimeFactorsScaleTheInflowAndRepeatEveryPeriod)
 
 TEST(BoundaryKeys, AFlowRateScalesTheProfileToCarryIt) {
   // 3 cm^3/s through the parabolic disc, times a ramp: the discrete inflow is exactly that.
-  const std::string q = "[boundary.x_lo]\nkind = \"velocity\"\nregion = \"disc\"\ncenter = [0.5, 0.5]\n"
-                        "radius = 0.3\nflow_rate = 3.0\nprofile = \"parabolic\"\nwaveform = \"ramp(t, 0, 1)\"\n";
+  const std::string q =
+      "[boundary.x_lo]\nkind = \"velocity\"\nregion = \"disc\"\ncenter = [0.5, 0.5]\n"
+      "radius = 0.3\nflow_rate = 3.0\nprofile = \"parabolic\"\nwaveform = \"ramp(t, 0, 1)\"\n";
   for (int n : {16, 32}) {
     const Scene s = Scene::parse(box3(q + kDiscOut, n), "scene.toml");
     const auto bc = scene_boundary<3>(s, scene_geometry<3>(s));
@@ -130,7 +132,8 @@ TEST(BoundaryKeys, AVelocityFormulaGivesTheVelocityInXAndT) {
   EXPECT_NEAR(bc.velocity(0, 0, {0.0, 0.5, 0.5}, 0, 0.25), 0.5, 1e-14);
   EXPECT_NEAR(bc.velocity(0, 0, {0.0, 0.625, 0.5}, 1, 0.25), 0.1 * std::sin(2 * M_PI * 0.625), 1e-14);
   std::string m = error_of(box3(f + "profile = \"parabolic\"\n" + kDiscOut));
-  EXPECT_TRUE(has(m, "key 'boundary.x_lo.profile' does not apply with 'boundary.x_lo.velocity_formula'")) << m;
+  EXPECT_TRUE(has(m, "key 'boundary.x_lo.profile' does not apply with 'boundary.x_lo.velocity_formula'"))
+      << m;
   m = error_of(box3(kDiscIn + "flow_rate = 2.0\n" + kDiscOut));
   EXPECT_TRUE(has(m, "keys 'boundary.x_lo.speed' and 'boundary.x_lo.flow_rate' both set")) << m;
 }
@@ -195,8 +198,7 @@ TEST(BoundaryKeys, NetInflowThroughAClosedBoxIsAnError) {
 }
 
 TEST(BoundaryKeys, MissingWaveformFileIsAnErrorNamingTheKey) {
-  const std::string m =
-      error_of(box3(kDiscIn + "table = \"nosuch.csv\"\n" + kDiscOut), "/tmp/x/scene.toml");
+  const std::string m = error_of(box3(kDiscIn + "table = \"nosuch.csv\"\n" + kDiscOut), "/tmp/x/scene.toml");
   EXPECT_TRUE(has(m, "/tmp/x/scene.toml:16: key 'boundary.x_lo.table': cannot read the table")) << m;
   EXPECT_TRUE(has(m, "nosuch.csv")) << m;
 }
@@ -240,8 +242,8 @@ TEST(BoundaryKeys, OutsidePressureMakesTheRestOfTheFaceTractionFreeWithAWallBand
   const auto bc = scene_boundary<3>(s, scene_geometry<3>(s));
   using fluid::BoundaryKind;
   EXPECT_EQ(bc.kind(0, 0, {0.0, 0.5, 0.5}), BoundaryKind::velocity);
-  EXPECT_EQ(bc.kind(0, 0, {0.0, 0.8, 0.5}), BoundaryKind::wall);   // in the band
-  EXPECT_EQ(bc.kind(0, 0, {0.0, 0.5, 0.2}), BoundaryKind::wall);   // in the band
+  EXPECT_EQ(bc.kind(0, 0, {0.0, 0.8, 0.5}), BoundaryKind::wall);  // in the band
+  EXPECT_EQ(bc.kind(0, 0, {0.0, 0.5, 0.2}), BoundaryKind::wall);  // in the band
   EXPECT_EQ(bc.kind(0, 0, {0.0, 0.9, 0.5}), BoundaryKind::traction);
   EXPECT_EQ(bc.kind(0, 0, {0.0, 0.05, 0.05}), BoundaryKind::traction);
   EXPECT_EQ(bc.kind(0, 1, {2.0, 0.5, 0.5}), BoundaryKind::wall);  // the other faces as before

@@ -255,7 +255,7 @@ TEST(StudyCommand, FailedRunIsInTheTableAndExitsOneWhileTheOthersRun) {
   EXPECT_TRUE(std::filesystem::exists(dir / "selftest.fail=none" / "summary.json"));
   EXPECT_NE(testing::read_file(dir / "study.md").find("| internal | failed (exit 1) |"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "work_precision.png"));
-  EXPECT_NE(testing::read_file(tmp / "stderr").find("`pip install matplotlib`"), std::string::npos)
+  EXPECT_NE(testing::read_file(tmp / "stderr").find("`apt-get install python3-matplotlib`"), std::string::npos)
       << testing::read_file(tmp / "stderr");
 }
 

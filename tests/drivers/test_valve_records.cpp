@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "drivers/Subprocess.h"
+
 #include "RunOutputs.h"
 #include "TempDir.h"
 
@@ -89,7 +91,10 @@ Table read_csv(const fs::path& file) {
   return t;
 }
 
-bool has_matplotlib() { return std::system("python3 -c 'import matplotlib' > /dev/null 2>&1") == 0; }
+bool has_matplotlib() {
+  return std::system(
+             (valveflow::driver::plot_python() + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) == 0;
+}
 
 }  // namespace
 
@@ -174,14 +179,17 @@ TEST(ValveRecords, BadValveKeysAreRefusedNamingTheKey) {
   };
   refused(kChannel + "[valve]\nupstream = [0.5, 0.5]\n",
           "key 'valve.upstream' is given but valve.flow_plane names no cross-section");
-  refused(kChannel + "[valve]\nflow_plane = [0, 1.0, 0.0, 1.0]\nupstream = [0.5, 3.0]\ndownstream = [1.5, 0.5]\n",
-          "key 'valve.upstream': y = 3 is outside the domain");
+  refused(
+      kChannel + "[valve]\nflow_plane = [0, 1.0, 0.0, 1.0]\nupstream = [0.5, 3.0]\ndownstream = [1.5, 0.5]\n",
+      "key 'valve.upstream': y = 3 is outside the domain");
   refused(kChannel + "[valve]\nflow_plane = [0, 1.0, 0.0, 1.0]\nupstream = [0.5]\ndownstream = [1.5, 0.5]\n",
           "key 'valve.upstream' must be a point of 2 coordinates");
-  refused(kChannel + "[valve]\nflow_plane = [0, 1.0, 0.0, 1.0, 0, 1.5, 0.0, 1.0]\nupstream = [0.5, 0.5]\n"
-                     "downstream = [1.5, 0.5]\n",
+  refused(kChannel +
+              "[valve]\nflow_plane = [0, 1.0, 0.0, 1.0, 0, 1.5, 0.0, 1.0]\nupstream = [0.5, 0.5]\n"
+              "downstream = [1.5, 0.5]\n",
           "key 'valve.flow_plane' must give exactly one region");
-  refused(kChannel + "[valve]\nflow_plane = [0, 1.0, 0.0, 1.0]\nupstream = [0.5, 0.5]\ndownstream = [1.5, 0.5]\n"
-                     "closed_pressure = -1.0\n",
+  refused(kChannel +
+              "[valve]\nflow_plane = [0, 1.0, 0.0, 1.0]\nupstream = [0.5, 0.5]\ndownstream = [1.5, 0.5]\n"
+              "closed_pressure = -1.0\n",
           "valve.closed_pressure");
 }

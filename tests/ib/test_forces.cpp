@@ -52,6 +52,8 @@ Structure<D> every_kind() {
   s.springs.push_back({2, 3, 1.5, 0.09, 1, {4.0}, stiff});       // exponential, a = 4
   s.springs.push_back({3, 4, 5.0, 0.12, kCubic, {2.0}, stiff});  // registered
   s.springs.push_back({0, 5, 0.7, 0.3});
+  s.springs.push_back({1, 4, 2.5, 0.05, 2, {}, stiff});  // cable, taut
+  s.springs.push_back({2, 5, 1.0, 5.0, 2, {}, stiff});   // cable, slack
   Vec<D> C{};
   C[0] = 0.01;
   C[D - 1] = -0.02;
@@ -131,6 +133,20 @@ TEST(Forces, TheExponentialLawStartsLikeTheLinearOneAndStiffens) {
   EXPECT_GT(e.tension(1.2, 2.0, 1.0, p), 1.5 * 2.0 * 0.2);  // stiffer than the linear law
   EXPECT_NEAR(e.tension(1.2, 2.0, 1.0, p), 2.0 * std::expm1(1.0) / 5.0, 1e-14);
   EXPECT_NEAR(e.energy(1.0, 2.0, 1.0, p), 0.0, 1e-15);
+}
+
+TEST(Forces, TheCableLawIsTheLinearOneInTensionAndSlackInCompression) {
+  const SpringLaw& c = spring_law(2);
+  const SpringLaw& l = spring_law(0);
+  EXPECT_EQ(c.name, "cable");
+  for (const double len : {1.0 + 1e-9, 1.1, 1.7}) {
+    EXPECT_DOUBLE_EQ(c.tension(len, 3.0, 1.0, nullptr), l.tension(len, 3.0, 1.0, nullptr));
+    EXPECT_DOUBLE_EQ(c.energy(len, 3.0, 1.0, nullptr), l.energy(len, 3.0, 1.0, nullptr));
+  }
+  for (const double len : {0.0, 0.5, 1.0}) {
+    EXPECT_EQ(c.tension(len, 3.0, 1.0, nullptr), 0.0);
+    EXPECT_EQ(c.energy(len, 3.0, 1.0, nullptr), 0.0);
+  }
 }
 
 TEST(Forces, DampedTargetsResistTheNodesVelocity) {

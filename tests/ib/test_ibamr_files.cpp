@@ -87,7 +87,7 @@ TEST(IbamrFiles, BadInputNamesTheFileAndLine) {
            Case{v3, "1\n0 1 -2 0.0\n", "", "", "s.spring:2: the stiffness must be positive"},
            Case{v3, "1\n0 1 1.0 -1\n", "", "", "s.spring:2: the rest length must be ≥ 0"},
            Case{v3, "1\n0 1 1.0 0.0 3\n", "", "",
-                "s.spring:2: spring law 3 is not known; the laws are 0 (linear), 1 (exponential)"},
+                "s.spring:2: spring law 3 is not known; the laws are 0 (linear), 1 (exponential), 2 (cable)"},
            Case{v3, "1\n0 1 1.0 0.5 1\n", "", "",
                 "s.spring:2: spring law 1 (exponential) takes 1 parameter(s), found 0"},
            Case{v3, "1\n0 1 1.0 0.5 1 -2\n", "", "",

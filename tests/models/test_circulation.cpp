@@ -52,13 +52,14 @@ TEST(Windkessel3, TheStepResponseIsExactToSecondOrder) {
   const double exact = Q0 * par.Rp + (par.P0 - Q0 * par.Rp) * std::exp(-T / tau);
   std::vector<double> err;
   for (int n : {10, 20, 40, 80}) {
-    const auto [pwk, p] = run(par, [&](double) { return Q0; }, T, n);
+    const auto [pwk, p] = run(
+        par, [&](double) { return Q0; }, T, n);
     err.push_back(std::abs(pwk - exact));
     EXPECT_NEAR(p, pwk + par.Rc * Q0, 1e-9 * p);
   }
   const double order = fitted_order(err);
-  std::printf("step response: errors %.3e %.3e %.3e %.3e dyn/cm^2, order %.3f\n", err[0], err[1], err[2], err[3],
-              order);
+  std::printf("step response: errors %.3e %.3e %.3e %.3e dyn/cm^2, order %.3f\n", err[0], err[1], err[2],
+              err[3], order);
   EXPECT_NEAR(order, 2.0, 0.1);
   EXPECT_LT(err.back() / exact, 5e-6);
 }
@@ -76,12 +77,13 @@ TEST(Windkessel3, TheSineResponseHasTheInputImpedanceAndConvergesAtSecondOrder) 
   const double T = 12 * tau;  // e^{−12}: the transient is gone to 6e-6 of P0
   std::vector<double> err;
   for (int n : {1000, 2000, 4000, 8000}) {
-    const auto [pwk, p] = run(par, [&](double t) { return Q0 * std::sin(w * t); }, T, n);
+    const auto [pwk, p] = run(
+        par, [&](double t) { return Q0 * std::sin(w * t); }, T, n);
     err.push_back(std::abs(pwk - pwk_exact(T)));
   }
   const double order = fitted_order(err);
-  std::printf("sine response: errors %.3e %.3e %.3e %.3e dyn/cm^2, order %.3f\n", err[0], err[1], err[2], err[3],
-              order);
+  std::printf("sine response: errors %.3e %.3e %.3e %.3e dyn/cm^2, order %.3f\n", err[0], err[1], err[2],
+              err[3], order);
   EXPECT_NEAR(order, 2.0, 0.1);
   // The periodic part of p over the last period: its amplitude |Z| Q0 and its phase arg Z.
   // 21 periods of 1000 steps: the sums over the last period's samples are exact for sin·cos.

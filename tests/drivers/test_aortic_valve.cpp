@@ -1,0 +1,116 @@
+// The 2D aortic valve (drivers/scenes/aortic_valve_2d.toml, docs/valves.md) and what it is built of: a
+// fiber's tether (a cable to an anchor, slack when shorter than its rest length) holds the tip of a flap
+// and changes nothing while slack; bad tether keys are refused naming the key; the valve closes under
+// the pre-pressurization and holds the aortic pressure, and a run restarted mid-way ends the same.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "RunOutputs.h"
+#include "TempDir.h"
+#include "ib/StructureFile.h"
+
+namespace {
+using namespace valveflow::driver::testing;
+namespace fs = std::filesystem;
+constexpr double kMmHg = 1333.224;
+// flap_channel_2d's flap stands at x = 0.5 from y = 0 to 0.4; the tether point is 0.3 upstream of its tip.
+const std::string kTether =
+    " --set time.end=0.2 --set 'structure.tether=[0.2, 0.4]' --set structure.tether_stiffness=100";
+}  // namespace
+
+TEST(Tether, ATautTetherHoldsTheFlapsTipAndASlackOneChangesNothing) {
+  TempDir dir;
+  const std::string free = run_scene_summary("flap_channel_2d", "--set time.end=0.2", dir / "free");
+  const std::string taut = run_scene_summary("flap_channel_2d", kTether, dir / "taut");
+  const std::string slack =
+      run_scene_summary("flap_channel_2d", kTether + " --set structure.tether_slack=10", dir / "slack");
+  // Free, the flap bends downstream and its tip most; tied upstream, the tip stays within the cable's
+  // stretch of where it was (the flap bows between its foot and its tip), the cable in tension.
+  // Measured at t = 0.2: the free tip 0.0101 downstream, the tied one 0.0007 (the cable 1.0024 long).
+  const auto tip_x = [&](const char* run) {
+    return valveflow::ib::read_structure_file<2>(dir / run / "structures" / "flap.h5").X[13][0] - 0.5;
+  };
+  const double moved_free = json_number(free, "flap_centroid_x") - 0.5;
+  ASSERT_GT(moved_free, 0.005) << free;
+  const auto flap = [](const std::string& s) {  // the centroid of the 14 flap nodes, without the anchor
+    return (15 * json_number(s, "flap_centroid_x") - 0.2) / 14 - 0.5;
+  };
+  ASSERT_GT(tip_x("free"), 0.01);
+  EXPECT_LT(std::abs(tip_x("taut")), 0.1 * tip_x("free"));
+  const double stretch = json_number(taut, "flap_tether_stretch_max");
+  EXPECT_GT(stretch, 1.0);
+  EXPECT_NEAR(tip_x("taut"), 0.3 * (stretch - 1), 2e-3);
+  // Slack (rest length 3 against 0.3), the cable exerts nothing: the fluid is the free run's to the bit.
+  EXPECT_EQ(json_number(slack, "flux_x_lo"), json_number(free, "flux_x_lo"));
+  EXPECT_EQ(json_number(slack, "kinetic_energy"), json_number(free, "kinetic_energy"));
+  EXPECT_NEAR(flap(slack), moved_free, 1e-12);
+  EXPECT_LT(json_number(slack, "flap_tether_stretch_max"), 1.0);
+
+  // The structure the run leaves: the anchor at the tether point, the cable (law 2) of the slack times
+  // the first distance, in its own family.
+  const auto s = valveflow::ib::read_structure_file<2>(dir / "slack" / "structures" / "flap.h5");
+  ASSERT_EQ(s.size(), 15);
+  EXPECT_EQ(s.X[14][0], 0.2);
+  EXPECT_EQ(s.X[14][1], 0.4);
+  EXPECT_NE(std::find(s.anchors.begin(), s.anchors.end(), 14), s.anchors.end());
+  const auto& cable = s.springs.back();
+  EXPECT_EQ(cable.a, 13);
+  EXPECT_EQ(cable.b, 14);
+  EXPECT_EQ(cable.law, 2);
+  EXPECT_DOUBLE_EQ(cable.k, 100.0);
+  EXPECT_NEAR(cable.rest, 10 * 0.3, 1e-12);
+  EXPECT_EQ(s.families[static_cast<std::size_t>(cable.family)], "tether");
+}
+
+TEST(Tether, BadTetherKeysAreRefusedNamingTheKey) {
+  TempDir dir;
+  expect_refused("flap_channel_2d", "--set 'structure.tether=[0.2, 0.4]'",
+                 {"key 'structure.tether' needs structure.tether_stiffness > 0"}, dir.path());
+  expect_refused("flap_channel_2d", "--set structure.tether_stiffness=5",
+                 {"key 'structure.tether_stiffness' applies only with structure.tether"}, dir.path());
+  expect_refused("flap_channel_2d", "--set structure.tether_slack=2",
+                 {"key 'structure.tether_slack' applies only with structure.tether"}, dir.path());
+  expect_refused("flap_channel_2d",
+                 "--set 'structure.tether=[0.2, 0.4, 0.1]' --set structure.tether_stiffness=5",
+                 {"key 'structure.tether' needs 2 numbers (a point), found 3"}, dir.path());
+  expect_refused("flap_channel_2d", "--set 'structure.tether=[0.5, 0.4]' --set structure.tether_stiffness=5",
+                 {"the tether point is the fiber's last node"}, dir.path());
+  expect_refused(
+      "membrane_ellipse_2d", "--set 'structure.tether=[0.2, 0.4]' --set structure.tether_stiffness=5",
+      {"key 'structure.tether' applies only to structure.kind = \"fiber\", not \"ellipse\""}, dir.path());
+}
+
+TEST(AorticValve2D, TheValveClosesUnderThePressurizationAndARestartEndsTheSame) {
+  // Measured over t ∈ [0, 0.1] on 64 × 32: closed (p_down − p_up > 10 mmHg) for 0.087 s at a mean
+  // difference of 52.1 mmHg; 4.23 cm² flowed back through the valve plane while the leaflets closed
+  // and sealed; leaflet stretch 0.74–1.20, the tethers up to 1.075.
+  TempDir dir;
+  const std::string a = run_scene_summary(
+      "aortic_valve_2d", "--set time.end=0.1 --set output.checkpoint_interval=480", dir / "a");
+  EXPECT_GT(json_number(a, "valve.closed_time"), 0.07);
+  EXPECT_GT(json_number(a, "valve.closed_pressure_difference"), 40 * kMmHg);
+  EXPECT_LT(json_number(a, "valve.regurgitant_volume"), 6.0);
+  EXPECT_LT(json_number(a, "valve.stretch.leaflet.max"), 1.3);
+  EXPECT_GT(json_number(a, "valve.stretch.tether.max"), 1.0);  // taut: the tethers carry the closed leaflets
+  EXPECT_LT(json_number(a, "valve.stretch.tether.max"), 1.15);
+  // The Windkessel holds the outlet near 85 mmHg once the pressurization ends (t = 0.05).
+  EXPECT_NEAR(json_number(a, "x_hi_model_value"), 81 * kMmHg, 8 * kMmHg);
+
+  const fs::path chk = dir / "a" / "checkpoints" / "chk_00000480.h5";
+  ASSERT_TRUE(fs::exists(chk));
+  const int rc =
+      run_quiet(valveflow_exe +
+                " run " VALVEFLOW_SOURCE_DIR
+                "/drivers/scenes/aortic_valve_2d.toml --set output.progress_interval=0 --set time.end=0.1 "
+                "--out " +
+                (dir / "b").string() + " --restart " + chk.string());
+  ASSERT_EQ(rc, 0);
+  const std::string b = slurp(dir / "b" / "summary.json");
+  EXPECT_EQ(json_string(b, "state_digest"), json_string(a, "state_digest"));
+  for (const char* k : {"valve.forward_volume", "valve.regurgitant_volume", "valve.closed_time",
+                        "valve.closed_pressure_difference", "valve.closed_leak_rate", "x_hi_model_P_Wk"})
+    EXPECT_EQ(json_number(b, k), json_number(a, k)) << k;
+}
