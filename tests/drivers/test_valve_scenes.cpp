@@ -1,7 +1,8 @@
-// The 2D aortic valve (drivers/scenes/aortic_valve_2d.toml, docs/valves.md) and what it is built of: a
-// fiber's tether (a cable to an anchor, slack when shorter than its rest length) holds the tip of a flap
-// and changes nothing while slack; bad tether keys are refused naming the key; the valve closes under
-// the pre-pressurization and holds the aortic pressure, and a run restarted mid-way ends the same.
+// The 2D valve scenes (drivers/scenes/aortic_valve_2d.toml, mitral_valve_2d.toml, docs/valves.md) and
+// what they are built of: a fiber's tether (a cable to an anchor, slack when shorter than its rest
+// length) holds the tip of a flap and changes nothing while slack; bad tether keys are refused naming
+// the key; the aortic valve closes under the pre-pressurization and holds the aortic pressure, and a
+// run restarted mid-way ends the same; the mitral valve opens to the E wave and passes its volume.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -113,4 +114,48 @@ TEST(AorticValve2D, TheValveClosesUnderThePressurizationAndARestartEndsTheSame) 
   for (const char* k : {"valve.forward_volume", "valve.regurgitant_volume", "valve.closed_time",
                         "valve.closed_pressure_difference", "valve.closed_leak_rate", "x_hi_model_P_Wk"})
     EXPECT_EQ(json_number(b, k), json_number(a, k)) << k;
+}
+
+TEST(MitralValve2D, TheEWaveOpensTheValveAndPassesItsVolume) {
+  // Measured over the E wave (t ∈ [0, 0.25]) on 96 × 32: 27.449 cm² through x = 8 against the
+  // prescribed 449 · 0.25/2 / 2.042 = 27.485 (−0.13 %), peak 219.66 against 219.88 cm²/s; nothing
+  // flows back; the upstream pressure peaks at 10.2 mmHg at t = 0.036 s as the leaflets are pushed
+  // open, and they end against the pipe's wall (anterior leaflet's nodes at mean y = 1.17).
+  TempDir dir;
+  const std::string s = run_scene_summary("mitral_valve_2d", "--set time.end=0.25", dir / "e");
+  EXPECT_NEAR(json_number(s, "valve.forward_volume"), 449 * 0.25 / 2 / 2.042, 5e-3 * 27.485);
+  EXPECT_NEAR(json_number(s, "valve.peak_flow_rate"), 449 / 2.042, 5e-3 * 219.88);
+  EXPECT_LT(json_number(s, "valve.regurgitant_volume"), 0.05);
+  EXPECT_LT(json_number(s, "valve.peak_upstream_pressure"), 15 * kMmHg);
+  EXPECT_GT(json_number(s, "valve.peak_upstream_pressure"), 2 * kMmHg);
+  EXPECT_LT(json_number(s, "valve.stretch.leaflet.max"), 1.1);
+  // The anterior leaflet's 33 nodes (the centroid has its chord's anchor at (7.25, 0.65) too).
+  EXPECT_GT((34 * json_number(s, "anterior_centroid_y") - 0.65) / 33, 1.0);
+  EXPECT_LT((24 * json_number(s, "posterior_centroid_y") + 0.65) / 23, -1.0);
+}
+
+TEST(AorticValve2D, TwoRanksAgreeWithOneOverThePressurizationAndRestartFromOnesCheckpoint) {
+  // Measured over t ∈ [0, 0.1]: the 2-rank run differs from the 1-rank one by 2.3e-5 (relative) in the
+  // back flow, 1.0e-4 in the mean closed load and 2.4e-6 in P_Wk: the solvers' sums in another order.
+  // Over the whole beat the leaflets' flutter amplifies that to 1–11 % (docs/valves.md).
+  TempDir dir;
+  const std::string sets =
+      " --set time.end=0.1 --set output.checkpoint_interval=480 --set output.progress_interval=0";
+  const std::string scene = VALVEFLOW_SOURCE_DIR "/drivers/scenes/aortic_valve_2d.toml";
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene + sets + " --out " + (dir / "one").string()), 0);
+  ASSERT_EQ(
+      run_quiet(clean_mpiexec + valveflow_exe + " run " + scene + sets + " --out " + (dir / "two").string()),
+      0);
+  ASSERT_EQ(run_quiet(clean_mpiexec + valveflow_exe + " run " + scene + sets + " --restart " +
+                      (dir / "one" / "checkpoints" / "chk_00000480.h5").string() + " --out " +
+                      (dir / "switched").string()),
+            0);
+  const std::string one = slurp(dir / "one" / "summary.json");
+  for (const char* run : {"two", "switched"}) {
+    const std::string s = slurp(dir / run / "summary.json");
+    for (const char* k : {"valve.regurgitant_volume", "valve.closed_pressure_difference", "x_hi_model_P_Wk",
+                          "leaflet_upper_centroid_y"})
+      EXPECT_NEAR(json_number(s, k), json_number(one, k), 1e-3 * std::abs(json_number(one, k)))
+          << run << " " << k;
+  }
 }
