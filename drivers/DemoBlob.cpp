@@ -304,6 +304,8 @@ class DemoBlobRunner : public SceneRunner {
 };
 
 void validate_blob(const Scene& scene) {
+  if (scene.get_double("time.start") != 0)
+    throw InputError(scene.where("time.start") + ": key 'time.start' applies only to scene = \"fluid\"");
   if (scene.get_doubles("blob.center").size() < static_cast<std::size_t>(scene.dim()))
     throw InputError(scene.where("blob.center") + ": blob.center needs one entry per axis");
 }

@@ -146,9 +146,11 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   } else {
     bc = scene_boundary<D>(scene, S.geom);
   }
-  const auto u_init = [&u0](const std::array<double, D>& x, int c) { return u0(x, c, 0.0); };
+  // The initial fields at time.start (a restart replaces them by the checkpoint's).
+  const double t0 = scene.get_double("time.start");
+  const auto u_init = [&u0, t0](const std::array<double, D>& x, int c) { return u0(x, c, t0); };
   auto ins = make_fluid_hierarchy<D>(S, FluidProperties{rho, mu}, fluid_options(scene), bc, u_init);
-  if (p0) ins->initialize(u_init, [&p0](const std::array<double, D>& x) { return (*p0)(x, 0.0); });
+  if (p0) ins->initialize(u_init, [&p0, t0](const std::array<double, D>& x) { return (*p0)(x, t0); });
   if (!scene.get_strings("flow.force").empty())
     ins->add_force_source(std::make_shared<FormulaForce<D>>(vector_expression<D>(scene, "flow.force")));
   // The velocity scale of the time step: flow.speed, or max|u⁰| over the level-0 cell centres.
@@ -231,6 +233,10 @@ class FluidRunner : public SceneRunner {
 
 // Every formula parses, with the scene's constants, before any step (`valveflow check` too).
 void validate_fluid(const Scene& scene) {
+  if (!(scene.get_double("time.end") > scene.get_double("time.start")))
+    throw InputError(fmt::format("{}: time.end = {} is not after time.start = {} ({})",
+                                 scene.where("time.end"), scene.get_double("time.end"),
+                                 scene.get_double("time.start"), scene.where("time.start")));
   validate_fluid_scene(scene);
   validate_structure(scene);
   validate_flux_planes(scene);

@@ -70,6 +70,11 @@ bool FluidRun<D, Ins>::restore() {
 }
 
 template <int D, class Ins>
+void FluidRun<D, Ins>::start_at(double t) {
+  t_ = t0_ = t;
+}
+
+template <int D, class Ins>
 void FluidRun<D, Ins>::check_end(double t_end) const {
   if (restarted_ && !(t_end > t_ * (1 + 1e-12)))
     throw InputError(

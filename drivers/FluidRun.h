@@ -38,6 +38,9 @@ class FluidRun {
   // Returns whether it restarted; call before any step and, on a hierarchy, instead of
   // init_from_scratch.
   bool restore();
+  // Without a restart: the run starts at t (time.start, which validate_fluid has checked is before
+  // time.end) instead of 0.
+  void start_at(double t);
   // The steps from the current time (0, or the restart's) to t_end, of at most dt_max each: n =
   // ⌈(t_end − t)/dt_max⌉ steps of (t_end − t)/n, logged when that is not dt_max. A restart keeps its
   // checkpoint's Δt when that still lands on t_end (so that it continues the interrupted run bit for

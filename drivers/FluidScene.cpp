@@ -194,7 +194,10 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   const std::int64_t ts_every = scene.get_int("output.timeseries_interval");
   FluidRun<D, INSHierarchyIntegrator<D>> run(scene, ctx, ins, dt, false);
   CflPolicy cfl(scene);
-  if (!run.restore()) ins.init_from_scratch(0.0);
+  if (!run.restore()) {
+    run.start_at(scene.get_double("time.start"));
+    ins.init_from_scratch(run.t());
+  }
   // A fixed Δt is refit to land on time.end; a Courant-limited one changes between steps (the
   // checkpoint's on a restart, FluidRun::restore) and the last step is shortened.
   if (cfl.reduces())

@@ -15,8 +15,10 @@ std::string format_duration(double s) {
   return fmt::format("{}h{:02}m", whole / 3600, (whole % 3600) / 60);
 }
 
-Progress::Progress(double interval_s, double t_end, std::int64_t max_steps, bool enabled, std::FILE* out)
+Progress::Progress(double interval_s, double t_start, double t_end, std::int64_t max_steps, bool enabled,
+                   std::FILE* out)
     : interval_s_(interval_s),
+      t_start_(t_start),
       t_end_(t_end),
       max_steps_(max_steps),
       enabled_(enabled && interval_s > 0),
@@ -27,7 +29,7 @@ double Progress::seconds_since_start() const {
 }
 
 std::string Progress::line(double t, std::int64_t step, double dt, double wall_s) const {
-  double done = t_end_ > 0 ? t / t_end_ : 0;
+  double done = t_end_ > t_start_ ? (t - t_start_) / (t_end_ - t_start_) : 0;
   if (max_steps_ > 0) done = std::max(done, static_cast<double>(step) / static_cast<double>(max_steps_));
   done = std::min(done, 1.0);
   const std::string left = done > 0 ? format_duration(wall_s * (1 - done) / done) : std::string("?");

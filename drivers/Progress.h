@@ -14,7 +14,9 @@ class Progress {
  public:
   Progress() = default;
   // interval_s <= 0 or enabled = false: silent.
-  Progress(double interval_s, double t_end, std::int64_t max_steps, bool enabled, std::FILE* out = stderr);
+  // The fraction done is (t − t_start)/(t_end − t_start) (or step/max_steps when that is larger).
+  Progress(double interval_s, double t_start, double t_end, std::int64_t max_steps, bool enabled,
+           std::FILE* out = stderr);
 
   // Called after every step; prints when the interval has passed since the last line.
   void update(double t, std::int64_t step, double dt);
@@ -30,7 +32,7 @@ class Progress {
   double seconds_since_start() const;
   void print(double t, std::int64_t step, double dt);
 
-  double interval_s_ = 0, t_end_ = 0;
+  double interval_s_ = 0, t_start_ = 0, t_end_ = 0;
   std::int64_t max_steps_ = 0;
   bool enabled_ = false;
   std::FILE* out_ = stderr;

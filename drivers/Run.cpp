@@ -77,8 +77,8 @@ std::vector<std::string> run_outputs_in(const fs::path& dir) {
 RunContext::RunContext(const Scene& scene, RunOptions options, Comm comm)
     : options_(std::move(options)),
       comm_(comm),
-      progress_(scene.get_double("output.progress_interval"), scene.get_double("time.end"),
-                scene.get_int("time.max_steps"), comm.rank() == 0),
+      progress_(scene.get_double("output.progress_interval"), scene.get_double("time.start"),
+                scene.get_double("time.end"), scene.get_int("time.max_steps"), comm.rank() == 0),
       start_(std::chrono::steady_clock::now()),
       scene_toml_(scene.to_toml()) {}
 

@@ -141,7 +141,10 @@ std::vector<KeyDecl> common_keys() {
       doubles_key("domain.hi", {1, 1, 1}, "cm", "upper corner of the physical domain").axis(),
       bools_key("domain.periodic", {0, 0, 0}, "whether each axis is periodic").axis(),
 
-      double_key("time.end", 1.0, "s", "simulated end time").in(Range::at_least(0)),
+      double_key("time.start", 0.0, "s",
+                 "fluid scenes: the simulated start time; negative for a settling or pressurization phase "
+                 "before t = 0 (initial formulas, boundary data, models and target motions see t from here)"),
+      double_key("time.end", 1.0, "s", "simulated end time (after time.start)"),
       double_key("time.cfl", 0.5, "-", "CFL number of the adaptive time step").in(Range::open_closed(0, 1)),
       double_key("time.dt", 0.0, "s", "fixed time step; 0 chooses it from time.cfl").in(Range::at_least(0)),
       int_key("time.max_steps", 0, "-", "stop after this many steps (0: no limit)").in(Range::at_least(0)),
@@ -392,7 +395,7 @@ std::string keys_markdown() {
       "table = \"inflow.csv\"   # rows t,value\nperiod = 0.75\n\n[boundary.x_hi]\nkind = \"pressure\"\n"
       "region = \"disc\"\ncenter = [0.5, 0.5]\nradius = 0.3\npressure = 100.0\n"
       "waveform = \"ramp(t, 0, 0.05)*(1 + 0.2*sin(2*pi*t/0.8))\"\n```\n\n"
-"`valveflow run` writes the resolved scene (every key, defaults filled) to `DIR/scene.toml`.\n";
+      "`valveflow run` writes the resolved scene (every key, defaults filled) to `DIR/scene.toml`.\n";
   std::vector<std::string> tables;
   for (const auto& k : scene_keys())
     if (k.kind.empty() && std::find(tables.begin(), tables.end(), k.table()) == tables.end())
@@ -410,7 +413,8 @@ std::string keys_markdown() {
       "defines one; the names are the scene's own, declared nowhere else, and `--set constants.NAME=VALUE`\n"
       "sets one or adds a new one. A name starts with a letter or `_` and holds only letters, digits and\n"
       "`_`; it may not be a variable of the formulas (`x`, `y`, `z`, `t`), a built-in constant (`pi`,\n"
-      "`_pi`, `_e`, `mmHg` = 1333.224 dyn/cm², so that `120*mmHg` is a pressure in cgs) or a function. In a scene of kind `fluid` every formula also has the fluid's own\n"
+      "`_pi`, `_e`, `mmHg` = 1333.224 dyn/cm², so that `120*mmHg` is a pressure in cgs) or a function. In a "
+      "scene of kind `fluid` every formula also has the fluid's own\n"
       "`rho` (fluid.rho), `mu` (fluid.mu) and `nu` (mu/rho) and the box's sides `Lx`, `Ly` (and `Lz` in\n"
       "3D; domain.hi − domain.lo), so that `--set fluid.mu=...` or `--set domain.hi=...` changes an exact\n"
       "solution with the flow; the [constants] of a fluid scene may not name them.\n\n"
@@ -426,7 +430,8 @@ std::string keys_markdown() {
       "(½(1 − cos π·ramp)); `pulse(t, t0, t1)` the bump sin²(π(t − t0)/(t1 − t0)) on [t0, t1], 0 outside;\n"
       "`mod(a, b)` is a − b·floor(a/b), in [0, b) (so `f(mod(t, 0.8))` repeats every 0.8 s); `clamp(v, lo,\n"
       "hi)`. A ventricular pressure of 120 mmHg for 0.2 s between 0.1 s ramps, every 0.8 s, is\n"
-      "`\"120*mmHg*(ramp(mod(t,0.8),0,0.1) - ramp(mod(t,0.8),0.3,0.4))\"`. An unknown name or a syntax error in a formula is an input error\n"
+      "`\"120*mmHg*(ramp(mod(t,0.8),0,0.1) - ramp(mod(t,0.8),0.3,0.4))\"`. An unknown name or a syntax error "
+      "in a formula is an input error\n"
       "naming the key.\n",
       fmt::join(expression_functions(), "`, `"));
   md +=

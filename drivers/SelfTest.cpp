@@ -21,6 +21,8 @@ class SelfTestRunner : public SceneRunner {
     const std::string& fail = scene.get_string("selftest.fail");
     if (fail == "input")
       throw InputError(fmt::format("{}: selftest.fail = \"input\"", scene.where("selftest.fail")));
+    if (scene.get_double("time.start") != 0)
+      throw InputError(scene.where("time.start") + ": key 'time.start' applies only to scene = \"fluid\"");
     const double t_end = scene.get_double("time.end");
     std::int64_t steps = scene.get_int("selftest.steps");
     if (const auto m = scene.get_int("time.max_steps"); m > 0) steps = std::min(steps, m);

@@ -104,4 +104,33 @@ inline void expect_refused(const std::string& scene, const std::string& sets,
   EXPECT_FALSE(std::filesystem::exists(out)) << scene << " " << sets;
 }
 
+// The columns of a timeseries.csv by name.
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  std::vector<double> column(const std::string& name) const {
+    std::vector<double> c;
+    for (std::size_t j = 0; j < names.size(); ++j)
+      if (names[j] == name)
+        for (const auto& r : rows) c.push_back(r[j]);
+    return c;
+  }
+};
+
+inline Table read_csv(const std::filesystem::path& file) {
+  Table t;
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream h(line);
+  for (std::string cell; std::getline(h, cell, ',');) t.names.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream r(line);
+    std::vector<double> row;
+    for (std::string cell; std::getline(r, cell, ',');) row.push_back(std::stod(cell));
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
 }  // namespace valveflow::driver::testing

@@ -106,10 +106,10 @@ TEST(TimeSeries, HeaderAndEveryRowAreOnDiskAtOnce) {
 }
 
 TEST(Progress, LineShowsTimeStepsDtAndTimeLeft) {
-  const Progress p(1.0, 2.0, 0, false);
+  const Progress p(1.0, 0.0, 2.0, 0, false);
   EXPECT_EQ(p.line(0.5, 10, 1e-3, 3.0), "t = 0.5 / 2  step 10  dt = 1.000e-03  wall 3.0s  left ~9.0s");
   // max_steps nearer than t_end decides the estimate.
-  const Progress q(1.0, 2.0, 20, false);
+  const Progress q(1.0, 0.0, 2.0, 20, false);
   EXPECT_EQ(q.line(0.5, 10, 1e-3, 3.0), "t = 0.5 / 2  step 10  dt = 1.000e-03  wall 3.0s  left ~3.0s");
   EXPECT_EQ(format_duration(125), "2m05s");
   EXPECT_EQ(format_duration(3725), "1h02m");

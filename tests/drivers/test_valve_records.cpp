@@ -62,35 +62,6 @@ std::string run_cmd(const fs::path& scene, const fs::path& out, const std::strin
          out.string();
 }
 
-// The columns of a timeseries.csv by name.
-struct Table {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> rows;
-  std::vector<double> column(const std::string& name) const {
-    std::vector<double> c;
-    for (std::size_t j = 0; j < names.size(); ++j)
-      if (names[j] == name)
-        for (const auto& r : rows) c.push_back(r[j]);
-    return c;
-  }
-};
-
-Table read_csv(const fs::path& file) {
-  Table t;
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream h(line);
-  for (std::string cell; std::getline(h, cell, ',');) t.names.push_back(cell);
-  while (std::getline(in, line)) {
-    std::stringstream r(line);
-    std::vector<double> row;
-    for (std::string cell; std::getline(r, cell, ',');) row.push_back(std::stod(cell));
-    t.rows.push_back(row);
-  }
-  return t;
-}
-
 bool has_matplotlib() {
   return std::system(
              (valveflow::driver::plot_python() + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) == 0;
