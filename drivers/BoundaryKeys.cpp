@@ -43,13 +43,13 @@ constexpr Applies kApplies[] = {
     {"pressure", "pressure", ""},
     {"flow_rate", "velocity", ""},
     {"velocity_formula", "velocity", ""},
-    {"waveform", "", ""},
-    {"table", "", ""},
-    {"period", "", ""},
-    {"model", "", ""},
-    {"model_parameters", "", ""},
-    {"outside", "", "disc rectangle"},
-    {"wall_band", "", "disc rectangle"},
+    {"waveform", "velocity pressure", ""},
+    {"table", "velocity pressure", ""},
+    {"period", "velocity pressure", ""},
+    {"model", "velocity pressure", ""},
+    {"model_parameters", "velocity pressure", ""},
+    {"outside", "velocity pressure", "disc rectangle"},
+    {"wall_band", "velocity pressure", "disc rectangle"},
 };
 
 // Set to a value other than its default: a resolved scene.toml lists every key with its default, and
@@ -179,7 +179,7 @@ void check_keys(const Scene& scene, bool takes_boundary) {
                                        scene.where(k), k, kind,
                                        *ap.kinds ? fmt::format(" (only to kind \"{}\")", ap.kinds)
                                                  : std::string(" (set boundary.") + face_name(a, s) +
-                                                       ".kind to \"velocity\" or \"pressure\")"));
+                                                       ".kind to \"velocity\", \"pressure\" or \"slip\")"));
         if (*ap.regions && !listed(ap.regions, region))
           throw InputError(fmt::format("{}: key '{}' does not apply to region \"{}\" (only to region \"{}\")",
                                        scene.where(k), k, region, ap.regions));
@@ -192,7 +192,7 @@ void check_keys(const Scene& scene, bool takes_boundary) {
       if (a >= D && given(scene, key(a, s, "kind")))
         throw InputError(fmt::format("{}: key '{}': face {} does not exist in {}D",
                                      scene.where(key(a, s, "kind")), key(a, s, "kind"), face_name(a, s), D));
-      if (a >= D || kind == "wall") continue;
+      if (a >= D || kind == "wall" || kind == "slip") continue;
       face_time_function(scene, a, s);
       if (kind == "velocity") {
         std::vector<std::string> set;
@@ -267,9 +267,11 @@ std::vector<KeyDecl> boundary_keys() {
       const auto k = [&](const char* leaf) { return key(a, s, leaf); };
       keys.push_back(string_key(k("kind"), "wall",
                                 fmt::format("face {}: no-slip wall, or a region of prescribed velocity or "
-                                            "pressure with a wall around it",
+                                            "pressure, or a free-slip wall (no normal flow, no tangential "
+                                            "stress: the far field of an external flow), with a no-slip "
+                                            "wall around it",
                                             f))
-                         .one_of({"wall", "velocity", "pressure"}));
+                         .one_of({"wall", "velocity", "pressure", "slip"}));
       keys.push_back(string_key(k("region"), "whole", "where on the face: all of it, a disc or a rectangle")
                          .one_of({"whole", "disc", "rectangle"}));
       keys.push_back(doubles_key(k("center"), {}, "cm", "disc centre: the dim − 1 tangential coordinates"));
@@ -370,6 +372,11 @@ fluid::VelocityBoundary<D> scene_boundary(const Scene& scene, const amr::Geometr
         r.shape.kind = Shape::Kind::rectangle;
         r.shape.lo = geom.prob_lo;
         r.shape.hi = geom.prob_hi;
+      }
+      if (kind == "slip") {
+        r.kind = BoundaryKind::slip;
+        bc.add(a, s, std::move(r));
+        continue;
       }
       r.waveform = face_waveform(scene, a, s);
       if (!scene.get_string(key(a, s, "model")).empty())

@@ -191,7 +191,10 @@ double VelocityBoundary<D>::profile_integral(int axis, int side, const RegionSha
 template <int D>
 ScalarBc<D> VelocityBoundary<D>::velocity_bc(int c) const {
   return [this, c](int axis, int side, const std::array<double, D>& x, double t) -> FaceBc {
-    if (kind(axis, side, x) == BoundaryKind::traction && c == axis) return {BcType::neumann, 0.0};
+    const BoundaryKind k = kind(axis, side, x);
+    if (k == BoundaryKind::traction && c == axis) return {BcType::neumann, 0.0};
+    if (k == BoundaryKind::slip)
+      return c == axis ? FaceBc{BcType::dirichlet, 0.0} : FaceBc{BcType::neumann, 0.0};
     return {BcType::dirichlet, velocity(axis, side, x, c, t)};
   };
 }

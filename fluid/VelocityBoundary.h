@@ -8,8 +8,10 @@
 //   velocity component c   Dirichlet u_b·e_c on wall and velocity faces and for the tangential
 //                          components on traction faces; on a traction face the normal component gets
 //                          ∂u_n/∂n = −∂u_τ/∂τ (divergence-free, §9.2), which is 0 because u_τ ≡ 0 there;
-//   projection φ, pressure Neumann 0 on wall and velocity faces, Dirichlet (the pressure datum, or its
-//                          increment) on traction faces (§9.1, §9.2 with ∂u_n/∂n = 0 on the face).
+//                          on a free-slip face Dirichlet 0 for the normal component, Neumann 0 for the
+//                          tangential ones;
+//   projection φ, pressure Neumann 0 on wall, slip and velocity faces, Dirichlet (the pressure datum, or
+//                          its increment) on traction faces (§9.1, §9.2 with ∂u_n/∂n = 0 on the face).
 #pragma once
 
 #include <array>
@@ -24,7 +26,9 @@
 
 namespace valveflow::fluid {
 
-enum class BoundaryKind { wall, velocity, traction };
+// slip: a free-slip wall, u_n = 0 and no tangential stress (∂u_τ/∂n = 0): the far field of an
+// external flow.
+enum class BoundaryKind { wall, velocity, traction, slip };
 
 // Where a region lies on its side: the whole side, a disc (centre, radius) or an axis-aligned
 // rectangle [lo, hi] — coordinates of the side's tangential axes in increasing order, the normal
