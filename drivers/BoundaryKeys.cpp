@@ -52,20 +52,7 @@ constexpr Applies kApplies[] = {
     {"wall_band", "velocity pressure", "disc rectangle"},
 };
 
-// Set to a value other than its default: a resolved scene.toml lists every key with its default, and
-// reads back the same.
-bool given(const Scene& scene, const std::string& k) {
-  const KeyDecl* d = find_key(k);
-  return scene.is_set(k) && !(d && d->def && format_value(*d->def) == format_value(scene.get(k)));
-}
-
-bool listed(const char* list, const std::string& word) {
-  std::stringstream ss(list);
-  std::string w;
-  while (ss >> w)
-    if (w == word) return true;
-  return false;
-}
+bool given(const Scene& scene, const std::string& k) { return scene.given(k); }
 
 // The time function of face (axis, side) (models/TimeFunction.h): the formula `waveform` in t or the
 // CSV `table`, repeated every `period` when that is positive; none for the default waveform "1"

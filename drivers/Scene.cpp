@@ -483,6 +483,14 @@ bool Scene::is_set(std::string_view key) const {
   return it != values_.end() && !it->second.where.empty();
 }
 
+bool Scene::given(std::string_view key) const {
+  if (!is_set(key)) return false;
+  const KeyDecl* d = find_key(key);
+  if (!d || !d->def) return true;
+  const Value def = d->per_axis ? cut_to_dim(*d->def, dim()) : *d->def;
+  return format_value(def) != format_value(get(key));
+}
+
 std::string Scene::where(std::string_view key) const {
   const auto it = values_.find(key);
   return it == values_.end() || it->second.where.empty() ? std::string("default") : it->second.where;

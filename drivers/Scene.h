@@ -42,6 +42,9 @@ class Scene {
 
   // True when the file or an override set the key (false: the default applies).
   bool is_set(std::string_view key) const;
+  // Set to a value other than its declared default (a resolved scene.toml lists every key with its
+  // default and reads back the same, so is_set alone does not say the user asked for it).
+  bool given(std::string_view key) const;
   // "scene.toml:7" for a key from the file, "--set grid.n=7" for an override, "default" otherwise.
   std::string where(std::string_view key) const;
 

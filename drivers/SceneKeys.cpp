@@ -317,6 +317,17 @@ const KeyDecl* find_key(std::string_view name) {
   return nullptr;
 }
 
+bool listed(std::string_view list, std::string_view word) {
+  std::size_t i = 0;
+  while (i < list.size()) {
+    while (i < list.size() && list[i] == ' ') ++i;
+    const std::size_t j = std::min(list.find(' ', i), list.size());
+    if (j > i && list.substr(i, j - i) == word) return true;
+    i = j;
+  }
+  return false;
+}
+
 bool is_constant_key(std::string_view name) {
   return name.size() > kConstantsTable.size() + 1 &&
          name.substr(0, kConstantsTable.size()) == kConstantsTable && name[kConstantsTable.size()] == '.';

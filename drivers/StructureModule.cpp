@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -31,9 +32,9 @@ std::vector<KeyDecl> structure_keys() {
           "an immersed structure: ellipse (2D membrane), ellipsoid (3D membrane), thick_ellipse (2D shell "
           "of finite thickness), fiber (a straight elastic fiber), wall (2D: a channel wall y = f(x), "
           "straight or curved, at rest in its shape), ibamr_files, structure_file (valveflow's "
-          "HDF5 "
-          "format); empty: none. "
-          "[[structure]] tables give several")
+          "HDF5 format); empty: none (set to \"\" on purpose it switches a scene's structure off, its "
+          "other keys unread). [[structure]] tables give several. A key that does not apply to the kind "
+          "(the kinds each names first) is an error")
           .one_of({"", "ellipse", "ellipsoid", "thick_ellipse", "fiber", "wall", "ibamr_files",
                    "structure_file"}),
       string_key("structure.name", "membrane",
@@ -124,6 +125,31 @@ std::vector<KeyDecl> structure_keys() {
 bool has_structure(const Scene& scene) { return !scene.get_string("structure.kind").empty(); }
 
 namespace {
+
+// The keys that only some structure kinds read, with the kinds that read them; the others apply to
+// every kind.
+struct StructureApplies {
+  const char* leaf;
+  const char* kinds;  // space-separated
+};
+constexpr StructureApplies kStructureApplies[] = {
+    {"center", "ellipse ellipsoid thick_ellipse"},
+    {"semi_axes", "ellipse ellipsoid thick_ellipse"},
+    {"tension", "ellipse ellipsoid thick_ellipse"},
+    {"width", "thick_ellipse"},
+    {"layers", "thick_ellipse"},
+    {"nodes", "ellipse ellipsoid thick_ellipse fiber wall"},
+    {"start", "fiber wall"},
+    {"end", "fiber wall"},
+    {"wall", "wall"},
+    {"stretch_stiffness", "fiber wall"},
+    {"bend_stiffness", "fiber wall"},
+    {"anchor", "fiber wall"},
+    {"tether", "fiber"},
+    {"tether_stiffness", "fiber"},
+    {"tether_slack", "fiber"},
+    {"files", "ibamr_files structure_file"},
+};
 
 // The keys of the i-th [[structure]].
 struct Keys {
@@ -257,9 +283,6 @@ Structure<D> build(const Keys& k, double finest_dx) {
     s.families[0] = f;
   }
   if (const auto& P = k.nums("tether"); !P.empty()) {
-    if (kind != "fiber")
-      throw InputError(fmt::format("{}: key '{}' applies only to structure.kind = \"fiber\", not \"{}\"",
-                                   k.where("tether"), k("tether"), kind));
     if (P.size() != static_cast<std::size_t>(D))
       throw InputError(fmt::format("{}: key '{}' needs {} numbers (a point), found {}", k.where("tether"),
                                    k("tether"), D, P.size()));
@@ -432,12 +455,35 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
 }  // namespace
 
 void validate_structure(const Scene& scene) {
-  if (!has_structure(scene)) return;
+  if (!has_structure(scene)) {
+    // structure.kind = "" set on purpose switches a scene's structure off and leaves its keys unread.
+    if (scene.is_set("structure.kind")) return;
+    for (const auto& d : structure_keys())
+      if (d.name != "structure.kind" && scene.given(d.name))
+        throw InputError(
+            fmt::format("{}: key '{}' applies only to a structure, and this scene has none "
+                        "(set structure.kind)",
+                        scene.where(d.name), d.name));
+    return;
+  }
   std::set<std::string> names;
   for (int i = 0; i < scene.instances("structure"); ++i) {
     const Keys k{scene, i};
-    if (k.str("kind").empty())
+    const std::string& kind = k.str("kind");
+    if (kind.empty())
       throw InputError(fmt::format("{}: [[structure]] table {} has no kind", k.where("kind"), i));
+    for (const auto& ap : kStructureApplies)
+      if (scene.given(k(ap.leaf)) && !listed(ap.kinds, kind))
+        throw InputError(fmt::format("{}: key '{}' does not apply to structure.kind = \"{}\" (only to {})",
+                                     k.where(ap.leaf), k(ap.leaf), kind, ap.kinds));
+    const std::string& nm = k.str("name");
+    const bool starts = !nm.empty() && (std::isalpha(static_cast<unsigned char>(nm[0])) || nm[0] == '_');
+    if (!starts || nm.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+                       std::string::npos)
+      throw InputError(
+          fmt::format("{}: key '{}': '{}' is not a structure name (a letter or '_', then letters, "
+                      "digits, '_' or '-': it names the structure's file and columns)",
+                      k.where("name"), k("name"), nm));
     if (!names.insert(k.str("name")).second)
       throw InputError(
           fmt::format("{}: structure.name '{}' is taken by an earlier structure; each needs its own",

@@ -47,7 +47,8 @@ struct SpringLaw {
   // "" when the parameters are acceptable for stiffness k and rest length L₀, else why not.
   std::string (*check)(double k, double rest, const double* p) = nullptr;
 };
-// The law of an index (0 linear, 1 exponential, 2 cable, others as registered); InputError for an unknown one.
+// The law of an index (0 linear, 1 exponential, 2 cable, others as registered); InputError for an unknown
+// one.
 const SpringLaw& spring_law(int index);
 bool has_spring_law(int index);
 // "0 (linear), 1 (exponential), …": the registered laws, for messages.
@@ -207,7 +208,8 @@ struct Structure {
   }
 
   // Error naming the structure when a spring, beam or target names a node it does not have, a family
-  // it does not have, or an unknown law or bad parameters.
+  // it does not have, or an unknown law or bad parameters, and when a node is both a target and an
+  // anchor (an anchor stays put; a target is pulled towards its point: one or the other).
   void check() const {
     const auto bad = [&](const std::string& what, int i) {
       throw InputError("structure '" + name + "': " + what + " names node " + std::to_string(i) + " of " +
@@ -241,6 +243,12 @@ struct Structure {
     }
     for (std::size_t t = 0; t < targets.size(); ++t) node("target " + std::to_string(t), targets[t].node);
     for (std::size_t a = 0; a < anchors.size(); ++a) node("anchor " + std::to_string(a), anchors[a]);
+    std::vector<char> anchored(static_cast<std::size_t>(size()), 0);
+    for (int a : anchors) anchored[static_cast<std::size_t>(a)] = 1;
+    for (std::size_t t = 0; t < targets.size(); ++t)
+      if (anchored[static_cast<std::size_t>(targets[t].node)])
+        throw InputError("structure '" + name + "': node " + std::to_string(targets[t].node) +
+                         " is both target " + std::to_string(t) + " and an anchor; make it one or the other");
   }
 
   // The family index of a name, added when new.

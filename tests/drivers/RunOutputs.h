@@ -133,4 +133,26 @@ inline Table read_csv(const std::filesystem::path& file) {
   return t;
 }
 
+// A copy of drivers/scenes/SCENE.toml at `file` without the lines that set one of `keys` (a line
+// starting "key =" or "key="): to run a scene with another structure kind, whose keys would not apply.
+inline std::filesystem::path scene_without(const std::string& scene, const std::vector<std::string>& keys,
+                                           const std::filesystem::path& file) {
+  std::ifstream in(VALVEFLOW_SOURCE_DIR "/drivers/scenes/" + scene + ".toml");
+  std::ofstream out(file);
+  for (std::string line; std::getline(in, line);) {
+    bool drop = false;
+    for (const auto& k : keys) drop |= line.rfind(k + " =", 0) == 0 || line.rfind(k + "=", 0) == 0;
+    if (!drop) out << line << "\n";
+  }
+  return file;
+}
+
+inline std::string run_file_summary(const std::filesystem::path& scene, const std::string& sets,
+                                    const std::filesystem::path& out) {
+  const int rc = run_quiet(valveflow_exe + " run " + scene.string() + " --set output.progress_interval=0 " +
+                           sets + " --out " + out.string());
+  EXPECT_EQ(rc, 0) << scene << " " << sets;
+  return slurp(out / "summary.json");
+}
+
 }  // namespace valveflow::driver::testing

@@ -63,33 +63,60 @@ TEST(IBScenes, AStructureFromIbamrFilesHoldsItsPlace) {
 
 TEST(IBScenes, BadStructureKeysAreInputErrorsNamingTheKey) {
   TempDir dir;
+  // membrane_ellipse_2d without its ellipse's keys, for the cases that change the kind.
+  const std::string bare_scene =
+      scene_without("membrane_ellipse_2d", {"center", "semi_axes", "tension"}, dir / "bare.toml").string();
   struct Case {
     std::string set, expect;
+    bool bare = false;
   };
   for (const Case& c :
        {Case{"structure.kind=sphere", "structure.kind"},
         Case{"\"structure.semi_axes=[0.35]\"", "structure.semi_axes"},
         Case{"\"domain.periodic=[false,false]\" --set \"structure.center=[0.2, 0.5]\"", "outside the domain"},
-        Case{"structure.kind=ibamr_files", "structure.files"},
-        Case{"structure.kind=ibamr_files --set structure.files=nothere", "nothere.vertex"},
-        Case{"structure.kind=wall", "needs structure.wall"},
+        Case{"structure.kind=ibamr_files", "structure.files", true},
+        Case{"structure.kind=ibamr_files --set structure.files=nothere", "nothere.vertex", true},
+        Case{"structure.kind=wall", "needs structure.wall", true},
         Case{"structure.kind=wall --set structure.wall=0.5 --set \"structure.end=[0.0, 0.5]\"",
-             "must be larger"},
+             "must be larger", true},
         Case{"structure.kind=wall --set \"structure.wall=0.5+sin(x\" --set \"structure.start=[0.1, 0]\" "
              "--set \"structure.end=[0.9, 0]\"",
-             "structure.wall"}}) {
+             "structure.wall", true},
+        // Keys of other kinds are errors, not ignored.
+        Case{"structure.kind=wall --set structure.wall=0.5",
+             "membrane_ellipse_2d.toml:32: key 'structure.semi_axes' does not apply to structure.kind = "
+             "\"wall\" (only "
+             "to ellipse ellipsoid thick_ellipse)"},
+        Case{"structure.width=0.1",
+             "--set structure.width=0.1: key 'structure.width' does not apply to structure.kind = "
+             "\"ellipse\" (only "
+             "to thick_ellipse)"},
+        Case{"structure.bend_stiffness=1", "key 'structure.bend_stiffness' does not apply"},
+        Case{"structure.files=x", "key 'structure.files' does not apply"},
+        // Names become file names and column prefixes.
+        Case{"structure.name=../evil", "'../evil' is not a structure name"},
+        Case{"structure.name=x,y", "'x,y' is not a structure name"},
+        Case{"structure.name=2nd", "'2nd' is not a structure name"}}) {
     for (const char* verb : {"check", "run"}) {
       std::string err;
       const std::string out = std::string(verb) == "run" ? " --out " + (dir / "out").string() : "";
-      EXPECT_EQ(
-          run_err(valveflow_exe + " " + verb + " " + scenes + "membrane_ellipse_2d.toml --set " + c.set + out,
-                  dir / "e", err),
-          2)
+      const std::string scene = c.bare ? bare_scene : scenes + "membrane_ellipse_2d.toml";
+      EXPECT_EQ(run_err(valveflow_exe + " " + verb + " " + scene + " --set " + c.set + out, dir / "e", err),
+                2)
           << verb << " " << c.set << ": " << err;
       EXPECT_NE(err.find(c.expect), std::string::npos) << verb << " " << c.set << ": " << err;
     }
     EXPECT_FALSE(std::filesystem::exists(dir / "out")) << c.set;
   }
+}
+
+TEST(IBScenes, StructureKeysInASceneWithoutAStructureAreErrors) {
+  TempDir dir;
+  expect_refused(
+      "taylor_green_2d", "--set structure.tension=2",
+      {"--set structure.tension=2: key 'structure.tension' applies only to a structure, and this scene "
+       "has none (set structure.kind)"},
+      dir.path());
 }
 
 TEST(IBScenes, TheStructureIsDrawnBesideEachFluidPicture) {
@@ -370,8 +397,10 @@ TEST(IBScenes, ARunLeavesItsStructuresInValveflowsFormatToStartAnotherFrom) {
   ASSERT_TRUE(std::filesystem::exists(file));
   // The second run starts from the relaxed membrane: its energy after one step is the first's last
   // (a file's structure is not known to be closed: no area column).
-  const std::string b = run_scene_summary(
-      "membrane_ellipse_2d",
+  const auto bare =
+      scene_without("membrane_ellipse_2d", {"center", "semi_axes", "tension"}, dir / "bare.toml");
+  const std::string b = run_file_summary(
+      bare,
       "--set structure.kind=structure_file --set structure.files=" + file.string() + " --set time.end=0.001",
       dir / "b");
   EXPECT_NEAR(json_number(b, "membrane_energy"), json_number(a, "membrane_energy"),
@@ -379,12 +408,11 @@ TEST(IBScenes, ARunLeavesItsStructuresInValveflowsFormatToStartAnotherFrom) {
   EXPECT_TRUE(std::isnan(json_number(b, "membrane_area")));
   EXPECT_NEAR(json_number(b, "membrane_centroid_x"), json_number(a, "membrane_centroid_x"), 1e-6);
   std::string err;
-  EXPECT_EQ(
-      run_err(valveflow_exe + " check " + scenes +
-                  "membrane_ellipse_2d.toml --set structure.kind=structure_file --set structure.files=" +
-                  (dir / "a" / "summary.json").string(),
-              dir / "e", err),
-      2);
+  EXPECT_EQ(run_err(valveflow_exe + " check " + bare.string() +
+                        " --set structure.kind=structure_file --set structure.files=" +
+                        (dir / "a" / "summary.json").string(),
+                    dir / "e", err),
+            2);
   EXPECT_NE(err.find("--set structure.files="), std::string::npos) << err;
   EXPECT_NE(err.find("summary.json: not an HDF5 file"), std::string::npos) << err;
 }
@@ -527,11 +555,14 @@ TEST(IBScenes, AFlapReadFromIbamrFilesWithBeamsAndAnchorsIsTheBuiltInFibersRunTo
   TempDir dir;
   const std::string sets = "--set time.end=0.05";
   const std::string a = run_scene_summary("flap_channel_2d", sets, dir / "a");
+  const auto files = scene_without("flap_channel_2d",
+                                   {"start", "end", "nodes", "stretch_stiffness", "bend_stiffness", "anchor"},
+                                   dir / "files.toml");
   const std::string b =
-      run_scene_summary("flap_channel_2d",
-                        sets + " --set structure.kind=ibamr_files --set structure.files=" VALVEFLOW_SOURCE_DIR
-                               "/regression_data/ibamr/flap14",
-                        dir / "b");
+      run_file_summary(files,
+                       sets + " --set structure.kind=ibamr_files --set structure.files=" VALVEFLOW_SOURCE_DIR
+                              "/regression_data/ibamr/flap14",
+                       dir / "b");
   EXPECT_EQ(json_string(a, "state_digest"), json_string(b, "state_digest"));
   for (const char* k : {"flap_centroid_x", "flap_centroid_y", "flap_energy", "flux_plane_0"})
     EXPECT_EQ(json_number(a, k), json_number(b, k)) << k;

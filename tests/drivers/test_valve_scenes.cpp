@@ -81,7 +81,7 @@ TEST(Tether, BadTetherKeysAreRefusedNamingTheKey) {
                  {"the tether point is the fiber's last node"}, dir.path());
   expect_refused(
       "membrane_ellipse_2d", "--set 'structure.tether=[0.2, 0.4]' --set structure.tether_stiffness=5",
-      {"key 'structure.tether' applies only to structure.kind = \"fiber\", not \"ellipse\""}, dir.path());
+      {"key 'structure.tether' does not apply to structure.kind = \"ellipse\" (only to fiber)"}, dir.path());
 }
 
 TEST(AorticValve2D, TheValveClosesUnderThePressurizationAndARestartEndsTheSame) {

@@ -196,6 +196,16 @@ TEST(Forces, CheckNamesTheBadPart) {
   s = every_kind<2>();
   s.springs[0].family = 4;
   EXPECT_THROW(s.check(), InputError);
+  s = every_kind<2>();
+  s.anchors.push_back(5);  // node 5 is target 0
+  try {
+    s.check();
+    ADD_FAILURE() << "a node both target and anchor passed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("structure 'chain': node 5 is both target 0 and an anchor"),
+              std::string::npos)
+        << e.what();
+  }
   EXPECT_THROW(register_spring_law(1, SpringLaw{"again", 0, cubic_tension, cubic_energy, nullptr}),
                InputError);
 }
