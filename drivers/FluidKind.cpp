@@ -157,15 +157,17 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   double U = scene.get_double("flow.speed");
   if (!(U > 0)) {
     for_each_cell(S.geom.domain, [&](const IntVect<D>& i) {
-      for (int c = 0; c < D; ++c) U = std::max(U, std::abs(u0(S.geom.center(i), c, 0.0)));
+      for (int c = 0; c < D; ++c) U = std::max(U, std::abs(u0(S.geom.center(i), c, t0)));
     });
     if (!(U > 0) && !(scene.get_double("time.dt") > 0))
       throw InputError(fmt::format(
-          "{}: the initial velocity is zero, so time.cfl cannot set the time step; set flow.speed "
-          "(the velocity scale of the flow) or time.dt",
-          scene.where("flow.speed")));
+          "{}: the initial velocity is zero and flow.speed is not set, so time.cfl cannot set the time "
+          "step; set flow.speed (the velocity scale of the flow) or time.dt",
+          scene.is_set("time.dt") ? scene.where("time.dt") : scene.where("scene")));
   }
-  const double dt0 = fluid_time_step(scene, S.finest_dx, U > 0 ? U : 1.0);
+  // A fluid at rest with a given time.dt: no Courant number to check before the first step (the step
+  // loop checks max|u| as the flow starts).
+  const double dt0 = U > 0 ? fluid_time_step(scene, S.finest_dx, U) : scene.get_double("time.dt");
   double dt = dt0;  // advance_fluid refits it to end at time.end
   std::int64_t step = 0;
   double t = 0;

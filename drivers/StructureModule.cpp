@@ -52,7 +52,7 @@ std::vector<KeyDecl> structure_keys() {
       int_key("structure.nodes", 0, "-",
               "ellipse, ellipsoid, thick_ellipse (per layer), fiber, wall: number of nodes; 0: spaced half a "
               "finest cell on the circle (sphere) of the same area (volume), or along the fiber or wall")
-          .in(Range::at_least(0)),
+          .in(Range::closed(0, 1e7)),
       double_key(
           "structure.tension", 1.0, "dyn/cm",
           "ellipse, ellipsoid, thick_ellipse: membrane tension at the spacing of the circle (sphere) of the "
@@ -527,6 +527,20 @@ FluidExtras attach_structure(const Scene& scene, RunContext& ctx, fluid::INSHier
         "estimate {:.4g} on the finest spacing {:.4g}",
         s.name, k.str("kind"), s.size(), s.springs.size(), s.beams.size(), s.targets.size(), s.anchors.size(),
         k.str("kernel"), estimate, finest_dx);
+    // Nodes more than a finest cell apart along a spring let the fluid through between them (cables,
+    // law 2, are meant to be long).
+    double widest = 0;
+    for (const auto& sp : s.springs)
+      if (sp.law != 2) {
+        double l2 = 0;
+        for (int d = 0; d < D; ++d) l2 += (s.X[sp.b][d] - s.X[sp.a][d]) * (s.X[sp.b][d] - s.X[sp.a][d]);
+        widest = std::max(widest, std::sqrt(l2));
+      }
+    if (widest > finest_dx)
+      ctx.log()(
+          "warning: structure '{}' has nodes {:.3g} finest cells apart ({}): the fluid passes between "
+          "nodes more than a cell apart; {:.0f} times as many would close it",
+          s.name, widest / finest_dx, k.where("nodes"), std::ceil(2 * widest / finest_dx));
     const std::string& kernel = k.str("kernel");
     FluidExtras e;
     if (kernel == "roma_3")

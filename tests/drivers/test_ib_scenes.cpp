@@ -110,6 +110,48 @@ TEST(IBScenes, BadStructureKeysAreInputErrorsNamingTheKey) {
   }
 }
 
+TEST(IBScenes, NodesMoreThanACellApartAreWarnedOfAndAbsurdCountsRefused) {
+  TempDir dir;
+  run_scene_summary("flap_channel_2d", "--set structure.nodes=3 --set time.max_steps=2", dir / "sparse");
+  const std::string log = slurp(dir / "sparse" / "log.txt");
+  EXPECT_NE(log.find("warning: structure 'flap' has nodes 6.4 finest cells apart (--set structure.nodes=3)"),
+            std::string::npos)
+      << log;
+  run_scene_summary("flap_channel_2d", "--set time.max_steps=2", dir / "dense");
+  EXPECT_EQ(slurp(dir / "dense" / "log.txt").find("warning"), std::string::npos);
+  expect_refused("flap_channel_2d", "--set structure.nodes=3000000000",
+                 {"value out of range [0, 10000000] for key 'structure.nodes'"}, dir.path());
+}
+
+TEST(IBScenes, AFluidAtRestTakesAGivenTimeStepAndWithoutOneNamesWhatToSet) {
+  TempDir dir;
+  const auto scene = dir.write("rest.toml", R"toml(scene = "fluid"
+dim = 2
+[domain]
+lo = [0.0, 0.0]
+hi = [1.0, 1.0]
+periodic = [true, true]
+[grid]
+n = 32
+[time]
+end = 0.09
+[flow]
+u = ["0", "0"]
+)toml");
+  // Before: "U dt/h = 1.92" (a velocity scale of 1 from nowhere) for time.dt = 0.03.
+  EXPECT_EQ(run_quiet(valveflow_exe + " run " + scene.string() + " --set time.dt=0.03 --out " +
+                      (dir / "a").string()),
+            0);
+  EXPECT_EQ(json_number(slurp(dir / "a" / "summary.json"), "steps"), 3.0);
+  std::string err;
+  EXPECT_EQ(
+      run_err(valveflow_exe + " run " + scene.string() + " --out " + (dir / "b").string(), dir / "e", err),
+      2);
+  EXPECT_NE(err.find("rest.toml:1: the initial velocity is zero and flow.speed is not set"),
+            std::string::npos)
+      << err;
+}
+
 TEST(IBScenes, StructureKeysInASceneWithoutAStructureAreErrors) {
   TempDir dir;
   expect_refused(
