@@ -125,15 +125,7 @@ TEST(IBScenes, NodesMoreThanACellApartAreWarnedOfAndAbsurdCountsRefused) {
 
 TEST(IBScenes, AFluidAtRestTakesAGivenTimeStepAndWithoutOneNamesWhatToSet) {
   TempDir dir;
-  const auto scene = dir.write("rest.toml", R"toml(scene = "fluid"
-dim = 2
-[domain]
-lo = [0.0, 0.0]
-hi = [1.0, 1.0]
-periodic = [true, true]
-[grid]
-n = 32
-[time]
+  const auto scene = dir.write("rest.toml", periodic_unit_square_2d(32) + R"toml([time]
 end = 0.09
 [flow]
 u = ["0", "0"]
@@ -247,15 +239,7 @@ TEST(IBScenes, SeveralStructuresEachWithItsRecords) {
   // the run's scene.toml (written with [[structure]] tables) runs to the same state.
   TempDir dir;
   const auto scene = dir / "two.toml";
-  std::ofstream(scene) << R"(scene = "fluid"
-dim = 2
-[domain]
-lo = [0.0, 0.0]
-hi = [1.0, 1.0]
-periodic = [true, true]
-[grid]
-n = 32
-[time]
+  std::ofstream(scene) << periodic_unit_square_2d(32) << R"([time]
 end = 0.02
 dt = 0.001
 [fluid]
