@@ -28,11 +28,28 @@ double Progress::seconds_since_start() const {
   return std::chrono::duration<double>(Clock::now() - start_).count();
 }
 
-std::string Progress::line(double t, std::int64_t step, double dt, double wall_s) const {
+double Progress::fraction_done(double t, std::int64_t step) const {
   double done = t_end_ > t_start_ ? (t - t_start_) / (t_end_ - t_start_) : 0;
   if (max_steps_ > 0) done = std::max(done, static_cast<double>(step) / static_cast<double>(max_steps_));
-  done = std::min(done, 1.0);
-  const std::string left = done > 0 ? format_duration(wall_s * (1 - done) / done) : std::string("?");
+  return std::min(done, 1.0);
+}
+
+void Progress::note(double t, std::int64_t step, double wall_s) {
+  recent_[static_cast<std::size_t>(recent_next_)] = {wall_s, fraction_done(t, step)};
+  recent_next_ = (recent_next_ + 1) % kRecent;
+  recent_count_ = std::min(recent_count_ + 1, kRecent);
+}
+
+std::string Progress::line(double t, std::int64_t step, double dt, double wall_s) const {
+  const double done = fraction_done(t, step);
+  // The pace since the oldest note kept, else since the start.
+  double wall0 = 0, done0 = 0;
+  if (recent_count_ > 0) {
+    const auto& oldest = recent_[static_cast<std::size_t>(recent_count_ < kRecent ? 0 : recent_next_)];
+    if (oldest[0] < wall_s && oldest[1] < done) wall0 = oldest[0], done0 = oldest[1];
+  }
+  const std::string left =
+      done > done0 ? format_duration((wall_s - wall0) * (1 - done) / (done - done0)) : std::string("?");
   return fmt::format("t = {:.6g} / {:.6g}  step {}  dt = {:.3e}  wall {}  left ~{}", t, t_end_, step, dt,
                      format_duration(wall_s), left);
 }
@@ -40,6 +57,7 @@ std::string Progress::line(double t, std::int64_t step, double dt, double wall_s
 void Progress::print(double t, std::int64_t step, double dt) {
   const double now = seconds_since_start();
   fmt::print(out_, "{}\n", line(t, step, dt, now));
+  note(t, step, now);
   std::fflush(out_);
   last_print_ = now;
   ++printed_;

@@ -111,6 +111,16 @@ TEST(Progress, LineShowsTimeStepsDtAndTimeLeft) {
   // max_steps nearer than t_end decides the estimate.
   const Progress q(1.0, 0.0, 2.0, 20, false);
   EXPECT_EQ(q.line(0.5, 10, 1e-3, 3.0), "t = 0.5 / 2  step 10  dt = 1.000e-03  wall 3.0s  left ~3.0s");
+  // The pace of the last lines: half done in 10 s, then 1/16 more in the next 10 s (the steps grew
+  // dearer): 70 s left at that pace, not the 15.6 s of the mean.
+  Progress r(1.0, 0.0, 1.0, 0, false);
+  r.note(0.5, 100, 10.0);
+  EXPECT_EQ(r.line(0.5625, 110, 1e-3, 20.0),
+            "t = 0.5625 / 1  step 110  dt = 1.000e-03  wall 20.0s  left ~1m10s");
+  // Only the last four notes count: from (21 s, 0.625) to (25 s, 0.875), 2 s left (5 s from the first).
+  for (int k = 1; k <= 4; ++k) r.note(0.5625 + 0.0625 * k, 110 + k, 20.0 + k);
+  EXPECT_EQ(r.line(0.875, 115, 1e-3, 25.0),
+            "t = 0.875 / 1  step 115  dt = 1.000e-03  wall 25.0s  left ~2.0s");
   EXPECT_EQ(format_duration(125), "2m05s");
   EXPECT_EQ(format_duration(3725), "1h02m");
 }
