@@ -235,7 +235,19 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
     }
     w0 = std::chrono::steady_clock::now();
   };
+  // What the run has done so far, kept current so that the summary of a run that fails or is stopped
+  // midway has it too (docs/cli.md).
+  const auto record_progress = [&] {
+    Summary& s = ctx.summary();
+    s.set_dim(D);
+    s.set_levels(h.num_levels());
+    s.set_cells(h.num_cells());
+    s.set_steps(run.step());
+    s.set_t_end(run.t());
+  };
+  record_progress();
   hooks.after = [&] {
+    record_progress();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     // Covered cells hold the fine averages: the largest change over all cells is the composite one
     // up to that averaging.

@@ -168,6 +168,12 @@ TEST(RunDirectory, ACourantStopMidRunIsAFailedRunWithItsSummaryAndLastCheckpoint
   EXPECT_EQ(json_string(s, "status"), "failed");
   EXPECT_NE(json_string(s, "last_checkpoint").find("chk_00000002.h5"), std::string::npos);
   EXPECT_NE(json_string(s, "error").find("Courant"), std::string::npos);
+  // What the run did before it stopped (before: only wall_s, status, error and last_checkpoint).
+  EXPECT_EQ(json_number(s, "dim"), 2.0);
+  EXPECT_EQ(json_number(s, "levels"), 1.0);
+  EXPECT_EQ(json_number(s, "cells"), 256.0);
+  EXPECT_EQ(json_number(s, "steps"), 3.0);
+  EXPECT_GT(json_number(s, "t_end"), 0.0);
 }
 
 TEST(RunDirectory, AGridTooLargeForTheMachineIsRefusedBeforeAllocation) {
