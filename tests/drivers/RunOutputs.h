@@ -155,12 +155,15 @@ inline std::string run_file_summary(const std::filesystem::path& scene, const st
   return slurp(out / "summary.json");
 }
 
-// The head of a 2D fluid scene on the periodic unit square with n × n cells (scene, dim, [domain],
-// [grid]); a test appends its own tables.
+// The head of a 2D fluid scene on the unit square (scene, dim, [domain]); a test appends its own tables.
+inline std::string unit_square_2d(bool periodic) {
+  return std::string("scene = \"fluid\"\ndim = 2\n[domain]\nlo = [0.0, 0.0]\nhi = [1.0, 1.0]\nperiodic = ") +
+         (periodic ? "[true, true]" : "[false, false]") + "\n";
+}
+
+// The same on the periodic unit square with n × n cells ([grid] too).
 inline std::string periodic_unit_square_2d(int n) {
-  return "scene = \"fluid\"\ndim = 2\n[domain]\nlo = [0.0, 0.0]\nhi = [1.0, 1.0]\nperiodic = [true, true]\n"
-         "[grid]\nn = " +
-         std::to_string(n) + "\n";
+  return unit_square_2d(true) + "[grid]\nn = " + std::to_string(n) + "\n";
 }
 
 }  // namespace valveflow::driver::testing

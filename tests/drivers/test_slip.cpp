@@ -17,14 +17,8 @@ namespace {
 using namespace valveflow::driver::testing;
 namespace fs = std::filesystem;
 
-const std::string kVortex = R"toml(scene = "fluid"
-dim = 2
-[constants]
+const std::string kVortex = unit_square_2d(false) + R"toml([constants]
 k = 3.141592653589793
-[domain]
-lo = [0.0, 0.0]
-hi = [1.0, 1.0]
-periodic = [false, false]
 [time]
 end = 0.25
 cfl = 0.5

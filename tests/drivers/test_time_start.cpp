@@ -15,16 +15,10 @@ using namespace valveflow::driver::testing;
 namespace fs = std::filesystem;
 
 // The exact 2D Taylor–Green vortex with its velocity on the walls, shifted in time by the constant s.
-const std::string kVortex = R"toml(scene = "fluid"
-dim = 2
+const std::string kVortex = unit_square_2d(false) + R"toml([grid]
+n = 32
 [constants]
 k = 3.141592653589793
-[domain]
-lo = [0.0, 0.0]
-hi = [1.0, 1.0]
-periodic = [false, false]
-[grid]
-n = 32
 [time]
 end = 0.125
 cfl = 0.5
