@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -20,23 +21,27 @@
 #include "ib/IbamrFiles.h"
 #include "ib/Stability.h"
 #include "ib/StructureFile.h"
+#include "models/StructureBuilders.h"
 
 namespace valveflow::driver {
 
 using namespace ib;
 
 std::vector<KeyDecl> structure_keys() {
-  return {
+  std::string kinds;
+  std::vector<std::string> names{""};
+  for (const auto& b : models::structure_builders()) {
+    kinds += fmt::format("{}{} ({})", kinds.empty() ? "" : "; ", b.name, b.doc);
+    names.push_back(b.name);
+  }
+  std::vector<KeyDecl> keys = {
       string_key(
           "structure.kind", "",
-          "an immersed structure: ellipse (2D membrane), ellipsoid (3D membrane), thick_ellipse (2D shell "
-          "of finite thickness), fiber (a straight elastic fiber), wall (2D: a channel wall y = f(x), "
-          "straight or curved, at rest in its shape), ibamr_files, structure_file (valveflow's "
-          "HDF5 format); empty: none (set to \"\" on purpose it switches a scene's structure off, its "
-          "other keys unread). [[structure]] tables give several. A key that does not apply to the kind "
-          "(the kinds each names first) is an error")
-          .one_of({"", "ellipse", "ellipsoid", "thick_ellipse", "fiber", "wall", "ibamr_files",
-                   "structure_file"}),
+          "an immersed structure, by the builder that makes it (models/StructureBuilders.h): " + kinds +
+              "; empty: none (set to \"\" on purpose it switches a scene's structure off, its other keys "
+              "unread). [[structure]] tables give several. A key that does not apply to the kind (the "
+              "kinds each names first) is an error")
+          .one_of(names),
       string_key("structure.name", "membrane",
                  "the structure's name (prefix of its time-series columns; unique in the scene)"),
       string_key("structure.family", "",
@@ -44,7 +49,9 @@ std::vector<KeyDecl> structure_keys() {
                  "family), for the stretch records NAME_FAMILY_stretch_min/max and valve.stretch.FAMILY; "
                  "structures that share a family name share its valve.stretch record; empty: the kind's "
                  "own (fiber, wall, membrane, springs)"),
-      doubles_key("structure.center", {0.5, 0.5, 0.5}, "cm", "ellipse, ellipsoid, thick_ellipse: centre")
+      doubles_key(
+          "structure.center", {0.5, 0.5, 0.5}, "cm",
+          "ellipse, ellipsoid, thick_ellipse: centre; aortic_root, aortic_leaflets: centre of the basal ring")
           .axis(),
       doubles_key("structure.semi_axes", {0.25, 0.25, 0.25}, "cm",
                   "ellipse, ellipsoid, thick_ellipse: semi-axes along x, y (z) (of the mid-surface)")
@@ -60,10 +67,13 @@ std::vector<KeyDecl> structure_keys() {
           "area (volume) (zero-rest-length springs; the ellipsoid's join each node to its 6 nearest; the "
           "thick shell's whole thickness carries it)")
           .in(Range::above(0)),
-      double_key("structure.width", 0.0625, "cm", "thick_ellipse: thickness w of the shell")
+      double_key("structure.width", 0.0625, "cm",
+                 "thick_ellipse: thickness w of the shell; aortic_root: of the wall")
           .in(Range::above(0)),
       int_key("structure.layers", 4, "-",
-              "thick_ellipse: rings across the thickness (tension density σ₀(1 + cos 2πρ/w)/2)")
+              "thick_ellipse: rings across the thickness (tension density σ₀(1 + cos 2πρ/w)/2); aortic_root: "
+              "surfaces "
+              "across the wall")
           .in(Range::at_least(1)),
       doubles_key("structure.start", {0.5, 0.0, 0.5}, "cm", "fiber: first node; wall: its x from start[0]")
           .axis(),
@@ -72,8 +82,10 @@ std::vector<KeyDecl> structure_keys() {
                  "wall: the formula y(x) of the wall (in x, the [constants], rho, mu, nu and the box's sides "
                  "Lx, Ly), e.g. \"0.1 + 0.05*sin(pi*x)\"; its nodes are equally spaced along the arc, its "
                  "springs and beams at rest in that shape"),
-      double_key("structure.stretch_stiffness", 1.0, "dyn",
-                 "fiber, wall: K_s of ½K_s∫(|X′| − 1)² (linear springs, their spacing as rest length)")
+      double_key(
+          "structure.stretch_stiffness", 1.0, "dyn",
+          "fiber, wall: K_s of ½K_s∫(|X′| − 1)² (linear springs, their spacing as rest length); aortic_root: "
+          "the same along its rings, axis and across its layers")
           .in(Range::above(0)),
       double_key("structure.bend_stiffness", 0.0, "dyn cm²",
                  "fiber, wall: K_b of ½K_b∫|X″|² (beams); 0: none")
@@ -120,36 +132,37 @@ std::vector<KeyDecl> structure_keys() {
               "finest cells kept around the kernel support of every node; a regrid comes after half of it")
           .in(Range::closed(0, 16)),
   };
+  // The builders' own keys, each once.
+  std::set<std::string> own;
+  for (const auto& b : models::structure_builders())
+    for (const models::BuilderKey& k : b.keys) {
+      if (!own.insert(k.leaf).second) continue;
+      const std::string name = "structure." + k.leaf;
+      KeyDecl d;
+      switch (k.type) {
+        case models::BuilderKey::Type::Number:
+          d = double_key(name, k.value.at(0), k.unit, k.doc);
+          break;
+        case models::BuilderKey::Type::Integer:
+          d = int_key(name, static_cast<std::int64_t>(k.value.at(0)), k.unit, k.doc);
+          break;
+        case models::BuilderKey::Type::Numbers:
+          d = doubles_key(name, k.value, k.unit, k.doc);
+          break;
+        case models::BuilderKey::Type::Text:
+          d = string_key(name, k.text, k.doc);
+          if (!k.choices.empty()) d = d.one_of(k.choices);
+          break;
+      }
+      if (k.at_least) d = d.in(k.above ? Range::above(*k.at_least) : Range::at_least(*k.at_least));
+      keys.push_back(std::move(d));
+    }
+  return keys;
 }
 
 bool has_structure(const Scene& scene) { return !scene.get_string("structure.kind").empty(); }
 
 namespace {
-
-// The keys that only some structure kinds read, with the kinds that read them; the others apply to
-// every kind.
-struct StructureApplies {
-  const char* leaf;
-  const char* kinds;  // space-separated
-};
-constexpr StructureApplies kStructureApplies[] = {
-    {"center", "ellipse ellipsoid thick_ellipse"},
-    {"semi_axes", "ellipse ellipsoid thick_ellipse"},
-    {"tension", "ellipse ellipsoid thick_ellipse"},
-    {"width", "thick_ellipse"},
-    {"layers", "thick_ellipse"},
-    {"nodes", "ellipse ellipsoid thick_ellipse fiber wall"},
-    {"start", "fiber wall"},
-    {"end", "fiber wall"},
-    {"wall", "wall"},
-    {"stretch_stiffness", "fiber wall"},
-    {"bend_stiffness", "fiber wall"},
-    {"anchor", "fiber wall"},
-    {"tether", "fiber"},
-    {"tether_stiffness", "fiber"},
-    {"tether_slack", "fiber"},
-    {"files", "ibamr_files structure_file"},
-};
 
 // The keys of the i-th [[structure]].
 struct Keys {
@@ -163,152 +176,49 @@ struct Keys {
   std::string where(const char* leaf) const { return scene.where((*this)(leaf)); }
 };
 
+// The keys of one [[structure]] as a builder reads them.
+class Input : public models::StructureInput {
+ public:
+  Input(const Keys& k, double finest_dx) : k_(k), h_(finest_dx) {}
+  const std::string& name() const override { return k_.str("name"); }
+  double number(const char* leaf) const override { return k_.num(leaf); }
+  std::int64_t integer(const char* leaf) const override { return k_.integer(leaf); }
+  const std::vector<double>& numbers(const char* leaf) const override { return k_.nums(leaf); }
+  const std::string& text(const char* leaf) const override { return k_.str(leaf); }
+  std::function<double(double)> curve(const char* leaf) const override {
+    const auto f = std::make_shared<ScalarExpression<2>>(scalar_expression<2>(k_.scene, k_(leaf)));
+    return [f](double x) { return (*f)({x, 0.0}, 0.0); };
+  }
+  std::filesystem::path file(const char* leaf) const override { return k_.scene.get_file(k_(leaf)); }
+  // A key left at its default is where its table is (its kind), not "default".
+  std::string where(const char* leaf) const override {
+    return k_.scene.given(k_(leaf)) ? k_.where(leaf) : k_.where("kind");
+  }
+  std::string key(const char* leaf) const override { return k_(leaf); }
+  double finest_spacing() const override { return h_; }
+  std::vector<double> lo() const override { return k_.scene.get_doubles("domain.lo"); }
+  std::vector<double> hi() const override { return k_.scene.get_doubles("domain.hi"); }
+
+ private:
+  const Keys& k_;
+  double h_;
+};
+
+// The structure of the i-th table: its builder's, then what every kind takes (family, targets).
 template <int D>
 Structure<D> build(const Keys& k, double finest_dx) {
   const std::string kind = k.str("kind"), name = k.str("name");
-  const auto centre = [&]() {
-    Vec<D> c{};
-    for (int d = 0; d < D; ++d) c[d] = k.nums("center")[d];
-    return c;
-  };
-  const auto positive_axes = [&](const char* what) {
-    const auto& ab = k.nums("semi_axes");
-    for (double x : ab)
-      if (!(x > 0)) throw InputError(k.where("semi_axes") + ": " + what + " needs positive semi-axes");
-    return ab;
-  };
-  Structure<D> s;
-  if (kind == "ellipsoid") {
-    if constexpr (D != 3) {
-      throw InputError(k.where("kind") + ": an ellipsoid membrane is 3D; this scene is 2D (ellipse)");
-    } else {
-      const auto ab = positive_axes("an ellipsoid");
-      const double R = std::cbrt(ab[0] * ab[1] * ab[2]);
-      int n = static_cast<int>(k.integer("nodes"));
-      if (n == 0) n = static_cast<int>(std::ceil(4 * M_PI * R * R / (0.25 * finest_dx * finest_dx)));
-      if (n < 8) throw InputError(k.where("nodes") + ": an ellipsoid needs at least 8 nodes");
-      s = ellipsoid(name, centre(), {ab[0], ab[1], ab[2]}, n, k.num("tension"));
-    }
-  } else if (kind == "ellipse" || kind == "thick_ellipse") {
-    if constexpr (D != 2) {
-      throw InputError(k.where("kind") + ": an " + kind + " is 2D; this scene is 3D (ellipsoid)");
-    } else {
-      const auto ab = positive_axes(kind == "ellipse" ? "an ellipse" : "a thick ellipse");
-      int n = static_cast<int>(k.integer("nodes"));
-      if (n == 0) n = static_cast<int>(std::ceil(2 * M_PI * std::sqrt(ab[0] * ab[1]) / (0.5 * finest_dx)));
-      if (n < 3) throw InputError(k.where("nodes") + ": an ellipse needs at least 3 nodes");
-      if (kind == "ellipse") {
-        s = ellipse(name, centre(), ab[0], ab[1], n, k.num("tension"));
-      } else {
-        const double w = k.num("width");
-        if (!(w < 2 * std::min(ab[0], ab[1])))
-          throw InputError(
-              fmt::format("{}: the shell's thickness {} must be below twice the smaller semi-axis {}",
-                          k.where("width"), w, std::min(ab[0], ab[1])));
-        s = thick_ellipse(name, centre(), ab[0], ab[1], w, static_cast<int>(k.integer("layers")), n,
-                          k.num("tension"));
-      }
-      s.families[0] = "membrane";
-    }
-  } else if (kind == "wall") {
-    if constexpr (D != 2) {
-      throw InputError(k.where("kind") + ": a wall y = f(x) is 2D; this scene is 3D");
-    } else {
-      if (k.str("wall").empty())
-        throw InputError(k.where("wall") +
-                         ": structure.kind = \"wall\" needs structure.wall, the formula y(x)");
-      const double x0 = k.nums("start")[0], x1 = k.nums("end")[0];
-      if (!(x1 > x0))
-        throw InputError(
-            fmt::format("{}: the wall runs in x from structure.start[0] = {} to structure.end[0] = {}, which "
-                        "must be larger",
-                        k.where("end"), x0, x1));
-      const auto f = std::make_shared<ScalarExpression<2>>(scalar_expression<2>(k.scene, k("wall")));
-      const auto y = [f](double x) { return (*f)({x, 0.0}, 0.0); };
-      int n = static_cast<int>(k.integer("nodes"));
-      if (n == 0) {
-        // half a finest cell apart along the arc
-        const auto P = graph_points(y, x0, x1, 256);
-        double L = 0;
-        for (std::size_t q = 1; q < P.size(); ++q)
-          L += std::hypot(P[q][0] - P[q - 1][0], P[q][1] - P[q - 1][1]);
-        n = 1 + static_cast<int>(std::ceil(L / (0.5 * finest_dx)));
-      }
-      if (n < 3) throw InputError(k.where("nodes") + ": a wall needs at least 3 nodes");
-      const std::string& a = k.str("anchor");
-      s = curved_fiber<2>(name, graph_points(y, x0, x1, n), k.num("stretch_stiffness"),
-                          k.num("bend_stiffness"), a == "start" || a == "both", a == "end" || a == "both");
-      s.families[0] = "wall";
-    }
-  } else if (kind == "fiber") {
-    Vec<D> A{}, B{};
-    double L = 0;
-    for (int d = 0; d < D; ++d) {
-      A[d] = k.nums("start")[d];
-      B[d] = k.nums("end")[d];
-      L += (B[d] - A[d]) * (B[d] - A[d]);
-    }
-    L = std::sqrt(L);
-    if (!(L > 0)) throw InputError(k.where("end") + ": the fiber's end must differ from its start");
-    int n = static_cast<int>(k.integer("nodes"));
-    if (n == 0) n = 1 + static_cast<int>(std::ceil(L / (0.5 * finest_dx)));
-    if (n < 3) throw InputError(k.where("nodes") + ": a fiber needs at least 3 nodes");
-    const std::string& a = k.str("anchor");
-    s = fiber<D>(name, A, B, n, k.num("stretch_stiffness"), k.num("bend_stiffness"),
-                 a == "start" || a == "both", a == "end" || a == "both");
-    s.families[0] = "fiber";
-  } else {
-    if (k.str("files").empty())
-      throw InputError(k.where("files") + ": structure.kind = \"" + kind + "\" needs structure.files");
-    if (kind == "structure_file") {
-      try {
-        s = read_structure_file<D>(k.scene.get_file(k("files")));
-      } catch (const InputError& e) {
-        throw InputError(k.where("files") + ": " + e.what());
-      }
-      s.name = name;
-    } else {
-      s = read_ibamr_structure<D>(k.scene.get_file(k("files")), name);
-      s.families[0] = "springs";
-    }
-  }
+  Structure<D> s = models::build_structure<D>(kind, Input(k, finest_dx));
   if (const std::string f = k.str("family"); !f.empty()) {
-    if (s.families.size() != 1)
-      throw InputError(
-          fmt::format("{}: key '{}' renames the one fiber family of a structure, but '{}' has {} ({})",
-                      k.where("family"), k("family"), name, s.families.size(), fmt::join(s.families, ", ")));
     if (f.find_first_of(" \t/\\.,\"") != std::string::npos)
       throw InputError(fmt::format("{}: key '{}': '{}' is not a family name (letters, digits, '_' and '-')",
                                    k.where("family"), k("family"), f));
-    s.families[0] = f;
-  }
-  if (const auto& P = k.nums("tether"); !P.empty()) {
-    if (P.size() != static_cast<std::size_t>(D))
-      throw InputError(fmt::format("{}: key '{}' needs {} numbers (a point), found {}", k.where("tether"),
-                                   k("tether"), D, P.size()));
-    if (!(k.num("tether_stiffness") > 0))
+    // (A builder that adds families of its own, the fiber's tether, names its first one itself.)
+    if (s.families[0] != f && s.families.size() != 1)
       throw InputError(
-          fmt::format("{}: key '{}' needs {} > 0", k.where("tether"), k("tether"), k("tether_stiffness")));
-    const int tip = s.size() - 1;
-    Vec<D> a{};
-    double L = 0;
-    for (int d = 0; d < D; ++d) {
-      a[d] = P[d];
-      L += (a[d] - s.X[tip][d]) * (a[d] - s.X[tip][d]);
-    }
-    L = std::sqrt(L);
-    if (!(L > 0))
-      throw InputError(fmt::format("{}: key '{}': the tether point is the fiber's last node",
-                                   k.where("tether"), k("tether")));
-    s.X.push_back(a);
-    s.anchors.push_back(tip + 1);
-    Spring cable{tip, tip + 1, k.num("tether_stiffness"), k.num("tether_slack") * L, 2};
-    cable.family = s.family("tether");
-    cable.ref = cable.rest;
-    s.springs.push_back(cable);
-  } else if (k.num("tether_stiffness") != 0 || k.num("tether_slack") != 1) {
-    const char* leaf = k.num("tether_stiffness") != 0 ? "tether_stiffness" : "tether_slack";
-    throw InputError(fmt::format("{}: key '{}' applies only with {}", k.where(leaf), k(leaf), k("tether")));
+          fmt::format("{}: key '{}' renames the one fiber family of a structure, but '{}' has {} ({})",
+                      k.where("family"), k("family"), name, s.families.size(), fmt::join(s.families, ", ")));
+    s.families[0] = f;
   }
   if (const double kt = k.num("target_stiffness"); kt > 0) {
     std::set<int> taken(s.anchors.begin(), s.anchors.end());
@@ -340,6 +250,41 @@ double dt_estimate(const Keys& k, const Structure<D>& s, double h, double rho) {
   if (kernel == "piecewise_linear") return stable_dt_estimate<D, PiecewiseLinear>(s, h, rho);
   if (kernel == "peskin_4_truncated") return stable_dt_estimate<D, Peskin4Truncated>(s, h, rho);
   return stable_dt_estimate<D, Peskin4>(s, h, rho);
+}
+
+// InputError naming the structure and node when a node that spreads (not an anchor) has a support on
+// the finest level that reaches past a wall and the kernel has no boundary modification there.
+template <int D, class K>
+void check_reach(const Structure<D>& s, const amr::Geometry<D>& g, int refine, const std::string& kernel) {
+  std::vector<char> anchored(static_cast<std::size_t>(s.size()), 0);
+  for (int a : s.anchors) anchored[static_cast<std::size_t>(a)] = 1;
+  for (int q = 0; q < s.size(); ++q) {
+    if (anchored[static_cast<std::size_t>(q)]) continue;
+    for (int d = 0; d < D; ++d) {
+      if (g.periodic[d]) continue;
+      const int n = g.domain.size(d) * refine;
+      const double h = (g.prob_hi[d] - g.prob_lo[d]) / n;
+      try {
+        axis_weights<K>(s.X[q][d], g.prob_lo[d], h, n, false);
+      } catch (const Error&) {
+        throw InputError(
+            fmt::format("structure '{}': node {} at {} = {} is within {} finest cells ({:.4g}) of a wall, "
+                        "where the kernel {} "
+                        "has no boundary modification: use structure.kernel = \"peskin_4\" (or "
+                        "peskin_4_truncated), anchor the "
+                        "node, or keep the structure farther from the wall",
+                        s.name, q, "xyz"[d], s.X[q][d], 0.5 * K::support, 0.5 * K::support * h, kernel));
+      }
+    }
+  }
+}
+
+template <int D>
+void check_reach(const Keys& k, const Structure<D>& s, const amr::Geometry<D>& g, int refine) {
+  const std::string& kernel = k.str("kernel");
+  if (kernel == "roma_3") check_reach<D, Roma3>(s, g, refine, kernel);
+  if (kernel == "bao_kaye_peskin_6") check_reach<D, BaoKayePeskin6>(s, g, refine, kernel);
+  if (kernel == "piecewise_linear") check_reach<D, PiecewiseLinear>(s, g, refine, kernel);
 }
 
 double finest_spacing(const Scene& scene) {
@@ -452,6 +397,22 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
   return e;
 }
 
+// InputError when a key that some builders read, and not this kind's, is given.
+void check_applies(const Keys& k, const std::string& kind) {
+  models::StructureBuilderInfo mine;
+  if (!models::find_structure_builder(kind, mine)) return;  // the kind key's own check names it
+  std::map<std::string, std::string> readers;               // leaf → the kinds that read it
+  for (const auto& b : models::structure_builders()) {
+    std::set<std::string> leaves(b.reads.begin(), b.reads.end());
+    for (const auto& key : b.keys) leaves.insert(key.leaf);
+    for (const auto& leaf : leaves) readers[leaf] += (readers[leaf].empty() ? "" : " ") + b.name;
+  }
+  for (const auto& [leaf, kinds] : readers)
+    if (k.scene.given(k(leaf.c_str())) && !mine.reads_key(leaf))
+      throw InputError(fmt::format("{}: key '{}' does not apply to structure.kind = \"{}\" (only to {})",
+                                   k.where(leaf.c_str()), k(leaf.c_str()), kind, kinds));
+}
+
 }  // namespace
 
 void validate_structure(const Scene& scene) {
@@ -472,10 +433,7 @@ void validate_structure(const Scene& scene) {
     const std::string& kind = k.str("kind");
     if (kind.empty())
       throw InputError(fmt::format("{}: [[structure]] table {} has no kind", k.where("kind"), i));
-    for (const auto& ap : kStructureApplies)
-      if (scene.given(k(ap.leaf)) && !listed(ap.kinds, kind))
-        throw InputError(fmt::format("{}: key '{}' does not apply to structure.kind = \"{}\" (only to {})",
-                                     k.where(ap.leaf), k(ap.leaf), kind, ap.kinds));
+    check_applies(k, kind);
     const std::string& nm = k.str("name");
     const bool starts = !nm.empty() && (std::isalpha(static_cast<unsigned char>(nm[0])) || nm[0] == '_');
     if (!starts || nm.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
@@ -491,10 +449,14 @@ void validate_structure(const Scene& scene) {
     auto check = [&](auto dim) {
       constexpr int D = decltype(dim)::value;
       const amr::Geometry<D> g = scene_geometry<D>(scene);
-      const Structure<D> s = build<D>(k, g.dx(0));
+      const Structure<D> s = build<D>(k, finest_spacing(scene));
       try {
         s.check();
         check_inside(s, g);
+        int refine = 1;
+        for (int l = 1; l < scene.get_int("amr.levels"); ++l)
+          refine *= static_cast<int>(scene.get_int("amr.ratio"));
+        check_reach<D>(k, s, g, refine);
       } catch (const InputError& e) {
         throw InputError(k.where("kind") + ": " + e.what());
       }

@@ -28,10 +28,12 @@ std::string trim(std::string_view s) {
   return std::string(s.substr(b, s.find_last_not_of(" \t") - b + 1));
 }
 
-// A directory name for key=value: characters a shell or a file system would trip on become '_'.
+// A directory name for key=value: characters a shell or a file system would trip on become '_', and
+// a table instance's brackets go ("structure[1].tension=2" → "structure1.tension=2").
 std::string path_safe(const std::string& s) {
   std::string r;
   for (char c : s) {
+    if (c == '[' || c == ']') continue;
     const bool keep = std::isalnum(static_cast<unsigned char>(c)) ||
                       std::string_view("._=+-,").find(c) != std::string_view::npos;
     r += keep ? c : '_';

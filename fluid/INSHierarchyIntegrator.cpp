@@ -888,6 +888,21 @@ void INSHierarchyIntegrator<D>::restore(const amr::CheckpointReader<D>& in) {
       throw InputError("checkpoint '" + in.path() + "' holds version " + std::to_string(version) + " of '" +
                        p->name() + "', this build reads up to version " + std::to_string(p->version()));
   }
+  // And the other way round: state in the checkpoint that no participant of this run takes (a
+  // [[structure]] removed from the scene) is refused, not dropped.
+  for (const auto& [key, value] : in.meta().scalars) {
+    const std::string pre = "participant.", post = ".version";
+    if (key.size() <= pre.size() + post.size() || key.compare(0, pre.size(), pre) != 0 ||
+        key.compare(key.size() - post.size(), post.size(), post) != 0)
+      continue;
+    const std::string name = key.substr(pre.size(), key.size() - pre.size() - post.size());
+    bool taken = false;
+    for (const auto& p : checkpoint_participants_) taken = taken || p->name() == name;
+    if (!taken)
+      throw InputError("checkpoint '" + in.path() + "' holds the state of '" + name +
+                       "', which this run does not have (was it removed from the scene?); a restart "
+                       "continues the run that wrote it");
+  }
   for (int l = h_.finest_level(); l >= nl; --l) fields_.clear_level(l);
   h_.truncate(nl - 1);
   const bool centered = options_.scheme == AdvectionScheme::centered;

@@ -24,6 +24,7 @@
 
 #include <cmath>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -140,6 +141,8 @@ class IBMethod : public fluid::ForceSource<D>,
   void save(amr::CheckpointWriter<D>&, amr::CheckpointMeta& meta) const override {
     for (auto& [k, v] : structure_record(s_)) meta.arrays[name() + "." + k] = std::move(v);
     meta.arrays[name() + ".X_regrid"] = flat(X_regrid_);
+    meta.strings[name() + ".kernel"] = K::name;
+    meta.scalars[name() + ".buffer"] = buffer_;
   }
   void restore(const amr::CheckpointReader<D>& in, int version) override {
     const auto& a = in.meta().arrays;
@@ -167,19 +170,48 @@ class IBMethod : public fluid::ForceSource<D>,
       same(c.beams.size(), s_.beams.size(), "beams");
       same(c.targets.size(), s_.targets.size(), "targets");
       same(c.anchors.size(), s_.anchors.size(), "anchors");
+      // A restart continues the run that wrote the checkpoint: the structure's physics must be the
+      // same (a changed stiffness, law, kernel or buffer is refused, not taken silently). To go on
+      // with other physics, start a new run from structures/NAME.h5 (structure.kind = "structure_file").
+      const auto changed = [&](const std::string& what, double there, double here) {
+        if (there != here)
+          throw InputError(where + ": " + what + " of structure '" + s_.name + "' is " +
+                           (std::ostringstream() << there).str() + " there and " +
+                           (std::ostringstream() << here).str() +
+                           " in the scene; a restart continues the run that wrote it (start a new run "
+                           "from its structures/" +
+                           s_.name + ".h5 to change the structure)");
+      };
       for (std::size_t m = 0; m < c.springs.size(); ++m) {
         if (c.springs[m].a != s_.springs[m].a || c.springs[m].b != s_.springs[m].b)
           throw InputError(where + ": spring " + std::to_string(m) + " of structure '" + s_.name +
                            "' joins other nodes there than in the scene");
+        const std::string sp = "spring " + std::to_string(m) + "'s ";
+        changed(sp + "stiffness", c.springs[m].k, s_.springs[m].k);
+        changed(sp + "rest length", c.springs[m].rest, s_.springs[m].rest);
+        changed(sp + "law", c.springs[m].law, s_.springs[m].law);
+        for (int i = 0; i < kMaxLawParams; ++i)
+          changed(sp + "law parameter", c.springs[m].p[i], s_.springs[m].p[i]);
         next.springs[m].ref = c.springs[m].ref;
       }
-      for (std::size_t b = 0; b < c.beams.size(); ++b) next.beams[b].C = c.beams[b].C;
+      for (std::size_t b = 0; b < c.beams.size(); ++b) {
+        changed("beam " + std::to_string(b) + "'s stiffness", c.beams[b].k, s_.beams[b].k);
+        next.beams[b].C = c.beams[b].C;
+      }
       for (std::size_t t = 0; t < c.targets.size(); ++t) {
         if (c.targets[t].node != s_.targets[t].node)
           throw InputError(where + ": target " + std::to_string(t) + " of structure '" + s_.name +
                            "' is another node there than in the scene");
+        changed("target " + std::to_string(t) + "'s stiffness", c.targets[t].k, s_.targets[t].k);
+        changed("target " + std::to_string(t) + "'s damping", c.targets[t].damping, s_.targets[t].damping);
         next.targets[t].X0 = c.targets[t].X0;
       }
+      if (const auto k = in.meta().strings.find(name() + ".kernel");
+          k != in.meta().strings.end() && k->second != K::name)
+        throw InputError(where + ": structure '" + s_.name + "' was run with the kernel " + k->second +
+                         ", the scene gives " + K::name + "; a restart continues the run that wrote it");
+      if (const auto b = in.meta().scalars.find(name() + ".buffer"); b != in.meta().scalars.end())
+        changed("the buffer (structure.buffer)", b->second, buffer_);
     }
     unflat(x->second, next.X);
     unflat(xr->second, X_regrid_);
@@ -195,12 +227,12 @@ class IBMethod : public fluid::ForceSource<D>,
     transfer_ = std::make_unique<Transfer<D, K>>(ins.hierarchy());
     if (const std::string bad = outside(ins.hierarchy(), s_.X); !bad.empty())
       return fluid::StepVerdict::halt(fmt_step(t, bad));
-    Pn_ = transfer_->place_all(s_.X);
+    Pn_ = transfer_->place_all(s_.X, &anchored_);
     // The tags keep every node's support on the finest level; a node below it means the structure
     // outran the regrids (a buffer too small for how far it moves between them).
     const int finest = ins.hierarchy().num_levels() - 1;
     for (std::size_t q = 0; q < Pn_.size(); ++q)
-      if (Pn_[q].level != finest && !anchored_[q])
+      if (!anchored_[q] && Pn_[q].level != finest)
         return fluid::StepVerdict::halt(fmt_step(
             t, "node " + std::to_string(q) + " of structure '" + s_.name + "' is on level " +
                    std::to_string(Pn_[q].level) + ", not on the finest level " + std::to_string(finest) +
@@ -214,7 +246,7 @@ class IBMethod : public fluid::ForceSource<D>,
       return fluid::StepVerdict::halt(fmt_step(t, "the predicted " + bad));
     // Damped targets take U^n in both (the velocity at the predicted positions is not known yet).
     if (energies_.empty()) energies_.push_back(s_.energy(s_.X, t));
-    Pp_ = transfer_->place_all(Xp_);
+    Pp_ = transfer_->place_all(Xp_, &anchored_);
     Fn_ = s_.forces(s_.X, t, &Un_);
     Fp_ = s_.forces(Xp_, t + dt, &Un_);
     return fluid::StepVerdict::go();

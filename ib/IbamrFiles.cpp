@@ -196,11 +196,21 @@ Structure<D> read_ibamr_structure(const fs::path& base, const std::string& name)
 
 template <int D>
 void check_inside(const Structure<D>& s, const amr::Geometry<D>& g) {
+  std::vector<char> anchored(static_cast<std::size_t>(s.size()), 0);
+  for (int a : s.anchors) anchored[static_cast<std::size_t>(a)] = 1;
   for (int q = 0; q < s.size(); ++q)
-    for (int d = 0; d < D; ++d)
-      if (!g.periodic[d] && (s.X[q][d] < g.prob_lo[d] || s.X[q][d] > g.prob_hi[d]))
+    for (int d = 0; d < D; ++d) {
+      if (g.periodic[d]) continue;
+      if (s.X[q][d] < g.prob_lo[d] || s.X[q][d] > g.prob_hi[d])
         throw InputError(fmt::format("structure '{}': node {} at {} = {} is outside the domain [{}, {}]",
                                      s.name, q, "xyz"[d], s.X[q][d], g.prob_lo[d], g.prob_hi[d]));
+      // A node on a wall that moves leaves the domain in the first step: on a wall, only anchors.
+      if (!anchored[static_cast<std::size_t>(q)] && (s.X[q][d] == g.prob_lo[d] || s.X[q][d] == g.prob_hi[d]))
+        throw InputError(fmt::format(
+            "structure '{}': node {} lies on the wall {} = {}; a node on a wall must be an anchor (it would "
+            "leave the domain in the first step): anchor it, or move the structure inside",
+            s.name, q, "xyz"[d], s.X[q][d]));
+    }
 }
 
 template Structure<2> read_ibamr_structure<2>(const fs::path&, const std::string&);

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -223,8 +224,22 @@ struct Structure {
         throw InputError("structure '" + name + "': " + what + " is of family " + std::to_string(f) +
                          "; the structure has " + std::to_string(families.size()));
     };
+    // Numbers that are not numbers, or negative stiffnesses (a spring that pushes its nodes apart
+    // the more they stretch), are refused here, before a step is taken.
+    const auto number = [&](const std::string& what, const std::string& field, double v, bool signed_ok) {
+      if (!std::isfinite(v) || (!signed_ok && v < 0))
+        throw InputError("structure '" + name + "': " + what + " has " + field + " = " +
+                         (std::ostringstream() << v).str() +
+                         (std::isfinite(v) ? ", which must not be negative" : ", not a number"));
+    };
+    for (std::size_t q = 0; q < X.size(); ++q)
+      for (int c = 0; c < D; ++c)
+        number("node " + std::to_string(q), std::string(1, "xyz"[c]), X[q][c], true);
     for (std::size_t s = 0; s < springs.size(); ++s) {
       const std::string what = "spring " + std::to_string(s);
+      number(what, "k", springs[s].k, false);
+      number(what, "rest", springs[s].rest, false);
+      for (double v : springs[s].p) number(what, "a law parameter", v, true);
       node(what, springs[s].a);
       node(what, springs[s].b);
       family(what, springs[s].family);
@@ -236,12 +251,20 @@ struct Structure {
     }
     for (std::size_t b = 0; b < beams.size(); ++b) {
       const std::string what = "beam " + std::to_string(b);
+      number(what, "k", beams[b].k, false);
+      for (int c = 0; c < D; ++c) number(what, "a curvature", beams[b].C[c], true);
       node(what, beams[b].prev);
       node(what, beams[b].mid);
       node(what, beams[b].next);
       family(what, beams[b].family);
     }
-    for (std::size_t t = 0; t < targets.size(); ++t) node("target " + std::to_string(t), targets[t].node);
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      const std::string what = "target " + std::to_string(t);
+      node(what, targets[t].node);
+      number(what, "k", targets[t].k, false);
+      number(what, "damping", targets[t].damping, false);
+      for (int c = 0; c < D; ++c) number(what, "a position", targets[t].X0[c], true);
+    }
     for (std::size_t a = 0; a < anchors.size(); ++a) node("anchor " + std::to_string(a), anchors[a]);
     std::vector<char> anchored(static_cast<std::size_t>(size()), 0);
     for (int a : anchors) anchored[static_cast<std::size_t>(a)] = 1;

@@ -79,10 +79,14 @@ class Transfer {
   int level_of(const Point<D>& X) const { return place(X).level; }
   // The placements of many nodes: what spread and interpolate need, found once for both when the
   // nodes do not move in between (ib/IBMethod.h places X^n and X^(n+1) once each per step).
-  std::vector<Placement> place_all(const std::vector<Point<D>>& X) const {
+  // Nodes with skip[q] set (anchors: they neither spread nor interpolate) get no placement (level
+  // −1): spread and interpolate pass them by, and their support may leave the domain.
+  std::vector<Placement> place_all(const std::vector<Point<D>>& X,
+                                   const std::vector<bool>* skip = nullptr) const {
     std::vector<Placement> P;
     P.reserve(X.size());
-    for (const auto& x : X) P.push_back(place(x));
+    for (std::size_t q = 0; q < X.size(); ++q)
+      P.push_back(skip && (*skip)[q] ? Placement{-1, {}} : place(X[q]));
     return P;
   }
 
@@ -95,6 +99,7 @@ class Transfer {
               const std::vector<amr::LevelData<D>*>& f) const {
     for (std::size_t q = 0; q < P.size(); ++q) {
       const Placement& p = P[q];
+      if (p.level < 0) continue;
       const amr::Geometry<D>& g = h_.geometry(p.level);
       double vol = 1;
       for (int d = 0; d < D; ++d) vol *= g.dx(d);
@@ -119,16 +124,17 @@ class Transfer {
                                     const std::vector<const amr::LevelData<D>*>& u) const {
     std::vector<double> sum(P.size() * D, 0.0);
     for (std::size_t q = 0; q < P.size(); ++q)
-      visit(P[q], *u[P[q].level],
-            [&](const amr::CellData<D>& c, const amr::Box<D>& r, const amr::IntVect<D>& shift) {
-              const double* data = c.data();
-              const std::ptrdiff_t cs = c.comp_stride();
-              std::array<double, D> acc{};
-              weighted_cells(c, r, shift, P[q].support, [&](std::ptrdiff_t o, double w) {
-                for (int k = 0; k < D; ++k) acc[k] += data[o + k * cs] * w;
+      if (P[q].level >= 0)
+        visit(P[q], *u[P[q].level],
+              [&](const amr::CellData<D>& c, const amr::Box<D>& r, const amr::IntVect<D>& shift) {
+                const double* data = c.data();
+                const std::ptrdiff_t cs = c.comp_stride();
+                std::array<double, D> acc{};
+                weighted_cells(c, r, shift, P[q].support, [&](std::ptrdiff_t o, double w) {
+                  for (int k = 0; k < D; ++k) acc[k] += data[o + k * cs] * w;
+                });
+                for (int k = 0; k < D; ++k) sum[q * D + k] += acc[k];
               });
-              for (int k = 0; k < D; ++k) sum[q * D + k] += acc[k];
-            });
     MPI_Allreduce(MPI_IN_PLACE, sum.data(), static_cast<int>(sum.size()), MPI_DOUBLE, MPI_SUM,
                   h_.comm().get());
     std::vector<Point<D>> U(P.size());

@@ -50,6 +50,34 @@ TEST(IBScenes, ARestartOfAMembraneIsBitForBit) {
   EXPECT_EQ(json_number(again, "membrane_area"), json_number(whole, "membrane_area"));
 }
 
+TEST(IBScenes, ARestartWithOtherStructurePhysicsOrWithoutAStructureIsRefused) {
+  // A restart continues the run that wrote the checkpoint: a changed tension (the springs'
+  // stiffness), kernel or buffer, or a structure removed from the scene, is refused with exit 2
+  // before anything is written, not taken (or dropped) silently.
+  TempDir dir;
+  const std::string sets = "--set time.end=0.02 --set grid.n=32 --set output.checkpoint_interval=10";
+  run_scene_summary("membrane_ellipse_2d", sets, dir / "a");
+  const std::string restart = " --restart " + (dir / "a" / "checkpoints" / "chk_00000010.h5").string();
+  struct Case {
+    std::string set, expect;
+  };
+  for (const Case& c :
+       {Case{"structure.tension=2", "spring 0's stiffness of structure 'membrane' is"},
+        Case{"structure.kernel=roma_3",
+             "structure 'membrane' was run with the kernel peskin_4, the scene gives roma_3"},
+        Case{"structure.buffer=3", "the buffer (structure.buffer) of structure 'membrane' is 2 there and 3"},
+        Case{"structure.kind=\"\"", "holds the state of 'ib.membrane', which this run does not have"}}) {
+    std::string err;
+    EXPECT_EQ(run_err(valveflow_exe + " run " + scenes + "membrane_ellipse_2d.toml " + sets + " --set " +
+                          c.set + restart + " --out " + (dir / "b").string(),
+                      dir / "e", err),
+              2)
+        << c.set << ": " << err;
+    EXPECT_NE(err.find(c.expect), std::string::npos) << c.set << ": " << err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "b" / "summary.json")) << c.set;
+  }
+}
+
 TEST(IBScenes, AStructureFromIbamrFilesHoldsItsPlace) {
   TempDir dir;
   const std::string s = run_scene_summary("ibamr_files_2d", "", dir / "a");
@@ -90,7 +118,7 @@ TEST(IBScenes, BadStructureKeysAreInputErrorsNamingTheKey) {
         Case{"structure.width=0.1",
              "--set structure.width=0.1: key 'structure.width' does not apply to structure.kind = "
              "\"ellipse\" (only "
-             "to thick_ellipse)"},
+             "to aortic_root pipe thick_ellipse)"},
         Case{"structure.bend_stiffness=1", "key 'structure.bend_stiffness' does not apply"},
         Case{"structure.files=x", "key 'structure.files' does not apply"},
         // Names become file names and column prefixes.
@@ -593,4 +621,27 @@ TEST(IBScenes, AFlapReadFromIbamrFilesWithBeamsAndAnchorsIsTheBuiltInFibersRunTo
   for (const char* k : {"flap_centroid_x", "flap_centroid_y", "flap_energy", "flux_plane_0"})
     EXPECT_EQ(json_number(a, k), json_number(b, k)) << k;
   EXPECT_GT(json_number(a, "flap_energy"), 0);
+}
+
+TEST(IBScenes, NodesThatWouldFailTheFirstStepAtAWallAreRefusedNamingTheNode) {
+  // flap_channel_2d's flap stands on the wall y = 0, anchored there, its nodes 0.4/13 apart on
+  // 32 cells (h = 1/32): node 1 at y = 0.031 is within roma_3's reach (1.5 cells) of the wall. The
+  // anchor itself neither spreads nor interpolates, so its support may reach past the wall.
+  TempDir dir;
+  expect_refused(
+      "flap_channel_2d", "--set structure.kernel=roma_3",
+      {"structure 'flap': node 1 at y = 0.0307", "where the kernel roma_3 has no boundary modification"},
+      dir.path());
+  // A node on a wall that is not an anchor would leave the domain in the first step.
+  expect_refused("flap_channel_2d", "--set structure.anchor=none",
+                 {"structure 'flap': node 0 lies on the wall y = 0; a node on a wall must be an anchor"},
+                 dir.path());
+  expect_refused("curved_channel_2d", "--set structure.wall=0",
+                 {"structure 'wall': node 1 lies on the wall y = 0; a node on a wall must be an anchor"},
+                 dir.path());
+  // Far enough: the flap started at y = 0.05, its anchor on no wall, runs.
+  run_scene_summary(
+      "flap_channel_2d",
+      "--set structure.kernel=roma_3 --set 'structure.start=[0.5, 0.05]' --set time.max_steps=2",
+      dir / "off");
 }

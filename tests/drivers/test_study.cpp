@@ -80,6 +80,18 @@ TEST(StudyVary, SplitsValuesAtCommasOutsideBracketsAndQuotes) {
   EXPECT_THROW(parse_vary("grid.n"), InputError);
 }
 
+TEST(StudyPlan, RunFoldersOfATableInstanceKeyDropTheBrackets) {
+  testing::TempDir tmp;
+  StudyOptions o;
+  o.scene_file = std::filesystem::path(VALVEFLOW_SOURCE_DIR) / "drivers/scenes/aortic_valve_2d.toml";
+  o.vary = {"structure[2].stretch_stiffness=1e6,2e6"};
+  o.out_dir = tmp / "study";
+  const StudyPlan plan = plan_study(o);
+  ASSERT_EQ(plan.points.size(), 2u);
+  EXPECT_EQ(plan.points[0].name, "structure2.stretch_stiffness=1e6");
+  EXPECT_EQ(plan.points[1].overrides, (std::vector<std::string>{"structure[2].stretch_stiffness=2e6"}));
+}
+
 TEST(StudyPlan, ProductRunsLastKeyFastestWithTheFinestSpacingAndWritesNothing) {
   testing::TempDir tmp;
   StudyOptions o;
@@ -255,7 +267,8 @@ TEST(StudyCommand, FailedRunIsInTheTableAndExitsOneWhileTheOthersRun) {
   EXPECT_TRUE(std::filesystem::exists(dir / "selftest.fail=none" / "summary.json"));
   EXPECT_NE(testing::read_file(dir / "study.md").find("| internal | failed (exit 1) |"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "work_precision.png"));
-  EXPECT_NE(testing::read_file(tmp / "stderr").find("`apt-get install python3-matplotlib`"), std::string::npos)
+  EXPECT_NE(testing::read_file(tmp / "stderr").find("`apt-get install python3-matplotlib`"),
+            std::string::npos)
       << testing::read_file(tmp / "stderr");
 }
 

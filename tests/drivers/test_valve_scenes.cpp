@@ -159,3 +159,77 @@ TEST(AorticValve2D, TwoRanksAgreeWithOneOverThePressurizationAndRestartFromOnesC
           << run << " " << k;
   }
 }
+
+TEST(AorticValve3D, TheSceneRunsOnThreeLevelsAndRestartsBitForBit) {
+  // The 3D scene at its coarsest (grid.n = 8: finest spacing 0.3125 cm) for two steps, and the same
+  // from the checkpoint of step 1: the root and leaflets built, held, recorded and restarted.
+  TempDir dir;
+  const std::string sets = " --set grid.n=8 --set time.max_steps=2 --set output.checkpoint_interval=1";
+  const std::string a = run_scene_summary("aortic_valve_3d", sets, dir / "a");
+  EXPECT_EQ(json_number(a, "levels"), 3);
+  EXPECT_EQ(json_number(a, "steps"), 2);
+  // Little moves yet (the ventricle starts at 0.05 s, the aorta's pressurization at 0): the fibers
+  // within 1e-3 of their rest lengths (measured: 1.3e-4).
+  for (const char* f : {"circumferential", "radial", "root"}) {
+    EXPECT_NEAR(json_number(a, std::string("valve.stretch.") + f + ".min"), 1.0, 1e-3) << f;
+    EXPECT_NEAR(json_number(a, std::string("valve.stretch.") + f + ".max"), 1.0, 1e-3) << f;
+  }
+  const fs::path chk = dir / "a" / "checkpoints" / "chk_00000001.h5";
+  ASSERT_TRUE(fs::exists(chk));
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " VALVEFLOW_SOURCE_DIR "/drivers/scenes/aortic_valve_3d.toml" +
+                      sets + " --set output.progress_interval=0 --out " + (dir / "b").string() +
+                      " --restart " + chk.string()),
+            0);
+  const std::string b = slurp(dir / "b" / "summary.json");
+  EXPECT_EQ(json_string(b, "state_digest"), json_string(a, "state_digest"));
+}
+
+TEST(AorticValve3D, KeysOfOtherBuildersAndBadGeometryAreRefused) {
+  TempDir dir;
+  expect_refused("aortic_valve_3d", "--set structure.gap=0.1",
+                 {"key 'structure.gap' does not apply to structure.kind = \"aortic_root\" (only to "
+                  "aortic_leaflets mitral_leaflets)"},
+                 dir.path());
+  expect_refused("aortic_valve_3d", "--set 'structure[1].semi_axes=[1, 1, 1]'",
+                 {"key 'structure[1].semi_axes' does not apply to structure.kind = \"aortic_leaflets\""},
+                 dir.path());
+  expect_refused("aortic_valve_3d", "--set structure[1].coaptation_height=2",
+                 {"key 'structure[1].coaptation_height' = 2 must be below the sinus height 1.78"},
+                 dir.path());
+  expect_refused("aortic_valve_3d", "--set structure.stj_radius=4.8",
+                 {"key 'structure.center': the root's wall reaches"}, dir.path());
+  expect_refused("mitral_valve_3d", "--set grid.n=16 --set structure[1].gap=0",
+                 {"mitral_valve_3d.toml:79: the leaflets' gap 1 must be below half the radius 1.3"},
+                 dir.path());
+  expect_refused(
+      "aortic_valve_3d", "--set grid.n=4",
+      {"the leaflets' gap, by default a finest cell (0.625), must be below half the junction's radius"},
+      dir.path());
+}
+
+TEST(MitralValve3D, TheSceneSettlesFromBeforeZeroAndRestartsBitForBit) {
+  // The 3D mitral scene at grid.n = 32 (h = 0.5 cm, the leaflets 0.3 apart) for two steps of its
+  // settling phase (from t = −0.015), and the same from the checkpoint of step 1.
+  TempDir dir;
+  const std::string sets =
+      " --set grid.n=32 --set structure[1].gap=0.3 --set time.max_steps=2 --set output.checkpoint_interval=1";
+  const std::string a = run_scene_summary("mitral_valve_3d", sets, dir / "a");
+  EXPECT_EQ(json_number(a, "steps"), 2);
+  EXPECT_LT(json_number(a, "t_end"), -0.01);
+  for (const char* f : {"radial", "pipe"}) {
+    EXPECT_NEAR(json_number(a, std::string("valve.stretch.") + f + ".min"), 1.0, 1e-3) << f;
+    EXPECT_NEAR(json_number(a, std::string("valve.stretch.") + f + ".max"), 1.0, 1e-3) << f;
+  }
+  // The commissural fibers are slack in the closed valve (their rest lengths grow towards the free
+  // edge: the posterior's free edge rests at its 2/3 of the annulus, about 1.6–1.8 × its closed
+  // length).
+  EXPECT_LT(json_number(a, "valve.stretch.circumferential.min"), 0.7);  // measured 0.637 at n = 32
+  EXPECT_NEAR(json_number(a, "valve.stretch.circumferential.max"), 1.0, 1e-3);
+  const fs::path chk = dir / "a" / "checkpoints" / "chk_00000001.h5";
+  ASSERT_TRUE(fs::exists(chk));
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " VALVEFLOW_SOURCE_DIR "/drivers/scenes/mitral_valve_3d.toml" +
+                      sets + " --set output.progress_interval=0 --out " + (dir / "b").string() +
+                      " --restart " + chk.string()),
+            0);
+  EXPECT_EQ(json_string(slurp(dir / "b" / "summary.json"), "state_digest"), json_string(a, "state_digest"));
+}

@@ -5,6 +5,7 @@
 
 #include <hdf5.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -105,4 +106,19 @@ TEST(StructureFile, BadFilesNameTheFileAndTheProblem) {
   EXPECT_NE(e.find("range.h5: structure 'leaflet': anchor 0 names node 7 of 5"), std::string::npos) << e;
   e = edited("family", replace("beam.family", {3.0}, {1, 1}));
   EXPECT_NE(e.find("beam 0 is of family 3; the structure has 2"), std::string::npos) << e;
+  // Numbers that are not numbers and negative stiffnesses, refused before a step is taken.
+  const double nan = std::nan("");
+  std::vector<double> X;
+  for (const auto& x : every_kind().X) X.insert(X.end(), x.begin(), x.end());
+  X[4] = nan;
+  e = edited("nan_x", replace("X", X, {5, 3}));
+  EXPECT_NE(e.find("structure 'leaflet': node 1 has y = nan, not a number"), std::string::npos) << e;
+  e = edited("nan_k", replace("spring.k", {2.0, nan}, {2, 1}));
+  EXPECT_NE(e.find("spring 1 has k = nan, not a number"), std::string::npos) << e;
+  e = edited("nan_rest", replace("spring.rest", {nan, 0.1}, {2, 1}));
+  EXPECT_NE(e.find("spring 0 has rest = nan, not a number"), std::string::npos) << e;
+  e = edited("negative_k", replace("spring.k", {2.0, -3.0}, {2, 1}));
+  EXPECT_NE(e.find("spring 1 has k = -3, which must not be negative"), std::string::npos) << e;
+  e = edited("negative_target", replace("target.k", {-7.0}, {1, 1}));
+  EXPECT_NE(e.find("target 0 has k = -7, which must not be negative"), std::string::npos) << e;
 }
