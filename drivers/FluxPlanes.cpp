@@ -100,8 +100,28 @@ std::function<std::vector<double>()> plane_fluxes(const std::vector<FluxPlane>& 
         }
         x[d] = p.lo[tt++] + (i[d] + 0.5) * step[d];
       }
+      double share = 1;  // the part of the sample's square inside the disc
+      if (p.radius > 0) {
+        int inside = 0;
+        constexpr int sub = 4;
+        for (int a = 0; a < sub; ++a)
+          for (int b = 0; b < sub; ++b) {
+            double r2 = 0;
+            int t2 = 0;
+            for (int d = 0; d < D; ++d) {
+              if (d == p.axis) continue;
+              const double o = (t2 == 0 ? a : b) + 0.5;
+              const double y = x[d] + (o / sub - 0.5) * step[d] - 0.5 * (p.lo[t2] + p.hi[t2]);
+              r2 += y * y;
+              ++t2;
+            }
+            inside += r2 <= p.radius * p.radius;
+          }
+        share = static_cast<double>(inside) / (sub * sub);
+        if (inside == 0) return;
+      }
       s->x.push_back(x);
-      s->w.push_back(area);
+      s->w.push_back(area * share);
       s->plane.push_back(static_cast<int>(k));
       s->axis.push_back(p.axis);
     });

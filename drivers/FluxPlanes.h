@@ -25,6 +25,9 @@ struct FluxPlane {
   int axis = 0;
   double at = 0;
   std::vector<double> lo, hi;
+  // 3D: > 0 makes the region the disc of this radius about the rectangle's centre (a vessel's
+  // cross-section), each sample weighted by the part of its square inside (4 × 4 sub-points).
+  double radius = 0;
 };
 // The regions of the doubles key `key` of scene (2 + 2(dim − 1) numbers each), InputError naming the
 // key as validate_flux_planes says.

@@ -1,5 +1,6 @@
 #include "drivers/Run.h"
 
+#include <algorithm>
 #include <csignal>
 #include <fstream>
 #include <regex>
@@ -7,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "amr/Checkpoint.h"
 #include "amr/Error.h"
 #include "drivers/Scene.h"
 
@@ -65,6 +67,41 @@ void remove_after(const fs::path& dir, const std::regex& pattern, double last) {
   for (const auto& p : doomed) fs::remove(p);
 }
 }  // namespace
+
+std::optional<fs::path> newest_good_checkpoint(const fs::path& out_dir, Comm comm,
+                                               std::vector<std::string>* skipped) {
+  std::string found, passed;
+  if (comm.rank() == 0) {
+    std::vector<fs::path> chk;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out_dir / "checkpoints", ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("chk_", 0) == 0 && e.path().extension() == ".h5") chk.push_back(e.path());
+    }
+    std::sort(chk.begin(), chk.end());  // chk_<step, zero-padded>.h5: by step
+    for (auto it = chk.rbegin(); it != chk.rend() && found.empty(); ++it) {
+      try {
+        amr::CheckpointReader<2>::dimension_of(it->string());  // format, version, complete
+        found = it->string();
+      } catch (const std::exception& e) {
+        passed += std::string(passed.empty() ? "" : "\n") + e.what();
+      }
+    }
+  }
+  // Rank 0's answer to every rank: its length, then its characters.
+  for (std::string* s : {&found, &passed}) {
+    int n = static_cast<int>(s->size());
+    MPI_Bcast(&n, 1, MPI_INT, 0, comm.get());
+    s->resize(static_cast<std::size_t>(n));
+    MPI_Bcast(s->data(), n, MPI_CHAR, 0, comm.get());
+  }
+  if (skipped && !passed.empty()) {
+    std::istringstream in(passed);
+    for (std::string line; std::getline(in, line);) skipped->push_back(line);
+  }
+  if (found.empty()) return std::nullopt;
+  return fs::path(found);
+}
 
 std::vector<std::string> run_outputs_in(const fs::path& dir) {
   std::vector<std::string> found;

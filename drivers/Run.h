@@ -64,6 +64,11 @@ struct RunOptions {
   bool force = false;                            // replace the outputs of an earlier run in out_dir
 };
 
+// The newest checkpoint of out_dir/checkpoints/chk_<step>.h5 that is complete and readable (rank 0
+// looks, every rank gets its answer), or none; `skipped` gets the newer ones passed over, with why.
+std::optional<std::filesystem::path> newest_good_checkpoint(const std::filesystem::path& out_dir, Comm comm,
+                                                            std::vector<std::string>* skipped = nullptr);
+
 // The outputs of an earlier run that `dir` holds (names of the entries, empty when none).
 std::vector<std::string> run_outputs_in(const std::filesystem::path& dir);
 

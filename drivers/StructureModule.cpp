@@ -71,9 +71,10 @@ std::vector<KeyDecl> structure_keys() {
                  "thick_ellipse: thickness w of the shell; aortic_root: of the wall")
           .in(Range::above(0)),
       int_key("structure.layers", 4, "-",
-              "thick_ellipse: rings across the thickness (tension density σ₀(1 + cos 2πρ/w)/2); aortic_root: "
-              "surfaces "
-              "across the wall")
+              "thick_ellipse: rings across the thickness (tension density σ₀(1 + cos 2πρ/w)/2); aortic_root, "
+              "pipe: "
+              "surfaces across the wall, at most 1 + width/h on the finest spacing h (layers closer than a "
+              "cell act as one and are unstable at the stable-Δt estimate)")
           .in(Range::at_least(1)),
       doubles_key("structure.start", {0.5, 0.0, 0.5}, "cm", "fiber: first node; wall: its x from start[0]")
           .axis(),
@@ -241,15 +242,26 @@ Structure<D> build(const Keys& k, double finest_dx) {
   return s;
 }
 
-// The structure's stable Δt estimate (ib/Stability.h) on the finest spacing h with its kernel.
+// The structure's stable Δt estimate (ib/Stability.h) on the finest spacing h with its kernel and the
+// domain's walls.
 template <int D>
 double dt_estimate(const Keys& k, const Structure<D>& s, double h, double rho) {
+  GridSides<D> sides;
+  const auto& lo = k.scene.get_doubles("domain.lo");
+  const auto& hi = k.scene.get_doubles("domain.hi");
+  const auto periodic = k.scene.get_bools("domain.periodic");
+  for (int d = 0; d < D; ++d) {
+    sides.lo[d] = lo[static_cast<std::size_t>(d)];
+    sides.hi[d] = hi[static_cast<std::size_t>(d)];
+    sides.n[d] = static_cast<int>(std::lround((sides.hi[d] - sides.lo[d]) / h));
+    sides.periodic[d] = periodic[static_cast<std::size_t>(d)];
+  }
   const std::string& kernel = k.str("kernel");
-  if (kernel == "roma_3") return stable_dt_estimate<D, Roma3>(s, h, rho);
-  if (kernel == "bao_kaye_peskin_6") return stable_dt_estimate<D, BaoKayePeskin6>(s, h, rho);
-  if (kernel == "piecewise_linear") return stable_dt_estimate<D, PiecewiseLinear>(s, h, rho);
-  if (kernel == "peskin_4_truncated") return stable_dt_estimate<D, Peskin4Truncated>(s, h, rho);
-  return stable_dt_estimate<D, Peskin4>(s, h, rho);
+  if (kernel == "roma_3") return stable_dt_estimate<D, Roma3>(s, h, rho, sides);
+  if (kernel == "bao_kaye_peskin_6") return stable_dt_estimate<D, BaoKayePeskin6>(s, h, rho, sides);
+  if (kernel == "piecewise_linear") return stable_dt_estimate<D, PiecewiseLinear>(s, h, rho, sides);
+  if (kernel == "peskin_4_truncated") return stable_dt_estimate<D, Peskin4Truncated>(s, h, rho, sides);
+  return stable_dt_estimate<D, Peskin4>(s, h, rho, sides);
 }
 
 // InputError naming the structure and node when a node that spreads (not an anchor) has a support on

@@ -113,6 +113,10 @@ std::vector<KeyDecl> valve_keys() {
                   "the cross-section whose flow rate is the valve's: axis, position, tangential lower "
                   "corner, tangential upper corner (2 + 2(dim − 1) numbers, as flow.flux_planes), e.g. [0, "
                   "5.5, -1.25, 1.25]; positive along +axis; empty: no valve records"),
+      double_key("valve.flow_radius", 0.0, "cm",
+                 "3D: the flow rate through the disc of this radius about the middle of valve.flow_plane's "
+                 "rectangle (a vessel's cross-section, without the fluid around it); 0: the whole rectangle")
+          .in(Range::at_least(0)),
       doubles_key("valve.upstream", {}, "cm",
                   "the point whose pressure is the valve's upstream pressure (dim numbers)"),
       doubles_key("valve.downstream", {}, "cm",
@@ -132,11 +136,29 @@ void validate_valve(const Scene& scene) {
       if (!scene.get_doubles(k).empty())
         throw InputError(fmt::format("{}: key '{}' is given but valve.flow_plane names no cross-section",
                                      scene.where(k), k));
+    if (scene.given("valve.flow_radius"))
+      throw InputError(
+          fmt::format("{}: key 'valve.flow_radius' is given but valve.flow_plane names no cross-section",
+                      scene.where("valve.flow_radius")));
     return;
   }
-  if (parse_flux_planes(scene, "valve.flow_plane").size() != 1)
+  const auto planes = parse_flux_planes(scene, "valve.flow_plane");
+  if (planes.size() != 1)
     throw InputError(fmt::format("{}: key 'valve.flow_plane' must give exactly one region",
                                  scene.where("valve.flow_plane")));
+  if (const double r = scene.get_double("valve.flow_radius"); r > 0) {
+    if (scene.dim() != 3)
+      throw InputError(
+          fmt::format("{}: key 'valve.flow_radius' applies in 3D only (in 2D the rectangle is the "
+                      "vessel's cross-section)",
+                      scene.where("valve.flow_radius")));
+    for (std::size_t t = 0; t < planes[0].lo.size(); ++t)
+      if (2 * r > planes[0].hi[t] - planes[0].lo[t] + 1e-12)
+        throw InputError(
+            fmt::format("{}: key 'valve.flow_radius' = {}: the disc does not fit in valve.flow_plane's "
+                        "rectangle (side {})",
+                        scene.where("valve.flow_radius"), r, planes[0].hi[t] - planes[0].lo[t]));
+  }
   point(scene, "valve.upstream");
   point(scene, "valve.downstream");
 }
@@ -144,7 +166,9 @@ void validate_valve(const Scene& scene) {
 template <int D>
 FluidExtras valve_records(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins,
                           FluidExtras base) {
-  auto flux = plane_fluxes<D>(parse_flux_planes(scene, "valve.flow_plane"), ins);
+  auto planes = parse_flux_planes(scene, "valve.flow_plane");
+  planes[0].radius = scene.get_double("valve.flow_radius");
+  auto flux = plane_fluxes<D>(planes, ins);
   std::vector<std::array<double, D>> points(2);
   const auto up = point(scene, "valve.upstream"), down = point(scene, "valve.downstream");
   for (int d = 0; d < D; ++d) {

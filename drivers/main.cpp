@@ -70,8 +70,11 @@ int main(int argc, char** argv) {
   add_set_option(run, sets);
   run->add_option("--out", out_dir, "output directory (sets output.dir)");
   run->add_option("--restart", restart, "checkpoint to continue from");
-  bool force = false;
+  bool force = false, resume = false;
   run->add_flag("--force", force, "replace the outputs of an earlier run in the output directory");
+  run->add_flag("--continue", resume,
+                "continue the run in the output directory from its newest good checkpoint, or start it "
+                "when there is none (the same command for every job of a run longer than a job limit)");
   vd::StudyOptions study_options;
   auto* study =
       app.add_subcommand("study", "run a scene once per value of --vary keys; tabulate errors and orders");
@@ -121,6 +124,21 @@ int main(int argc, char** argv) {
     options.out_dir = vd::output_dir(scene);
     if (!restart.empty()) options.restart = restart;
     options.force = force;
+    if (resume) {
+      if (!restart.empty())
+        throw valveflow::InputError("--continue picks the checkpoint itself; give it without --restart " +
+                                    restart);
+      std::vector<std::string> skipped;
+      options.restart = vd::newest_good_checkpoint(options.out_dir, comm, &skipped);
+      if (root)
+        for (const auto& why : skipped)
+          std::fprintf(stderr, "valveflow: --continue passes over %s\n", why.c_str());
+      if (root && options.restart)
+        std::fprintf(stderr, "valveflow: continuing %s from %s\n", options.out_dir.c_str(),
+                     options.restart->c_str());
+      // No checkpoint yet: a run stopped before its first one starts again from the beginning.
+      if (!options.restart) options.force = true;
+    }
     const bool finished = vd::execute_run(scene, options, comm);
     if (root)
       std::fprintf(stderr,

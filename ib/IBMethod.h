@@ -148,10 +148,16 @@ class IBMethod : public fluid::ForceSource<D>,
     const auto& a = in.meta().arrays;
     const std::string where = "checkpoint '" + in.path() + "'";
     const auto x = a.find(name() + ".X"), xr = a.find(name() + ".X_regrid");
-    if (x == a.end() || xr == a.end() || x->second.size() != s_.X.size() * D ||
-        xr->second.size() != s_.X.size() * D)
+    if (x == a.end() || xr == a.end())
       throw InputError(where + " holds no positions of the " + std::to_string(s_.X.size()) +
                        " nodes of structure '" + s_.name + "'");
+    if (x->second.size() != s_.X.size() * D || xr->second.size() != s_.X.size() * D)
+      throw InputError(
+          where + " holds structure '" + s_.name + "' with " + std::to_string(x->second.size() / D) +
+          " nodes, the scene builds it with " + std::to_string(s_.X.size()) +
+          " (its keys differ from the run that wrote it, or the finest spacing that sets a default "
+          "node count does: amr.levels, amr.ratio, grid.n); a restart continues the run that "
+          "wrote it");
     // Into a copy first: a refused restore changes nothing.
     Structure<D> next = s_;
     if (version >= 2) {

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <type_traits>
 #include <vector>
@@ -43,10 +44,10 @@ double kernel_self_weight() {
   return s / samples;
 }
 
-// The largest row sum of |stiffness| over the nodes of s in configuration Y (anchored nodes included:
-// they pull on their neighbours).
+// Per node, the row sum of |stiffness| of s in configuration Y.
 template <int D>
-double stiffness_bound(const Structure<D>& s, const std::vector<std::type_identity_t<Vec<D>>>& Y) {
+std::vector<double> stiffness_rows(const Structure<D>& s,
+                                   const std::vector<std::type_identity_t<Vec<D>>>& Y) {
   std::vector<double> row(Y.size(), 0.0);
   for (const Spring& sp : s.springs) {
     const double len = Structure<D>::length(Y, sp);
@@ -69,10 +70,26 @@ double stiffness_bound(const Structure<D>& s, const std::vector<std::type_identi
     row[b.next] += 4 * b.k;
   }
   for (const Target<D>& t : s.targets) row[t.node] += t.k;
+  return row;
+}
+
+// The largest row sum of |stiffness| over the nodes of s in configuration Y (anchored nodes included:
+// they pull on their neighbours).
+template <int D>
+double stiffness_bound(const Structure<D>& s, const std::vector<std::type_identity_t<Vec<D>>>& Y) {
   double m = 0;
-  for (double r : row) m = std::max(m, r);
+  for (double r : stiffness_rows(s, Y)) m = std::max(m, r);
   return m;
 }
+
+// The sides of the grid a structure stands in: per axis the domain's lower and upper side, its
+// number of cells at the spacing h of the estimate, and whether it is periodic.
+template <int D>
+struct GridSides {
+  std::array<double, D> lo{}, hi{};
+  std::array<int, D> n{};
+  std::array<bool, D> periodic{};
+};
 
 // Δt_IB of structure s on spacing h with kernel K in a fluid of density ρ (infinite without forces).
 template <int D, class K>
@@ -81,6 +98,41 @@ double stable_dt_estimate(const Structure<D>& s, double h, double rho) {
   if (!(kappa > 0)) return INFINITY;
   const double cK = std::pow(kernel_self_weight<K>(), D);
   return stability_constant<D>() * std::sqrt(rho * std::pow(h, D) / (cK * kappa));
+}
+
+// Δt_IB with the walls of the grid: each node's own self-weight c_K and stiffness row, the largest
+// product over the nodes that move (anchors neither spread nor move). Within 1.5 cells of a wall the
+// boundary-modified Peskin4 puts more weight on fewer cells, Σw² = 0.81 half a cell from the wall
+// and 1.25 on it against 3/8 inside, so a node there oscillates faster: a Δt the uniform estimate
+// allows diverged next to a wall (a pipe's rings half a cell from its inflow face at Δt = 2.75e-4,
+// stable at 1.8e-4; docs/verification.md). Elsewhere c_K is the kernel's mean self-weight, as above.
+template <int D, class K>
+double stable_dt_estimate(const Structure<D>& s, double h, double rho, const GridSides<D>& sides) {
+  const std::vector<double> row = stiffness_rows(s, s.X);
+  std::vector<char> anchored(s.X.size(), 0);
+  for (int a : s.anchors) anchored[static_cast<std::size_t>(a)] = 1;
+  const double mean = kernel_self_weight<K>();
+  double worst = 0;
+  for (std::size_t q = 0; q < s.X.size(); ++q) {
+    if (anchored[q] || !(row[q] > 0)) continue;
+    double c = 1;
+    for (int d = 0; d < D; ++d) {
+      double w = mean;
+      if constexpr (std::is_same_v<K, Peskin4>) {
+        const double xi = (s.X[q][d] - sides.lo[d]) / h;
+        if (!sides.periodic[d] && xi >= 0 && xi <= sides.n[d] && (xi < 1.5 || sides.n[d] - xi < 1.5)) {
+          const auto a = axis_weights<K>(s.X[q][d], sides.lo[d], h, sides.n[d], false);
+          double sq = 0;
+          for (double v : a.w) sq += v * v;
+          w = std::max(mean, sq);
+        }
+      }
+      c *= w;
+    }
+    worst = std::max(worst, c * row[q]);
+  }
+  if (!(worst > 0)) return INFINITY;
+  return stability_constant<D>() * std::sqrt(rho * std::pow(h, D) / worst);
 }
 
 }  // namespace valveflow::ib

@@ -173,8 +173,7 @@ Structure<3> build_leaflets(const StructureInput& in) {
       return X;
     };
     // Columns j = 0 … J (J even: the middle column through the point of coaptation), rows k = 0 … K.
-    const int J = 2 * std::max(2, static_cast<int>(std::ceil(arc_length(attach) / (2 * ds))));
-    const int K = std::max(2, static_cast<int>(std::ceil(distance(attach(0.5), Mid) / ds)));
+    const auto [J, K] = loft_counts(attach, free_edge, ds, true);
     loft(s, f, attach, free_edge, J, K, Sc, Sr, 0, 1, true, belly);
   }
   return s;

@@ -64,7 +64,13 @@ void check_fits(const StructureInput& in, const Frame& f, double R, const char* 
 Structure<3> tube(const StructureInput& in, const Frame& f, const std::function<double(double, double)>& r,
                   double theta_m, double z0, double z1, double R_max, const std::string& family) {
   const double ds = spacing(in), width = in.number("width");
-  const int layers = static_cast<int>(in.integer("layers"));
+  // Layers no closer than a finest cell: closer, their targets act on the same fluid together, and
+  // the wall diverged at the stable-Δt estimate (three layers 0.05 cm apart on a finest spacing of
+  // 0.31 cm from step 2, two 0.1 apart on 0.156 from step 18; one layer ran on both).
+  const int asked = static_cast<int>(in.integer("layers"));
+  const int layers =
+      asked > 1 ? std::clamp(1 + static_cast<int>(std::floor(width / in.finest_spacing() + 1e-9)), 1, asked)
+                : 1;
   // Rings at equal arc length along the meridian θ_m (a sinus rises steeply from the basal ring:
   // equal steps in z would take long steps along the wall there).
   std::vector<double> zs, meridian{0.0};
@@ -133,6 +139,30 @@ Structure<3> tube(const StructureInput& in, const Frame& f, const std::function<
       s.anchors.push_back(node(l, M - 1, j));
     }
   return s;
+}
+
+std::pair<int, int> loft_counts(const std::function<Vec<3>(double)>& A,
+                                const std::function<Vec<3>(double)>& F, double ds, bool even) {
+  constexpr int m = 256;
+  double speed = 0, column = 0;
+  for (int i = 0; i <= m; ++i) {
+    const double x0 = static_cast<double>(i) / m, x1 = static_cast<double>(std::min(i + 1, m)) / m;
+    const Vec<3> a0 = A(x0), f0 = F(x0), a1 = A(x1), f1 = F(x1);
+    column = std::max(column, distance(a0, f0));
+    if (i == m) break;
+    for (int k = 0; k <= 8; ++k) {
+      const double v = k / 8.0;
+      Vec<3> p{}, q{};
+      for (int d = 0; d < 3; ++d) {
+        p[d] = (1 - v) * a0[d] + v * f0[d];
+        q[d] = (1 - v) * a1[d] + v * f1[d];
+      }
+      speed = std::max(speed, distance(p, q) * m);
+    }
+  }
+  int J = std::max(4, static_cast<int>(std::ceil(speed / ds)));
+  if (even && J % 2) ++J;
+  return {J, std::max(2, static_cast<int>(std::ceil(column / ds)))};
 }
 
 double arc_length(const std::function<Vec<3>(double)>& curve) {

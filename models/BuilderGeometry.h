@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "models/StructureBuilders.h"
@@ -60,7 +61,8 @@ BuilderKey gap_key();
 void check_fits(const StructureInput& in, const Frame& f, double R, const char* what);
 
 // A tube from the domain's face to the face along the frame's axis, of wall radius r(θ, z) (z from
-// the frame's centre along the axis): `layers` surfaces r + l·width/(layers − 1), rings at equal arc
+// the frame's centre along the axis): `layers` surfaces r + l·width/(layers − 1) (fewer when they
+// would lie closer than a finest cell h: 1 + ⌊width/h⌋ at most), rings at equal arc
 // length along the meridian at angle θ_m, nodes at equal arc length around each ring (at least 12),
 // springs along the rings, the axis and across the layers at rest in their shape (stiffness K_s/ℓ),
 // the end rings anchored; family 0 = `family`. R_max bounds r + width (for the node count).
@@ -91,6 +93,11 @@ struct Loft {
 Loft loft(Structure<3>& s, const Frame& f, const std::function<Vec<3>(double)>& A,
           const std::function<Vec<3>(double)>& F, int J, int K, double Sc, double Sr, int fc, int fr,
           bool single_ends, double belly);
+
+// The columns J (even when `even`) and rows K of a loft from A to F with no link longer than ds: J
+// from the fastest |∂X/∂x| over the rows, K from the longest column.
+std::pair<int, int> loft_counts(const std::function<Vec<3>(double)>& A, const std::function<Vec<3>(double)>& F,
+                                double ds, bool even);
 
 // The arc length of a curve over [0, 1] (256 chords).
 double arc_length(const std::function<Vec<3>(double)>& curve);

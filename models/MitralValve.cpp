@@ -78,9 +78,7 @@ Structure<3> build_mitral(const StructureInput& in) {
       const double s = sc * (1 - 2 * x);
       return point(s, coapt(s) + sign * 0.5 * gap * taper(x), Lc);
     };
-    const int J =
-        2 * std::max(2, static_cast<int>(std::ceil(arc_length(attach) / (2 * ds))));  // even: a middle column
-    const int K = std::max(2, static_cast<int>(std::ceil(distance(attach(0.5), free_edge(0.5)) / ds)));
+    const auto [J, K] = loft_counts(attach, free_edge, ds, true);  // even: a middle column
     const std::size_t from = st.springs.size();
     const Loft g = loft(st, f, attach, free_edge, J, K, S, S, 0, 1, false, 0.0);
     // A fabric: the membrane's fibers are cables (no compression: it wrinkles). The closed free edge

@@ -66,7 +66,11 @@ TEST(IBScenes, ARestartWithOtherStructurePhysicsOrWithoutAStructureIsRefused) {
         Case{"structure.kernel=roma_3",
              "structure 'membrane' was run with the kernel peskin_4, the scene gives roma_3"},
         Case{"structure.buffer=3", "the buffer (structure.buffer) of structure 'membrane' is 2 there and 3"},
-        Case{"structure.kind=\"\"", "holds the state of 'ib.membrane', which this run does not have"}}) {
+        Case{"structure.kind=\"\"", "holds the state of 'ib.membrane', which this run does not have"},
+        Case{"amr.levels=2",
+             "holds structure 'membrane' with 101 nodes, the scene builds it with 202 (its keys differ "
+             "from the run that wrote it, or the finest spacing that sets a default node count does: "
+             "amr.levels"}}) {
     std::string err;
     EXPECT_EQ(run_err(valveflow_exe + " run " + scenes + "membrane_ellipse_2d.toml " + sets + " --set " +
                           c.set + restart + " --out " + (dir / "b").string(),
@@ -489,7 +493,8 @@ TEST(IBScenes, ARestartRefusesAStructureOfAnotherMakeAndWritesNothing) {
                         " --out " + (dir / "c").string(),
                     dir / "e", err),
             2);
-  EXPECT_NE(err.find("holds no positions of the 15 nodes of structure 'flap'"), std::string::npos) << err;
+  EXPECT_NE(err.find("holds structure 'flap' with 14 nodes, the scene builds it with 15"), std::string::npos)
+      << err;
   EXPECT_FALSE(std::filesystem::exists(dir / "b"));
   EXPECT_FALSE(std::filesystem::exists(dir / "c"));
 }
@@ -644,4 +649,19 @@ TEST(IBScenes, NodesThatWouldFailTheFirstStepAtAWallAreRefusedNamingTheNode) {
       "flap_channel_2d",
       "--set structure.kernel=roma_3 --set 'structure.start=[0.5, 0.05]' --set time.max_steps=2",
       dir / "off");
+}
+
+TEST(IBScenes, TheStableStepEstimateHoldsNextToAWall) {
+  // curved_channel_2d's wall rises from the lower wall: its nodes within 1.5 cells of it get the
+  // boundary-modified kernel's larger self-weight. On 128 cells the uniform estimate (6.3e-4) let
+  // Δt = 5e-4 through, which diverged at step 15; the estimate with the walls is 2.65e-4, and
+  // Δt = 2.6e-4 runs 120 steps (measured also on 2 levels of 64 and 3 of 32).
+  TempDir dir;
+  expect_refused("curved_channel_2d", "--set grid.n=128",
+                 {"time.dt = 0.0005 is above the stable Δt estimate 0.0002649 of structure 'wall'"},
+                 dir.path());
+  const std::string s = run_scene_summary(
+      "curved_channel_2d", "--set grid.n=128 --set time.dt=2.6e-4 --set time.max_steps=120", dir / "a");
+  EXPECT_EQ(json_string(s, "status"), "finished");
+  EXPECT_LT(json_number(s, "max_div_u"), 1.0);
 }

@@ -132,6 +132,41 @@ TEST(RunDirectory, ARestartIntoItsOwnDirectoryContinuesItsHistory) {
   EXPECT_EQ(chks, (std::vector<std::string>{"chk_00000010.h5", "chk_00000016.h5"}));
 }
 
+TEST(RunDirectory, ContinueTakesTheNewestGoodCheckpointOrStartsTheRun) {
+  // The same command for every job of a run longer than a job limit: --continue starts the run when
+  // its directory has no checkpoint, and otherwise continues it from the newest complete one.
+  TempDir dir;
+  const auto a = dir.path() / "a", whole = dir.path() / "whole";
+  ASSERT_EQ(run_in(dir, tg("--out " + whole.string())), 0);
+  // First job: nothing there yet; it is stopped by its "job limit" after 10 steps.
+  ASSERT_EQ(run_in(dir, tg("--continue --set time.max_steps=10 --out " + a.string())), 0)
+      << slurp(dir.path() / "stderr");
+  ASSERT_TRUE(fs::exists(a / "checkpoints" / "chk_00000010.h5"));
+  // A later checkpoint that a killed job left half-written is passed over.
+  {
+    std::ofstream bad(a / "checkpoints" / "chk_00000014.h5");
+    bad << "truncated";
+  }
+  ASSERT_EQ(run_in(dir, tg("--continue --out " + a.string())), 0) << slurp(dir.path() / "stderr");
+  const std::string err = slurp(dir.path() / "stderr");
+  EXPECT_NE(
+      err.find("--continue passes over checkpoint '" + (a / "checkpoints" / "chk_00000014.h5").string()),
+      std::string::npos)
+      << err;
+  EXPECT_NE(
+      err.find("continuing " + a.string() + " from " + (a / "checkpoints" / "chk_00000010.h5").string()),
+      std::string::npos)
+      << err;
+  const std::string s = slurp(a / "summary.json"), w = slurp(whole / "summary.json");
+  EXPECT_EQ(json_string(s, "state_digest"), json_string(w, "state_digest"));
+  EXPECT_EQ(read_timeseries(a / "timeseries.csv").at("step"),
+            read_timeseries(whole / "timeseries.csv").at("step"));
+  // With --restart it is an error: it picks the checkpoint itself.
+  EXPECT_EQ(run_in(dir, tg("--continue --restart " + (a / "checkpoints" / "chk_00000010.h5").string() +
+                           " --out " + a.string())),
+            2);
+}
+
 TEST(RunDirectory, ANewRunIntoAnEarlierRunsDirectoryNeedsForceAndThenReplacesIt) {
   TempDir dir;
   const auto a = dir.path() / "a";

@@ -163,4 +163,41 @@ TEST(ValveRecords, BadValveKeysAreRefusedNamingTheKey) {
               "[valve]\nflow_plane = [0, 1.0, 0.0, 1.0]\nupstream = [0.5, 0.5]\ndownstream = [1.5, 0.5]\n"
               "closed_pressure = -1.0\n",
           "valve.closed_pressure");
+  refused(kChannel + kValve + "flow_radius = 0.2\n", "key 'valve.flow_radius' applies in 3D only");
+  refused(kChannel + "[valve]\nflow_radius = 0.2\n",
+          "key 'valve.flow_radius' is given but valve.flow_plane names no cross-section");
+}
+
+TEST(ValveRecords, TheFlowRateThroughADiscIsItsAreaTimesAUniformSpeed) {
+  // A uniform flow u = (1, 0, 0) in a periodic cube stays uniform: through the disc of radius 0.3 at
+  // x = 0.5 it carries π 0.3² = 0.28274; through its square 0.36. Measured on 16³ (samples h/2
+  // apart, 4 × 4 sub-points each): 0.28267 (−2.5e-4).
+  TempDir dir;
+  const fs::path scene = dir.write("uniform.toml", R"toml(scene = "fluid"
+dim = 3
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [1.0, 1.0, 1.0]
+periodic = [true, true, true]
+[grid]
+n = 16
+[time]
+end = 0.01
+dt = 0.005
+[fluid]
+rho = 1.0
+mu = 0.01
+[flow]
+u = ["1", "0", "0"]
+[valve]
+flow_plane = [0, 0.5, 0.2, 0.2, 0.8, 0.8]
+flow_radius = 0.3
+upstream = [0.25, 0.5, 0.5]
+downstream = [0.75, 0.5, 0.5]
+)toml");
+  ASSERT_EQ(run_quiet(run_cmd(scene, dir / "disc")), 0);
+  const std::string s = slurp(dir / "disc" / "summary.json");
+  EXPECT_NEAR(json_number(s, "valve.peak_flow_rate"), M_PI * 0.09, 1e-3 * M_PI * 0.09);
+  ASSERT_EQ(run_quiet(run_cmd(scene, dir / "square", "--set valve.flow_radius=0")), 0);
+  EXPECT_NEAR(json_number(slurp(dir / "square" / "summary.json"), "valve.peak_flow_rate"), 0.36, 1e-9);
 }

@@ -199,7 +199,7 @@ TEST(AorticValve3D, KeysOfOtherBuildersAndBadGeometryAreRefused) {
   expect_refused("aortic_valve_3d", "--set structure.stj_radius=4.8",
                  {"key 'structure.center': the root's wall reaches"}, dir.path());
   expect_refused("mitral_valve_3d", "--set grid.n=16 --set structure[1].gap=0",
-                 {"mitral_valve_3d.toml:79: the leaflets' gap 1 must be below half the radius 1.3"},
+                 {"mitral_valve_3d.toml:80: the leaflets' gap 1 must be below half the radius 1.3"},
                  dir.path());
   expect_refused(
       "aortic_valve_3d", "--set grid.n=4",

@@ -38,6 +38,38 @@ TEST(IBStability, TheStiffnessBoundIsTheLargestGershgorinRow) {
   EXPECT_NEAR(est, stability_constant<2>() * std::sqrt(2.0 * 0.0025 / (9.0 / 64 * 109)), 1e-12);
 }
 
+TEST(IBStability, NextToAWallTheEstimateTakesTheModifiedKernelsWeightAndAnchorsDoNotCount) {
+  // One target node of k = 5 on a walled unit square of 32 cells (h = 1/32): inside, the uniform
+  // estimate; half a cell from the wall y = 0 the boundary-modified Peskin4's Σw² = 0.8125 on that
+  // axis instead of 3/8; on the wall (an anchor there) nothing.
+  const double h = 1.0 / 32;
+  GridSides<2> walls;
+  walls.lo = {0, 0};
+  walls.hi = {1, 1};
+  walls.n = {32, 32};
+  walls.periodic = {false, false};
+  Structure<2> s;
+  s.name = "dot";
+  s.X = {{0.5, 0.5}};
+  s.targets.push_back({0, 5.0, 0.0, s.X[0]});
+  const auto with_walls = [&](const GridSides<2>& g) { return stable_dt_estimate<2, Peskin4>(s, h, 1.0, g); };
+  const double inside = stable_dt_estimate<2, Peskin4>(s, h, 1.0);
+  EXPECT_NEAR(with_walls(walls), inside, 1e-15);
+  s.X[0] = {0.5, 0.5 * h};
+  s.targets[0].X0 = s.X[0];
+  EXPECT_NEAR(with_walls(walls), inside * std::sqrt(0.375 / 0.8125), 1e-12);
+  // Periodic: no wall there.
+  GridSides<2> periodic = walls;
+  periodic.periodic = {true, true};
+  EXPECT_NEAR(with_walls(periodic), inside, 1e-15);
+  // A node on the wall that is anchored does not move: its row does not count.
+  s.X.push_back({0.5, 0.0});
+  s.anchors.push_back(1);
+  s.springs.push_back({0, 1, 1.0, 0.0});
+  const double row0 = 5 + 2 * 1.0;
+  EXPECT_NEAR(with_walls(walls), stability_constant<2>() * std::sqrt(h * h / (0.375 * 0.8125 * row0)), 1e-12);
+}
+
 namespace {
 // IBAMR's ex1 membrane, T = 10, on 32² (μ = 0.1): n steps of dt; the verdict's message if it halts.
 std::string membrane_steps(double dt, int n, double* energy_ratio = nullptr) {
