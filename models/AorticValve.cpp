@@ -86,6 +86,12 @@ double widest_radius(const AorticRootShape& g) {
   return r;
 }
 
+// The domain's faces along the axis, as heights from the centre (a vessel runs face to face).
+std::pair<double, double> face_to_face(const StructureInput& in, const Frame& f) {
+  return {in.lo()[static_cast<std::size_t>(f.a)] - f.c[f.a],
+          in.hi()[static_cast<std::size_t>(f.a)] - f.c[f.a]};
+}
+
 // The root: `layers` surfaces r(θ, z) + l·width/(layers − 1), from the domain's face to the face along
 // the axis, rings of N nodes, springs along the rings, the axis and across the layers at rest in
 // their shape (stiffness K_s/ℓ, K_s = structure.stretch_stiffness), the end rings anchored to the
@@ -95,8 +101,7 @@ Structure<3> build_root(const StructureInput& in) {
   const Frame f = frame(in);
   const double width = in.number("width");
   check_fits(in, f, widest_radius(g) + width, "the root's wall");
-  const double z0 = in.lo()[static_cast<std::size_t>(f.a)] - f.c[f.a];
-  const double z1 = in.hi()[static_cast<std::size_t>(f.a)] - f.c[f.a];
+  const auto [z0, z1] = face_to_face(in, f);
   if (!(z0 < 0 && z1 > g.Hs))
     throw InputError(
         fmt::format("{}: key '{}': the root's sinuses (from its basal ring at the centre to "
@@ -112,8 +117,7 @@ Structure<3> build_pipe(const StructureInput& in) {
   const Frame f = frame(in);
   const double R = in.number("radius"), width = in.number("width");
   check_fits(in, f, R + width, "the pipe's wall");
-  const double z0 = in.lo()[static_cast<std::size_t>(f.a)] - f.c[f.a];
-  const double z1 = in.hi()[static_cast<std::size_t>(f.a)] - f.c[f.a];
+  const auto [z0, z1] = face_to_face(in, f);
   return tube(
       in, f, [R](double, double) { return R; }, in.number("rotation") * M_PI / 180, z0, z1, R + width,
       "pipe");

@@ -38,6 +38,15 @@ const std::vector<double>& positive_axes(const StructureInput& in, const char* w
   return ab;
 }
 
+// structure.nodes of an ellipse, or half a finest cell apart on the circle of the same area.
+int ellipse_nodes(const StructureInput& in, const std::vector<double>& ab) {
+  int n = static_cast<int>(in.integer("nodes"));
+  if (n == 0)
+    n = static_cast<int>(std::ceil(2 * M_PI * std::sqrt(ab[0] * ab[1]) / (0.5 * in.finest_spacing())));
+  if (n < 3) throw InputError(in.where("nodes") + ": an ellipse needs at least 3 nodes");
+  return n;
+}
+
 StructureBuilderInfo ellipse_info() {
   StructureBuilderInfo b;
   b.name = "ellipse";
@@ -46,10 +55,7 @@ StructureBuilderInfo ellipse_info() {
   b.reads = {"center", "semi_axes", "nodes", "tension"};
   b.build2 = [](const StructureInput& in) {
     const auto& ab = positive_axes(in, "an ellipse");
-    int n = static_cast<int>(in.integer("nodes"));
-    if (n == 0)
-      n = static_cast<int>(std::ceil(2 * M_PI * std::sqrt(ab[0] * ab[1]) / (0.5 * in.finest_spacing())));
-    if (n < 3) throw InputError(in.where("nodes") + ": an ellipse needs at least 3 nodes");
+    const int n = ellipse_nodes(in, ab);
     Structure<2> s = ib::ellipse(in.name(), point<2>(in, "center"), ab[0], ab[1], n, in.number("tension"));
     s.families[0] = "membrane";
     return s;
@@ -65,10 +71,7 @@ StructureBuilderInfo thick_ellipse_info() {
   b.reads = {"center", "semi_axes", "nodes", "tension", "width", "layers"};
   b.build2 = [](const StructureInput& in) {
     const auto& ab = positive_axes(in, "a thick ellipse");
-    int n = static_cast<int>(in.integer("nodes"));
-    if (n == 0)
-      n = static_cast<int>(std::ceil(2 * M_PI * std::sqrt(ab[0] * ab[1]) / (0.5 * in.finest_spacing())));
-    if (n < 3) throw InputError(in.where("nodes") + ": an ellipse needs at least 3 nodes");
+    const int n = ellipse_nodes(in, ab);
     const double w = in.number("width");
     if (!(w < 2 * std::min(ab[0], ab[1])))
       throw InputError(
