@@ -157,6 +157,10 @@ BoxList<D> Hierarchy<D>::boxes_from_tags(HierarchyHooks<D>& hooks, int l, const 
   const int r = params_.ratios[l];
   std::vector<IntVect<D>> mine;
   hooks.tag_cells(l, mine, time);
+  // Unique before they are gathered: the supports of neighbouring structure nodes tag the same
+  // cells many times over.
+  std::sort(mine.begin(), mine.end());
+  mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
   std::vector<IntVect<D>> tags = gather_tags(mine, comm_);
   if (fixed) {
     // Exactly the fixed boxes, unless the hooks tag cells too: then the boxes' cells are tags as well,

@@ -348,7 +348,13 @@ void write_xdmf_polylines(const std::string& xmf_path, const std::vector<std::ar
     std::vector<int> conn;
     conn.reserve(2 * segments.size());
     for (const auto& s : segments) conn.insert(conn.end(), s.begin(), s.end());
-    h5::write_vector(file, "segments", conn, {segments.size(), 2}, true);
+    if (segments.empty()) {
+      // Points alone (markers): each a vertex cell, so that viewers draw them.
+      for (std::size_t q = 0; q < points.size(); ++q) conn.push_back(static_cast<int>(q));
+      h5::write_vector(file, "vertices", conn, {points.size(), 1}, true);
+    } else {
+      h5::write_vector(file, "segments", conn, {segments.size(), 2}, true);
+    }
     for (const NodeField& f : fields) h5::write_vector(file, f.name, f.values, {f.values.size()}, true);
     for (const NodeField& f : segment_fields)
       h5::write_vector(file, "segment_" + f.name, f.values, {f.values.size()}, true);
@@ -359,9 +365,16 @@ void write_xdmf_polylines(const std::string& xmf_path, const std::vector<std::ar
   x << "<?xml version=\"1.0\" ?>\n"
     << "<Xdmf Version=\"2.0\">\n  <Domain>\n    <Grid Name=\"structure\" GridType=\"Uniform\">\n"
     << "      <Time Value=\"" << num(time) << "\"/>\n"
-    << "      <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\""
-    << segments.size() << "\">\n        <DataItem Dimensions=\"" << segments.size()
-    << " 2\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" << h5_name << ":/segments</DataItem>\n"
+    << (segments.empty()
+            ? "      <Topology TopologyType=\"Polyvertex\" NodesPerElement=\"1\" NumberOfElements=\"" +
+                  std::to_string(np) + "\">\n        <DataItem Dimensions=\"" + std::to_string(np) +
+                  " 1\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" + h5_name +
+                  ":/vertices</DataItem>\n"
+            : "      <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"" +
+                  std::to_string(segments.size()) + "\">\n        <DataItem Dimensions=\"" +
+                  std::to_string(segments.size()) +
+                  " 2\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" + h5_name +
+                  ":/segments</DataItem>\n")
     << "      </Topology>\n      <Geometry GeometryType=\"XYZ\">\n        <DataItem Dimensions=\"" << np
     << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5_name << ":/points</DataItem>\n"
     << "      </Geometry>\n";

@@ -61,7 +61,8 @@ struct NodeField {
   std::string name;
   std::vector<double> values;  // one per point
 };
-// Points are 3-D (z = 0 in 2D); segment s joins points segments[s][0] and segments[s][1]; `fields`
+// Points are 3-D (z = 0 in 2D); segment s joins points segments[s][0] and segments[s][1] (no segments:
+// each point is a vertex cell, topology Polyvertex, for markers); `fields`
 // have a value per point, `segment_fields` one per segment. Written by the calling rank alone
 // (structures are replicated on every rank).
 void write_xdmf_polylines(const std::string& xmf_path, const std::vector<std::array<double, 3>>& points,

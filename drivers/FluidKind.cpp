@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 
+#include "amr/Composite.h"
 #include "amr/Loop.h"
 #include "drivers/BoundaryKeys.h"
 #include "drivers/ClosedForms.h"
@@ -19,6 +20,7 @@
 #include "drivers/FluidScene.h"
 #include "drivers/FluxPlanes.h"
 #include "drivers/Ghia.h"
+#include "drivers/Markers.h"
 #include "drivers/Runners.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneHierarchy.h"
@@ -98,8 +100,8 @@ bool has_exact(const Scene& scene) {
 }
 
 // The modules of flow.diagnostics; without the key, "errors" when an exact solution is given.
-const std::vector<std::string> kDiagnostics = {"errors",         "flux",       "ghia",    "centre_lines",
-                                               "kinetic_energy", "divergence", "z_mirror"};
+const std::vector<std::string> kDiagnostics = {"errors",         "flux",       "ghia",     "centre_lines",
+                                               "kinetic_energy", "divergence", "z_mirror", "momentum"};
 std::vector<std::string> diagnostics(const Scene& scene) {
   if (scene.is_set("flow.diagnostics")) return scene.get_strings("flow.diagnostics");
   if (has_exact(scene)) return {"errors"};
@@ -174,7 +176,29 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   // The immersed structure joins before the levels are made (its tags make them, its state restarts).
   FluidExtras extras =
       merge_extras(has_structure(scene) ? attach_structure<D>(scene, ctx, *ins, S.finest_dx) : FluidExtras{},
-                   merge_extras(flux_planes<D>(scene, *ins), model_records<D>(bc, *ins)));
+                   merge_extras(merge_extras(flux_planes<D>(scene, *ins), pressure_planes<D>(scene, *ins)),
+                                model_records<D>(bc, *ins)));
+  extras = merge_extras(std::move(extras), passive_markers<D>(scene, ctx, *ins, S.finest_dx));
+  const std::vector<std::string> modules = diagnostics(scene);
+  const auto wants = [&](const char* m) {
+    return std::find(modules.begin(), modules.end(), m) != modules.end();
+  };
+  // The fluid's momentum ∫ρu dV over the uncovered cells, per row of the time series: in a periodic
+  // box it changes only by the body forces (the structures' force records integrate to it).
+  if (wants("momentum")) {
+    FluidExtras m;
+    for (int c = 0; c < D; ++c) m.columns.push_back(fmt::format("momentum_{}", "xyz"[c]));
+    const INSHierarchyIntegrator<D>* p = ins.get();
+    m.values = [p] {
+      std::vector<double> v;
+      for (int c = 0; c < D; ++c)
+        v.push_back(p->density() *
+                    composite_integral<D>(p->hierarchy(), p->fields(), p->velocity_field(), c,
+                                          [](double x, const std::array<double, D>&) { return x; }));
+      return v;
+    };
+    extras = merge_extras(std::move(extras), std::move(m));
+  }
   // The valve's records read the structures' stretch columns (drivers/ValveRecords.h).
   if (has_valve(scene)) extras = valve_records<D>(scene, ctx, *ins, std::move(extras));
   // A Courant-chosen Δt is lowered to the structures' stable estimate (a time.dt above it was
@@ -187,10 +211,6 @@ void run_fluid(const Scene& scene, RunContext& ctx) {
   const double change =
       advance_fluid<D>(scene, ctx, *ins, dt, scene.get_double("flow.steady_tol"), step, t, extras);
   if (extras.at_end) extras.at_end();
-  const std::vector<std::string> modules = diagnostics(scene);
-  const auto wants = [&](const char* m) {
-    return std::find(modules.begin(), modules.end(), m) != modules.end();
-  };
   if (wants("errors")) {
     // p is p^{n+½}: compared at t − Δt/2 (both means removed); without flow.exact_p only u.
     const double tp = t - 0.5 * dt;
@@ -243,6 +263,7 @@ void validate_fluid(const Scene& scene) {
   validate_structure(scene);
   validate_flux_planes(scene);
   validate_valve(scene);
+  validate_markers(scene);
   auto check = [&](auto dim) {
     constexpr int D = decltype(dim)::value;
     vector_expression<D>(scene, "flow.u");
@@ -356,15 +377,18 @@ RunnerInfo fluid_runner() {
           "1000: ghia_max_dev_u, ...), centre_lines (u along y and v along x through the middle of a walled "
           "box: probe_u_vertical.csv, probe_v_horizontal.csv, centerline_u_min), kinetic_energy, "
           "divergence (max_div_u, always reported), z_mirror (3D: z_mirror_asymmetry, the largest "
-          "departure from mirror symmetry about z = ½ relative to max|u|); "
+          "departure from mirror symmetry about z = ½ relative to max|u|), momentum (columns momentum_x, … "
+          "of the time series: ∫ρu dV over the domain); "
           "empty: errors when flow.exact_u is given"),
       double_key("flow.steady_tol", 0.0, "cm/s^2",
                  "stop when max|Δu|/Δt falls below this (0: run to time.end)")
           .in(Range::at_least(0)),
   };
   r.keys.push_back(flux_planes_key());
+  r.keys.push_back(pressure_planes_key());
   for (KeyDecl& k : structure_keys()) r.keys.push_back(std::move(k));
   for (KeyDecl& k : valve_keys()) r.keys.push_back(std::move(k));
+  for (KeyDecl& k : marker_keys()) r.keys.push_back(std::move(k));
   r.validate = validate_fluid;
   r.probe_fields = fluid_probe_fields();
   r.boundary_keys = true;

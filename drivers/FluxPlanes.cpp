@@ -18,6 +18,13 @@ KeyDecl flux_planes_key() {
       "[0, 0.5, 0.0, 0.25] for x = 0.5, 0 ≤ y ≤ 0.25");
 }
 
+KeyDecl pressure_planes_key() {
+  return doubles_key(
+      "flow.pressure_planes", {}, "-",
+      "regions, as flow.flux_planes gives them, whose mean pressure p^{n+½} (∫p dA / area) the "
+      "time series records as pressure_plane_0, ...");
+}
+
 std::vector<FluxPlane> parse_flux_planes(const Scene& scene, const std::string& key) {
   const int D = scene.dim();
   const auto& v = scene.get_doubles(key);
@@ -60,18 +67,27 @@ std::vector<FluxPlane> parse_flux_planes(const Scene& scene, const std::string& 
   return out;
 }
 
-void validate_flux_planes(const Scene& scene) { parse_flux_planes(scene, "flow.flux_planes"); }
+void validate_flux_planes(const Scene& scene) {
+  parse_flux_planes(scene, "flow.flux_planes");
+  parse_flux_planes(scene, "flow.pressure_planes");
+}
 
+namespace {
+
+// Sample points of planar regions and their area weights, plane after plane.
 template <int D>
-std::function<std::vector<double>()> plane_fluxes(const std::vector<FluxPlane>& ps,
-                                                  const fluid::INSHierarchyIntegrator<D>& ins) {
-  // Sample points and their area weights, plane after plane.
-  struct Samples {
-    std::vector<std::array<double, D>> x;
-    std::vector<double> w;
-    std::vector<int> plane, axis;
-  };
-  auto s = std::make_shared<Samples>();
+struct Samples {
+  std::vector<std::array<double, D>> x;
+  std::vector<double> w;
+  std::vector<int> plane, axis;
+};
+
+// The midpoint rule at half the finest spacing over each region (the disc's rim weighted by the part
+// of each sample's square inside it).
+template <int D>
+std::shared_ptr<Samples<D>> samples_of(const std::vector<FluxPlane>& ps,
+                                       const fluid::INSHierarchyIntegrator<D>& ins) {
+  auto s = std::make_shared<Samples<D>>();
   const auto& h = ins.hierarchy();
   const double dxf = h.geometry(h.max_levels() - 1).dx(0);
   for (std::size_t k = 0; k < ps.size(); ++k) {
@@ -126,21 +142,51 @@ std::function<std::vector<double>()> plane_fluxes(const std::vector<FluxPlane>& 
       s->axis.push_back(p.axis);
     });
   }
+  return s;
+}
+
+// Component c of field f (c < 0: each sample's plane axis) at the samples, collectively.
+template <int D>
+std::vector<double> sampled(const Samples<D>& s, const fluid::INSHierarchyIntegrator<D>& in, int f, int nc) {
+  const auto& hh = in.hierarchy();
+  std::vector<const amr::Level<D>*> levels;
+  std::vector<const amr::LevelData<D>*> u;
+  for (int l = 0; l < hh.num_levels(); ++l) {
+    levels.push_back(&hh.level(l));
+    u.push_back(&in.fields()(f, l));
+  }
+  return amr::PointSampler<D>(levels, s.x).sample(u, 0, nc);
+}
+
+}  // namespace
+
+template <int D>
+std::function<std::vector<double>()> plane_fluxes(const std::vector<FluxPlane>& ps,
+                                                  const fluid::INSHierarchyIntegrator<D>& ins) {
+  const auto s = samples_of<D>(ps, ins);
   const fluid::INSHierarchyIntegrator<D>* in = &ins;
   const auto n = ps.size();
   return [s, in, n] {
-    const auto& hh = in->hierarchy();
-    std::vector<const amr::Level<D>*> levels;
-    std::vector<const amr::LevelData<D>*> u;
-    for (int l = 0; l < hh.num_levels(); ++l) {
-      levels.push_back(&hh.level(l));
-      u.push_back(&in->fields()(in->velocity_field(), l));
-    }
-    const amr::PointSampler<D> sampler(levels, s->x);
-    const std::vector<double> v = sampler.sample(u, 0, D);
+    const std::vector<double> v = sampled<D>(*s, *in, in->velocity_field(), D);
     std::vector<double> q(n, 0.0);
     for (std::size_t j = 0; j < s->x.size(); ++j) q[s->plane[j]] += s->w[j] * v[j * D + s->axis[j]];
     return q;
+  };
+}
+
+template <int D>
+std::function<std::vector<double>()> plane_pressures(const std::vector<FluxPlane>& ps,
+                                                     const fluid::INSHierarchyIntegrator<D>& ins) {
+  const auto s = samples_of<D>(ps, ins);
+  std::vector<double> area(ps.size(), 0.0);
+  for (std::size_t j = 0; j < s->x.size(); ++j) area[s->plane[j]] += s->w[j];
+  const fluid::INSHierarchyIntegrator<D>* in = &ins;
+  return [s, in, area] {
+    const std::vector<double> p = sampled<D>(*s, *in, in->pressure_field(), 1);
+    std::vector<double> m(area.size(), 0.0);
+    for (std::size_t j = 0; j < s->x.size(); ++j) m[s->plane[j]] += s->w[j] * p[j];
+    for (std::size_t k = 0; k < m.size(); ++k) m[k] /= area[k];
+    return m;
   };
 }
 
@@ -154,11 +200,27 @@ FluidExtras flux_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<
   return e;
 }
 
+template <int D>
+FluidExtras pressure_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<D>& ins) {
+  FluidExtras e;
+  const std::vector<FluxPlane> ps = parse_flux_planes(scene, "flow.pressure_planes");
+  if (ps.empty()) return e;
+  for (std::size_t k = 0; k < ps.size(); ++k) e.columns.push_back(fmt::format("pressure_plane_{}", k));
+  e.values = plane_pressures<D>(ps, ins);
+  return e;
+}
+
 template std::function<std::vector<double>()> plane_fluxes<2>(const std::vector<FluxPlane>&,
                                                               const fluid::INSHierarchyIntegrator<2>&);
 template std::function<std::vector<double>()> plane_fluxes<3>(const std::vector<FluxPlane>&,
                                                               const fluid::INSHierarchyIntegrator<3>&);
+template std::function<std::vector<double>()> plane_pressures<2>(const std::vector<FluxPlane>&,
+                                                                 const fluid::INSHierarchyIntegrator<2>&);
+template std::function<std::vector<double>()> plane_pressures<3>(const std::vector<FluxPlane>&,
+                                                                 const fluid::INSHierarchyIntegrator<3>&);
 template FluidExtras flux_planes<2>(const Scene&, const fluid::INSHierarchyIntegrator<2>&);
 template FluidExtras flux_planes<3>(const Scene&, const fluid::INSHierarchyIntegrator<3>&);
+template FluidExtras pressure_planes<2>(const Scene&, const fluid::INSHierarchyIntegrator<2>&);
+template FluidExtras pressure_planes<3>(const Scene&, const fluid::INSHierarchyIntegrator<3>&);
 
 }  // namespace valveflow::driver

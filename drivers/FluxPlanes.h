@@ -18,6 +18,8 @@
 namespace valveflow::driver {
 
 KeyDecl flux_planes_key();
+// flow.pressure_planes: regions of the same form whose mean pressure is recorded (pressure_plane_<k>).
+KeyDecl pressure_planes_key();
 
 // A planar region normal to `axis` at `at`, with its tangential extent [lo, hi] (axes in increasing
 // order).
@@ -37,11 +39,17 @@ std::vector<FluxPlane> parse_flux_planes(const Scene& scene, const std::string& 
 template <int D>
 std::function<std::vector<double>()> plane_fluxes(const std::vector<FluxPlane>& planes,
                                                   const fluid::INSHierarchyIntegrator<D>& ins);
-// InputError naming the key: a wrong count of numbers, an axis that is not 0 … dim − 1, a position or
-// region outside the domain, an empty region.
+// The mean pressure p^{n+½} over each region (the flux's samples and weights; collective).
+template <int D>
+std::function<std::vector<double>()> plane_pressures(const std::vector<FluxPlane>& planes,
+                                                     const fluid::INSHierarchyIntegrator<D>& ins);
+// InputError naming the key (flow.flux_planes, flow.pressure_planes): a wrong count of numbers, an axis that
+// is not 0 … dim − 1, a position or region outside the domain, an empty region.
 void validate_flux_planes(const Scene& scene);
 
 template <int D>
 FluidExtras flux_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<D>& ins);
+template <int D>
+FluidExtras pressure_planes(const Scene& scene, const fluid::INSHierarchyIntegrator<D>& ins);
 
 }  // namespace valveflow::driver

@@ -17,6 +17,7 @@
 #include "amr/VizOutput.h"
 #include "drivers/Expression.h"
 #include "drivers/SceneHierarchy.h"
+#include "drivers/VizSeries.h"
 #include "ib/IBMethod.h"
 #include "ib/IbamrFiles.h"
 #include "ib/Stability.h"
@@ -100,9 +101,25 @@ std::vector<KeyDecl> structure_keys() {
           .in(Range::at_least(0)),
       double_key("structure.target_damping", 0.0, "dyn s/cm", "the targets' damping η (force −ηU)")
           .in(Range::at_least(0)),
+      string_key(
+          "structure.target_set", "",
+          "the node set (docs/ib.md, \"Node sets\") whose nodes target_stiffness makes targets; empty: "
+          "every node not anchored"),
+      string_key("structure.anchor_set", "",
+                 "a node set whose nodes become anchors (beside those the kind anchors); empty: none"),
       strings_key("structure.target_motion", {},
                   "where the targets are at time t: one formula per axis in the target's first position x, y "
                   "(z) and t, e.g. [\"x + 0.1*sin(t)\", \"y\"]; empty: they stay"),
+      string_key("structure.target_motion_set", "",
+                 "the node set whose targets target_motion moves (the others stay); empty: every target"),
+      strings_key("structure.force_sets", {},
+                  "node sets whose net force and torque on the fluid are recorded (columns "
+                  "NAME_SET_force_x, … and NAME_SET_torque (2D; 3D _torque_x, …): Σ F over the set's nodes "
+                  "but anchors, and Σ (X − c) × F about structure.torque_center); \"all\": the whole "
+                  "structure (columns NAME_force_x, …)"),
+      doubles_key("structure.torque_center", {}, "cm",
+                  "the point (dim numbers) the torques of force_sets are taken about; empty: each set's "
+                  "centroid in the first configuration"),
       doubles_key("structure.tether", {}, "cm",
                   "fiber: a point (dim numbers) to which a cable (spring law 2, slack when shorter than its "
                   "rest length) ties the fiber's last node, through an anchor there: the 2D stand-in for "
@@ -129,6 +146,10 @@ std::vector<KeyDecl> structure_keys() {
           "refuse: a time.dt above the structure's stable Δt estimate (docs/ib.md) is an error and a "
           "Courant-chosen Δt is lowered to it; allow: take Δt as it is (the run stops if it goes unstable)")
           .one_of({"refuse", "allow"}),
+      double_key("structure.balance_weight", -1.0, "cells",
+                 "the load balance's work per node that spreads, in cells (each box weighs its cells and "
+                 "this per node in it); −1: the measured 1.7 (3D) or 0.75 (2D); 0: cells alone")
+          .in(Range::at_least(-1)),
       int_key("structure.buffer", 2, "cells",
               "finest cells kept around the kernel support of every node; a regrid comes after half of it")
           .in(Range::closed(0, 16)),
@@ -221,11 +242,36 @@ Structure<D> build(const Keys& k, double finest_dx) {
                       k.where("family"), k("family"), name, s.families.size(), fmt::join(s.families, ", ")));
     s.families[0] = f;
   }
+  // A set named by a key: its nodes, or an InputError naming the key and the sets there are.
+  const auto set_of = [&](const char* leaf) -> const std::vector<int>& {
+    try {
+      return s.set(k.str(leaf));
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: key '{}': {}", k.where(leaf), k(leaf), e.what()));
+    }
+  };
+  if (!k.str("anchor_set").empty()) {
+    std::set<int> targeted;
+    for (const auto& g : s.targets) targeted.insert(g.node);
+    for (int q : set_of("anchor_set")) {
+      if (targeted.count(q))
+        throw InputError(
+            fmt::format("{}: key '{}': node {} of set '{}' is a target of the kind; it cannot "
+                        "also be an anchor",
+                        k.where("anchor_set"), k("anchor_set"), q, k.str("anchor_set")));
+      if (std::find(s.anchors.begin(), s.anchors.end(), q) == s.anchors.end()) s.anchors.push_back(q);
+    }
+  }
   if (const double kt = k.num("target_stiffness"); kt > 0) {
     std::set<int> taken(s.anchors.begin(), s.anchors.end());
     for (const auto& g : s.targets) taken.insert(g.node);
-    for (int q = 0; q < s.size(); ++q)
+    std::vector<int> all(static_cast<std::size_t>(s.size()));
+    for (int q = 0; q < s.size(); ++q) all[static_cast<std::size_t>(q)] = q;
+    for (int q : k.str("target_set").empty() ? all : set_of("target_set"))
       if (!taken.count(q)) s.targets.push_back({q, kt, k.num("target_damping"), s.X[q]});
+  } else if (!k.str("target_set").empty()) {
+    throw InputError(fmt::format("{}: key '{}' applies only with {} > 0", k.where("target_set"),
+                                 k("target_set"), k("target_stiffness")));
   }
   if (!k.scene.get_strings(k("target_motion")).empty()) {
     if (s.targets.empty())
@@ -233,12 +279,40 @@ Structure<D> build(const Keys& k, double finest_dx) {
                        ": the structure has no targets to move (set structure.target_stiffness)");
     const auto motion =
         std::make_shared<VectorExpression<D>>(vector_expression<D>(k.scene, k("target_motion")));
-    s.target_motion = [motion](const Vec<D>& X0, double t) {
+    const auto f = [motion](const Vec<D>& X0, double t) {
       Vec<D> x{};
       for (int d = 0; d < D; ++d) x[d] = (*motion)(X0, d, t);
       return x;
     };
+    if (k.str("target_motion_set").empty()) {
+      s.target_motion = f;
+    } else {
+      set_of("target_motion_set");
+      try {
+        s.move_set(k.str("target_motion_set"), f);
+      } catch (const InputError& e) {
+        throw InputError(
+            fmt::format("{}: key '{}': {}", k.where("target_motion_set"), k("target_motion_set"), e.what()));
+      }
+    }
+  } else if (!k.str("target_motion_set").empty()) {
+    throw InputError(fmt::format("{}: key '{}' applies only with {}", k.where("target_motion_set"),
+                                 k("target_motion_set"), k("target_motion")));
   }
+  // The force sets must exist ("all" is the whole structure).
+  for (const std::string& fs : k.scene.get_strings(k("force_sets")))
+    if (fs != "all" && !s.sets.count(fs)) {
+      std::string known;
+      for (const auto& [n, v] : s.sets) known += (known.empty() ? "" : ", ") + n;
+      throw InputError(
+          fmt::format("{}: key '{}': structure '{}' has no node set '{}' ({}; \"all\" is the "
+                      "whole structure)",
+                      k.where("force_sets"), k("force_sets"), s.name, fs,
+                      known.empty() ? "it has none" : "it has " + known));
+    }
+  if (const auto& c = k.nums("torque_center"); !c.empty() && c.size() != static_cast<std::size_t>(D))
+    throw InputError(fmt::format("{}: key '{}' needs {} numbers (a point), found {}",
+                                 k.where("torque_center"), k("torque_center"), D, c.size()));
   return s;
 }
 
@@ -317,6 +391,7 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
                                              : 0;
   const std::string name = s.name;
   auto ib = IBMethod<D, K>::attach(ins, std::move(s), static_cast<int>(k.integer("buffer")));
+  if (const double w = k.num("balance_weight"); w >= 0) ib->set_node_work(w);
   FluidExtras e;
   for (int d = 0; d < D; ++d) e.columns.push_back(fmt::format("{}_centroid_{}", name, "xyz"[d]));
   e.columns.push_back(name + "_energy");
@@ -332,8 +407,36 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
         e.columns.push_back(fmt::format("{}_{}_stretch_max", name, ib->structure().families[f]));
         break;
       }
+  // The net force and torque of each force set on the fluid, about the given point or the set's
+  // first centroid.
+  struct ForceSet {
+    std::vector<int> nodes;
+    bool all = false;
+    Vec<D> c{};
+  };
+  std::vector<ForceSet> force_sets;
+  for (const std::string& fs : k.scene.get_strings(k("force_sets"))) {
+    ForceSet f;
+    f.all = fs == "all";
+    if (!f.all) f.nodes = ib->structure().set(fs);
+    const auto& X = ib->structure().X;
+    if (const auto& c = k.nums("torque_center"); !c.empty()) {
+      for (int d = 0; d < D; ++d) f.c[d] = c[static_cast<std::size_t>(d)];
+    } else {
+      const std::size_t n = f.all ? X.size() : f.nodes.size();
+      for (std::size_t i = 0; i < n; ++i)
+        for (int d = 0; d < D; ++d) f.c[d] += X[f.all ? i : static_cast<std::size_t>(f.nodes[i])][d] / n;
+    }
+    const std::string prefix = f.all ? name : name + "_" + fs;
+    for (int d = 0; d < D; ++d) e.columns.push_back(fmt::format("{}_force_{}", prefix, "xyz"[d]));
+    if (D == 2)
+      e.columns.push_back(prefix + "_torque");
+    else
+      for (int d = 0; d < 3; ++d) e.columns.push_back(fmt::format("{}_torque_{}", prefix, "xyz"[d]));
+    force_sets.push_back(std::move(f));
+  }
   const fluid::INSHierarchyIntegrator<D>* p = &ins;
-  e.values = [ib, closed, ring, p, stretched] {
+  e.values = [ib, closed, ring, p, stretched, force_sets] {
     const auto& X = ib->positions();
     std::vector<double> v(D, 0.0);
     for (const auto& q : X)
@@ -346,6 +449,13 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
       v.push_back(range[static_cast<std::size_t>(f)].first);
       v.push_back(range[static_cast<std::size_t>(f)].second);
     }
+    for (const ForceSet& f : force_sets) {
+      Vec<D> force{};
+      Vec<3> torque{};
+      ib->structure().net_force(X, p->time(), f.all ? nullptr : &f.nodes, f.c, force, torque);
+      v.insert(v.end(), force.begin(), force.end());
+      v.insert(v.end(), torque.begin(), torque.begin() + (D == 2 ? 1 : 3));
+    }
     return v;
   };
   // DIR/structures/NAME.h5: the last configuration in valveflow's format, to start another run from.
@@ -357,10 +467,9 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
   e.regrid_due = [ib, p] { return p->hierarchy().max_levels() > 1 && ib->needs_regrid(p->hierarchy()); };
   // viz/NAME_<step>.xmf: the nodes as points with their force, the springs as segments with their
   // stretch and tension; NAME.xmf the time series of them (rank 0 writes: the structure is replicated).
-  auto steps = std::make_shared<std::vector<amr::XdmfStep>>();
-  e.viz = [ib, steps, &ctx, name, p](std::int64_t step, double t) {
+  auto series = std::make_shared<PolylineSeries>(ctx.out_dir() / "viz", name);
+  e.viz = [ib, series, &ctx, name, p](std::int64_t step, double t) {
     if (!ctx.is_root()) return;
-    const auto dir = ctx.out_dir() / "viz";
     const Structure<D>& st = ib->structure();
     const auto& X = ib->positions();
     std::vector<std::array<double, 3>> pts;
@@ -385,26 +494,8 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
       for (const auto& v : F) f.values.push_back(v[d]);
       fields.push_back(std::move(f));
     }
-    const auto file = dir / fmt::format("{}_{:08d}.xmf", name, step);
-    amr::write_xdmf_polylines(file.string(), pts, seg, fields, t, {stretch, tension});
-    if (steps->empty()) {
-      // A restart into the run's directory: the earlier pictures are listed in viz/index.csv (the
-      // fluid's, at the same steps), those after the restart's step already removed.
-      std::ifstream in(dir / "index.csv");
-      std::string line;
-      std::getline(in, line);
-      while (std::getline(in, line)) {
-        std::istringstream row(line);
-        long long kk = 0;
-        double tk = 0;
-        char c1 = 0, c2 = 0;
-        if (!(row >> kk >> c1 >> tk >> c2) || kk >= step) continue;
-        const auto earlier = dir / fmt::format("{}_{:08d}.xmf", name, kk);
-        if (std::filesystem::exists(earlier)) steps->push_back({tk, earlier.string()});
-      }
-    }
-    steps->push_back({t, file.string()});
-    amr::write_xdmf_series((dir / (name + ".xmf")).string(), *steps);
+    amr::write_xdmf_polylines(series->file(step).string(), pts, seg, fields, t, {stretch, tension});
+    series->add(step, t);
   };
   return e;
 }

@@ -121,6 +121,11 @@ std::vector<KeyDecl> valve_keys() {
                   "the point whose pressure is the valve's upstream pressure (dim numbers)"),
       doubles_key("valve.downstream", {}, "cm",
                   "the point whose pressure is the valve's downstream pressure (dim numbers)"),
+      double_key("valve.pressure_radius", 0.0, "cm",
+                 "> 0: the upstream and downstream pressures are the means over the disc (2D: the segment) "
+                 "of this radius about each point, normal to valve.flow_plane's axis (a vessel's "
+                 "cross-section); 0: the pressures at the points")
+          .in(Range::at_least(0)),
       double_key("valve.closed_pressure", 10 * kMmHg, "dyn/cm^2",
                  "the valve counts as closed while p_downstream − p_upstream exceeds this (for "
                  "valve.closed_pressure_difference and valve.closed_leak_rate)")
@@ -136,10 +141,10 @@ void validate_valve(const Scene& scene) {
       if (!scene.get_doubles(k).empty())
         throw InputError(fmt::format("{}: key '{}' is given but valve.flow_plane names no cross-section",
                                      scene.where(k), k));
-    if (scene.given("valve.flow_radius"))
-      throw InputError(
-          fmt::format("{}: key 'valve.flow_radius' is given but valve.flow_plane names no cross-section",
-                      scene.where("valve.flow_radius")));
+    for (const char* k : {"valve.flow_radius", "valve.pressure_radius"})
+      if (scene.get_double(k) != 0)
+        throw InputError(fmt::format("{}: key '{}' is given but valve.flow_plane names no cross-section",
+                                     scene.where(k), k));
     return;
   }
   const auto planes = parse_flux_planes(scene, "valve.flow_plane");
@@ -161,6 +166,19 @@ void validate_valve(const Scene& scene) {
   }
   point(scene, "valve.upstream");
   point(scene, "valve.downstream");
+  if (const double r = scene.get_double("valve.pressure_radius"); r > 0) {
+    const auto& lo = scene.get_doubles("domain.lo");
+    const auto& hi = scene.get_doubles("domain.hi");
+    for (const char* k : {"valve.upstream", "valve.downstream"}) {
+      const auto x = point(scene, k);
+      for (int d = 0; d < scene.dim(); ++d)
+        if (d != planes[0].axis && (x[d] - r < lo[d] - 1e-12 || x[d] + r > hi[d] + 1e-12))
+          throw InputError(
+              fmt::format("{}: key 'valve.pressure_radius' = {}: the cross-section about {} "
+                          "reaches outside the domain along {}",
+                          scene.where("valve.pressure_radius"), r, k, "xyz"[d]));
+    }
+  }
 }
 
 template <int D>
@@ -174,6 +192,23 @@ FluidExtras valve_records(const Scene& scene, RunContext& ctx, fluid::INSHierarc
   for (int d = 0; d < D; ++d) {
     points[0][d] = up[d];
     points[1][d] = down[d];
+  }
+  // The pressures as the means over cross-sections about the points, when valve.pressure_radius says.
+  std::function<std::vector<double>()> pmean;
+  if (const double r = scene.get_double("valve.pressure_radius"); r > 0) {
+    std::vector<FluxPlane> sections(2);
+    for (int k = 0; k < 2; ++k) {
+      FluxPlane& c = sections[static_cast<std::size_t>(k)];
+      c.axis = planes[0].axis;
+      c.at = points[static_cast<std::size_t>(k)][c.axis];
+      for (int d = 0; d < D; ++d)
+        if (d != c.axis) {
+          c.lo.push_back(points[static_cast<std::size_t>(k)][d] - r);
+          c.hi.push_back(points[static_cast<std::size_t>(k)][d] + r);
+        }
+      if (D == 3) c.radius = r;
+    }
+    pmean = plane_pressures<D>(sections, ins);
   }
   const double closed_dp = scene.get_double("valve.closed_pressure");
   auto acc = std::make_shared<Accumulators>();
@@ -207,7 +242,7 @@ FluidExtras valve_records(const Scene& scene, RunContext& ctx, fluid::INSHierarc
     e.columns.push_back(c);
   const fluid::INSHierarchyIntegrator<D>* in = &ins;
   Summary* summary = &ctx.summary();
-  e.values = [base_values = base.values, flux, points, in, acc, sc, closed_dp, summary] {
+  e.values = [base_values = base.values, flux, points, pmean, in, acc, sc, closed_dp, summary] {
     std::vector<double> v = base_values ? base_values() : std::vector<double>{};
     const double Q = flux()[0];
     const auto& hh = in->hierarchy();
@@ -217,7 +252,7 @@ FluidExtras valve_records(const Scene& scene, RunContext& ctx, fluid::INSHierarc
       levels.push_back(&hh.level(l));
       p.push_back(&in->fields()(in->pressure_field(), l));
     }
-    const std::vector<double> pp = amr::PointSampler<D>(levels, points).sample(p, 0, 1);
+    const std::vector<double> pp = pmean ? pmean() : amr::PointSampler<D>(levels, points).sample(p, 0, 1);
     const double t = in->time();
     Accumulators& a = *acc;
     const double dt = std::isnan(a.last_t) ? 0.0 : t - a.last_t;

@@ -1,5 +1,6 @@
 // The records of a valve (keys valve.*, docs/valves.md): the flow rate through a cross-section of the
-// vessel just downstream of the valve, the pressures at a point upstream and one downstream of it, and
+// vessel just downstream of the valve, the pressures at a point upstream and one downstream of it (or
+// their means over the vessel's cross-sections there, valve.pressure_radius), and
 // what a cardiovascular modeler reads off them over a beat — forward and regurgitant volume, the peak
 // flow rate, the pressure difference the closed valve holds and its leak, the peak upstream pressure
 // and its time, and the least and largest stretch of each fiber family of the structures.

@@ -57,4 +57,31 @@ void VizSeries::write_series() const {
   amr::write_file_series((dir_ / (name_ + ".hdf.series")).string(), steps);
 }
 
+PolylineSeries::PolylineSeries(fs::path viz_dir, std::string name)
+    : dir_(std::move(viz_dir)), name_(std::move(name)) {}
+
+fs::path PolylineSeries::file(std::int64_t step) const {
+  return dir_ / fmt::format("{}_{:08d}.xmf", name_, step);
+}
+
+void PolylineSeries::add(std::int64_t step, double t) {
+  if (steps_.empty()) {
+    std::ifstream in(dir_ / "index.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::istringstream row(line);
+      long long k = 0;
+      double tk = 0;
+      char c1 = 0, c2 = 0;
+      if (!(row >> k >> c1 >> tk >> c2) || k >= step) continue;
+      if (fs::exists(file(k))) steps_.push_back({tk, file(k).string()});
+    }
+  }
+  steps_.push_back({t, file(step).string()});
+  std::vector<amr::XdmfStep> series;
+  for (const auto& [tk, f] : steps_) series.push_back({tk, f});
+  amr::write_xdmf_series((dir_ / (name_ + ".xmf")).string(), series);
+}
+
 }  // namespace valveflow::driver

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "drivers/Run.h"
@@ -38,6 +39,23 @@ class VizSeries {
   std::string name_;
   std::vector<Entry> entries_;
   std::int64_t last_step_ = -1;
+};
+
+// DIR/viz/NAME_<step, 8 digits>.xmf, the pictures of an immersed structure or of markers (points and
+// segments, amr::write_xdmf_polylines, written by rank 0: they are replicated), and DIR/viz/NAME.xmf,
+// their time series. A restart into the run's directory lists the earlier pictures again: those of
+// the steps in viz/index.csv (the fluid's, at the same steps) before the first step added.
+class PolylineSeries {
+ public:
+  PolylineSeries(std::filesystem::path viz_dir, std::string name);
+  std::filesystem::path file(std::int64_t step) const;
+  // Lists the file of `step`, written, at time t and rewrites NAME.xmf.
+  void add(std::int64_t step, double t);
+
+ private:
+  std::filesystem::path dir_;
+  std::string name_;
+  std::vector<std::pair<double, std::string>> steps_;  // time, file
 };
 
 }  // namespace valveflow::driver

@@ -760,7 +760,7 @@ void INSHierarchyIntegrator<D>::tag_cells(int l, std::vector<IntVect<D>>& tags, 
 template <int D>
 double INSHierarchyIntegrator<D>::extra_work(int l, const Box<D>& b) const {
   double w = 0;
-  for (const auto& p : regrid_participants_) w += p->extra_work(l, b);
+  for (const auto& p : regrid_participants_) w += p->extra_work(h_, l, b);
   return w;
 }
 

@@ -81,8 +81,11 @@ class RegridParticipant {
   // Appends this rank's cells of level l that level l+1 must cover.
   virtual void tag_cells(const amr::Hierarchy<D>& /*h*/, int /*l*/, std::vector<amr::IntVect<D>>& /*tags*/,
                          double /*time*/) {}
-  // Work of box b of a new level l beyond its cell count (cells count 1 each), for load balance.
-  virtual double extra_work(int /*l*/, const amr::Box<D>& /*b*/) const { return 0.0; }
+  // Work of box b of a new level l beyond its cell count (cells count 1 each), for load balance; h
+  // has the geometry of every level (the new level's boxes are not yet in it).
+  virtual double extra_work(const amr::Hierarchy<D>& /*h*/, int /*l*/, const amr::Box<D>& /*b*/) const {
+    return 0.0;
+  }
   // After the levels changed (made from scratch, regridded, restored); the fluid fields are current.
   virtual void levels_changed(const amr::Hierarchy<D>& /*h*/, double /*time*/) {}
 };

@@ -22,7 +22,10 @@
 // the positions in state_digest.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -82,6 +85,7 @@ class IBMethod : public fluid::ForceSource<D>,
     const amr::Level<D>& level = h.level(l);
     const amr::BoxSearch<D> search(level.layout.boxes());
     std::vector<int> near;
+    std::map<int, std::vector<char>> masks;  // per owned box, its cells tagged
     for (const Vec<D>& X : s_.X) {
       amr::Box<D> b;  // the level-(l+1) support grown by the buffer, in level-l cells
       for (int d = 0; d < D; ++d) {
@@ -107,11 +111,77 @@ class IBMethod : public fluid::ForceSource<D>,
         near.clear();
         search.intersecting(piece, near);
         for (int k : near)
-          if (level.owns(k))
-            amr::for_each_cell(piece & level.layout[k], [&](const amr::IntVect<D>& i) { tags.push_back(i); });
+          if (level.owns(k)) {
+            // Each cell once: the supports of neighbouring nodes overlap many times over (4.9 M tags
+            // for 7 394 cells in aortic_valve_3d), so the cells are marked in the box's mask.
+            const amr::Box<D>& box = level.layout[k];
+            auto& mask = masks[k];
+            if (mask.empty()) mask.assign(static_cast<std::size_t>(box.num_cells()), 0);
+            amr::for_each_cell(piece & box, [&](const amr::IntVect<D>& i) {
+              std::int64_t at = 0;
+              for (int d = D - 1; d >= 0; --d) at = at * box.size(d) + (i[d] - box.lo[d]);
+              mask[static_cast<std::size_t>(at)] = 1;
+            });
+          }
+      });
+    }
+    for (const auto& [k, mask] : masks) {
+      std::size_t at = 0;
+      amr::for_each_cell(level.layout[k], [&](const amr::IntVect<D>& i) {
+        if (mask[at++]) tags.push_back(i);
       });
     }
   }
+  // The nodes' work on the finest level for load balance (the levels below hold none: every node
+  // spreads and interpolates on the finest level, which covers the structure): per node that is not
+  // an anchor, in the box's cells, kNodeWork cells' worth — each step places a node twice and spreads
+  // and interpolates twice, 1.9 µs in 3D (0.54 in 2D) against 1.1 µs (0.75) per cell for the rest of
+  // the step (docs/performance.md, "Spreading and interpolation"). The structure's forces are
+  // computed on every rank and weigh nothing here.
+  static constexpr double kNodeWork = D == 3 ? 1.7 : 0.75;
+  // The work per node in cells (kNodeWork unless set; 0: the load balance counts cells alone).
+  void set_node_work(double w) { node_work_ = w; }
+  double extra_work(const amr::Hierarchy<D>& h, int l, const amr::Box<D>& b) const override {
+    if (l != h.max_levels() - 1 || node_work_ == 0) return 0.0;
+    if (cells_moves_ != moves_ || cells_level_ != l) {
+      // The nodes' cells on level l, linearized x fastest and sorted: a row of a box is a range.
+      const amr::Geometry<D>& g = h.geometry(l);
+      node_cells_.clear();
+      for (std::size_t q = 0; q < s_.X.size(); ++q) {
+        if (anchored_[q]) continue;
+        std::int64_t k = 0;
+        for (int d = D - 1; d >= 0; --d) {
+          double x = s_.X[q][d];
+          if (g.periodic[d]) {
+            const double L = g.prob_hi[d] - g.prob_lo[d];
+            x = g.prob_lo[d] + std::fmod(std::fmod(x - g.prob_lo[d], L) + L, L);
+          }
+          const int c =
+              std::clamp(static_cast<int>(std::floor((x - g.prob_lo[d]) / g.dx(d))), 0, g.domain.size(d) - 1);
+          k = k * g.domain.size(d) + c;
+        }
+        node_cells_.push_back(k);
+      }
+      std::sort(node_cells_.begin(), node_cells_.end());
+      cells_moves_ = moves_;
+      cells_level_ = l;
+    }
+    const amr::Geometry<D>& g = h.geometry(l);
+    amr::IntVect<D> lo = b.lo, hi = b.hi;
+    lo[0] = hi[0] = 0;  // one row per (y, z)
+    std::size_t n = 0;
+    amr::for_each_cell(amr::Box<D>(lo, hi), [&](const amr::IntVect<D>& r) {
+      std::int64_t first = 0;
+      for (int d = D - 1; d >= 1; --d) first = first * g.domain.size(d) + (r[d] - g.domain.lo[d]);
+      first = first * g.domain.size(0);
+      const auto a =
+          std::lower_bound(node_cells_.begin(), node_cells_.end(), first + b.lo[0] - g.domain.lo[0]);
+      const auto e = std::upper_bound(a, node_cells_.end(), first + b.hi[0] - g.domain.lo[0]);
+      n += static_cast<std::size_t>(e - a);
+    });
+    return node_work_ * static_cast<double>(n);
+  }
+
   void levels_changed(const amr::Hierarchy<D>&, double) override {
     // After a restore the levels are the checkpoint's, made when the checkpoint's X_regrid was current.
     if (restored_) {
@@ -221,6 +291,7 @@ class IBMethod : public fluid::ForceSource<D>,
     }
     unflat(x->second, next.X);
     unflat(xr->second, X_regrid_);
+    ++moves_;
     s_ = std::move(next);
     restored_ = true;
   }
@@ -276,6 +347,7 @@ class IBMethod : public fluid::ForceSource<D>,
     pin(Up);
     for (std::size_t q = 0; q < s_.X.size(); ++q)
       for (int c = 0; c < D; ++c) s_.X[q][c] += 0.5 * dt * (Un_[q][c] + Up[q][c]);
+    ++moves_;
     if (const std::string bad = outside(ins.hierarchy(), s_.X); !bad.empty())
       return fluid::StepVerdict::halt(fmt_step(t + dt, bad));
     // An explicit IB step that is too long shows as the elastic energy growing by orders of magnitude
@@ -351,6 +423,13 @@ class IBMethod : public fluid::ForceSource<D>,
   int buffer_;
   std::vector<Vec<D>> X_regrid_;  // the positions when the levels last changed
   bool restored_ = false;
+  // The positions' changes (steps, restores), and the sorted cells of the nodes on level
+  // cells_level_ when the count was cells_moves_ (extra_work).
+  std::uint64_t moves_ = 0;
+  double node_work_ = kNodeWork;
+  mutable std::uint64_t cells_moves_ = ~std::uint64_t{0};
+  mutable int cells_level_ = -1;
+  mutable std::vector<std::int64_t> node_cells_;
   std::unique_ptr<Transfer<D, K>> transfer_;
   std::vector<Vec<D>> Un_, Xp_, Fn_, Fp_;
   std::vector<typename Transfer<D, K>::Placement> Pn_,

@@ -15,6 +15,9 @@
 //            target motion, else X₀.
 //   anchors  nodes that stay where they are and neither spread nor interpolate (boundary anchor
 //            points: the forces on them go into the wall they are attached to).
+// Named node sets (Structure::sets: "attachment", "free_edge", "papillary", …) name parts of a
+// structure so that scene keys and records can address them: the targets a motion moves
+// (move_set), the load a leaflet puts on the fluid (net_force).
 // Springs and beams belong to named families (Structure::families), so that records can be kept per
 // family. Positions are not wrapped into a periodic domain (a structure across a periodic side keeps
 // its shape); the transfer operators wrap.
@@ -22,9 +25,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -103,13 +108,87 @@ struct Structure {
   std::vector<Target<D>> targets;
   std::vector<int> anchors;
   std::vector<std::string> families{"fibers"};
-  // X₀(t) of a moving target from its X₀ (empty: targets stay at X₀).
-  std::function<Vec<D>(const Vec<D>& X0, double t)> target_motion;
+  // Named node sets: each a list of node indices (in increasing order, each once).
+  std::map<std::string, std::vector<int>> sets;
+  using Motion = std::function<Vec<D>(const Vec<D>& X0, double t)>;
+  // X₀(t) of a moving target from its X₀ (empty: targets stay at X₀), for the targets that no
+  // motion of a set (move_set) moves.
+  Motion target_motion;
 
   int size() const { return static_cast<int>(X.size()); }
 
   Vec<D> target_position(const Target<D>& g, double t) const {
+    if (!motion_of_node_.empty())
+      if (const int m = motion_of_node_[static_cast<std::size_t>(g.node)]; m >= 0)
+        return set_motions_[static_cast<std::size_t>(m)](g.X0, t);
     return target_motion ? target_motion(g.X0, t) : g.X0;
+  }
+
+  // The nodes of set `set_name`; InputError naming the structure and the sets it has when it has none
+  // of that name.
+  const std::vector<int>& set(const std::string& set_name) const {
+    const auto it = sets.find(set_name);
+    if (it == sets.end()) {
+      std::string known;
+      for (const auto& [n, v] : sets) known += (known.empty() ? "" : ", ") + n;
+      throw InputError("structure '" + name + "' has no node set '" + set_name + "' (" +
+                       (known.empty() ? std::string("it has none") : "it has " + known) + ")");
+    }
+    return it->second;
+  }
+  // Adds nodes to set `set_name` (made when new), keeping it sorted and each node once.
+  void add_to_set(const std::string& set_name, const std::vector<int>& nodes) {
+    auto& v = sets[set_name];
+    v.insert(v.end(), nodes.begin(), nodes.end());
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  }
+  // The targets on the nodes of set `set_name` move by `motion` (X₀(t) = motion(X₀, t)), the others as
+  // before; InputError when the set does not exist or holds no target.
+  void move_set(const std::string& set_name, Motion motion) {
+    const std::vector<int>& nodes = set(set_name);
+    if (motion_of_node_.empty()) motion_of_node_.assign(X.size(), -1);
+    std::vector<char> in(X.size(), 0);
+    for (int q : nodes) in[static_cast<std::size_t>(q)] = 1;
+    bool any = false;
+    for (const Target<D>& g : targets) any = any || in[static_cast<std::size_t>(g.node)];
+    if (!any)
+      throw InputError("structure '" + name + "': node set '" + set_name + "' holds no target to move");
+    for (int q : nodes) motion_of_node_[static_cast<std::size_t>(q)] = static_cast<int>(set_motions_.size());
+    set_motions_.push_back(std::move(motion));
+  }
+
+  // The net force Σ F_q the nodes `nodes` (all when null) put on the fluid in Y at time t (anchors
+  // left out: their force goes into the wall), and its torque Σ (X_q − c) × F_q about c (2D: the z
+  // component in torque[0]).
+  void net_force(const std::vector<Vec<D>>& Y, double t, const std::vector<int>* nodes, const Vec<D>& c,
+                 Vec<D>& force, Vec<3>& torque) const {
+    const std::vector<Vec<D>> F = forces(Y, t);
+    std::vector<char> anchored(Y.size(), 0);
+    for (int a : anchors) anchored[static_cast<std::size_t>(a)] = 1;
+    force = Vec<D>{};
+    torque = Vec<3>{};
+    const auto add = [&](int q) {
+      if (anchored[static_cast<std::size_t>(q)]) return;
+      const Vec<D>& f = F[static_cast<std::size_t>(q)];
+      Vec<3> r{}, g{};
+      for (int d = 0; d < D; ++d) {
+        force[d] += f[d];
+        r[d] = Y[static_cast<std::size_t>(q)][d] - c[d];
+        g[d] = f[d];
+      }
+      if constexpr (D == 2) {
+        torque[0] += r[0] * g[1] - r[1] * g[0];
+      } else {
+        torque[0] += r[1] * g[2] - r[2] * g[1];
+        torque[1] += r[2] * g[0] - r[0] * g[2];
+        torque[2] += r[0] * g[1] - r[1] * g[0];
+      }
+    };
+    if (nodes)
+      for (int q : *nodes) add(q);
+    else
+      for (int q = 0; q < size(); ++q) add(q);
   }
 
   // The nodal forces of the configuration Y (Y.size() == X.size()) at time t; U the nodes' velocities
@@ -266,12 +345,25 @@ struct Structure {
       for (int c = 0; c < D; ++c) number(what, "a position", targets[t].X0[c], true);
     }
     for (std::size_t a = 0; a < anchors.size(); ++a) node("anchor " + std::to_string(a), anchors[a]);
+    for (const auto& [set_name, nodes] : sets) {
+      if (!valid_set_name(set_name))
+        throw InputError("structure '" + name + "': '" + set_name +
+                         "' is not a node set name (a letter or '_', then letters, digits, '_' or '-')");
+      for (int q : nodes) node("node set '" + set_name + "'", q);
+    }
     std::vector<char> anchored(static_cast<std::size_t>(size()), 0);
     for (int a : anchors) anchored[static_cast<std::size_t>(a)] = 1;
     for (std::size_t t = 0; t < targets.size(); ++t)
       if (anchored[static_cast<std::size_t>(targets[t].node)])
         throw InputError("structure '" + name + "': node " + std::to_string(targets[t].node) +
                          " is both target " + std::to_string(t) + " and an anchor; make it one or the other");
+  }
+
+  static bool valid_set_name(const std::string& n) {
+    if (n.empty() || !(std::isalpha(static_cast<unsigned char>(n[0])) || n[0] == '_')) return false;
+    for (char ch : n)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-')) return false;
+    return true;
   }
 
   // The family index of a name, added when new.
@@ -281,6 +373,10 @@ struct Structure {
     families.push_back(f);
     return static_cast<int>(families.size()) - 1;
   }
+
+ private:
+  std::vector<Motion> set_motions_;
+  std::vector<int> motion_of_node_;  // per node, the index of its set's motion, −1 none
 };
 
 // A closed ellipse of n nodes (2D), equally spaced in the angle, with zero-rest-length springs between
@@ -405,7 +501,8 @@ inline Structure<2> thick_ellipse(const std::string& name, Vec<2> centre, double
 // their spacing Δs as rest length and stiffness K_s/Δs (K_s the stretching stiffness, a force), and
 // straight beams about each inner node of stiffness K_b/Δs³ (K_b the bending stiffness, force ×
 // length²): the discrete energy of ½K_s∫(|X′| − 1)² ds + ½K_b∫|X″|² ds. `anchor_start`, `anchor_end`
-// anchor the end nodes (to attach the fiber to a wall at the domain boundary).
+// anchor the end nodes (to attach the fiber to a wall at the domain boundary). Node sets "start" and
+// "end" (as for curved_fiber).
 template <int D>
 Structure<D> fiber(const std::string& name, Vec<D> A, Vec<D> B, int n, double Ks, double Kb,
                    bool anchor_start, bool anchor_end) {
@@ -424,6 +521,8 @@ Structure<D> fiber(const std::string& name, Vec<D> A, Vec<D> B, int n, double Ks
     for (int q = 1; q + 1 < n; ++q) s.beams.push_back({q - 1, q, q + 1, Kb / (ds * ds * ds), Vec<D>{}});
   if (anchor_start) s.anchors.push_back(0);
   if (anchor_end) s.anchors.push_back(n - 1);
+  s.sets["start"] = {0};
+  s.sets["end"] = {n - 1};
   return s;
 }
 
@@ -454,6 +553,8 @@ Structure<D> curved_fiber(const std::string& name, const std::vector<Vec<D>>& X,
     }
   if (anchor_start) s.anchors.push_back(0);
   if (anchor_end) s.anchors.push_back(n - 1);
+  s.sets["start"] = {0};
+  s.sets["end"] = {n - 1};
   return s;
 }
 

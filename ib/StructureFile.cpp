@@ -72,6 +72,7 @@ StructureRecord structure_record(const Structure<D>& s) {
     r["target.X0"].insert(r["target.X0"].end(), t.X0.begin(), t.X0.end());
   }
   for (int a : s.anchors) r["anchor"].push_back(a);
+  for (const auto& [n, nodes] : s.sets) r["set." + n].assign(nodes.begin(), nodes.end());
   return r;
 }
 
@@ -149,6 +150,11 @@ Structure<D> structure_from_record(const StructureRecord& r, const std::string& 
     s.targets.push_back(g);
   }
   for (double a : get("anchor")) s.anchors.push_back(whole(a, "anchor"));
+  for (const auto& [e, v] : r)
+    if (e.compare(0, 4, "set.") == 0) {
+      auto& nodes = s.sets[e.substr(4)];
+      for (double q : v) nodes.push_back(whole(q, e.c_str()));
+    }
   try {
     s.check();
   } catch (const InputError& e) {
@@ -170,10 +176,17 @@ void write_structure_file(const fs::path& file, const Structure<D>& s) {
     std::string fam;
     for (const auto& x : s.families) fam += x + "\n";
     amr::h5::write_attr(f, "families", fam);
+    std::string sets;
+    for (const auto& [n, nodes] : s.sets) sets += n + "\n";
+    amr::h5::write_attr(f, "sets", sets);
     for (const Entry& e : kEntries) {
       const auto& v = r.at(e.name);
       const hsize_t w = e.width == 0 ? D : static_cast<hsize_t>(e.width);
       amr::h5::write_vector(f, e.name, v, {v.size() / w, w}, true);
+    }
+    for (const auto& [n, nodes] : s.sets) {
+      const auto& v = r.at("set." + n);
+      amr::h5::write_vector(f, "set." + n, v, {v.size(), 1}, true);
     }
   }
   fs::rename(tmp, file);
@@ -217,6 +230,17 @@ Structure<D> read_structure_file(const fs::path& file) {
     if (!amr::h5::exists(f, e.name))
       throw InputError(fmt::format("{}: the structure file has no dataset '{}'", file.string(), e.name));
     r[e.name] = amr::h5::read_vector<double>(f, e.name);
+  }
+  if (amr::h5::has_attr(f, "sets")) {
+    std::istringstream sets(amr::h5::read_attr_string(f, "sets"));
+    for (std::string line; std::getline(sets, line);) {
+      if (line.empty()) continue;
+      const std::string e = "set." + line;
+      if (!amr::h5::exists(f, e))
+        throw InputError(fmt::format("{}: the structure file names node set '{}' but has no dataset '{}'",
+                                     file.string(), line, e));
+      r[e] = amr::h5::read_vector<double>(f, e);
+    }
   }
   return structure_from_record<D>(r, amr::h5::read_attr_string(f, "name"), families, file.string());
 }

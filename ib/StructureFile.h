@@ -11,8 +11,10 @@
 //   beam.family       B
 //   target.node       T    target.k, .damping  T    target.X0  T·D
 //   anchor            A
+//   set.NAME          the nodes of node set NAME (any number of sets, each its own entry)
 // The file (docs/ib.md "Structure files"): attributes format = "valveflow-structure", version = 1,
-// dim, name and families (the family names, one per line) on the root group; each record entry a
+// dim, name, families (the family names, one per line) and sets (the node set names, one per line;
+// files without it have no sets) on the root group; each record entry a
 // dataset of that name (2-D where the record says N·D etc.). Reading checks the format, the version,
 // the dimension, every size against N, M, B, T, A, node and family indices, and then Structure::check.
 #pragma once

@@ -178,7 +178,8 @@ Structure<3> build_leaflets(const StructureInput& in) {
     };
     // Columns j = 0 … J (J even: the middle column through the point of coaptation), rows k = 0 … K.
     const auto [J, K] = loft_counts(attach, free_edge, ds, true);
-    loft(s, f, attach, free_edge, J, K, Sc, Sr, 0, 1, true, belly);
+    loft(s, f, attach, free_edge, J, K, Sc, Sr, 0, 1, true, belly)
+        .add_sets(s, fmt::format("leaflet_{}", L + 1));
   }
   return s;
 }

@@ -137,6 +137,8 @@ Structure<3> tube(const StructureInput& in, const Frame& f, const std::function<
     for (int j = 0; j < N; ++j) {
       s.anchors.push_back(node(l, 0, j));
       s.anchors.push_back(node(l, M - 1, j));
+      s.add_to_set("ring_lo", {node(l, 0, j)});
+      s.add_to_set("ring_hi", {node(l, M - 1, j)});
     }
   return s;
 }
@@ -169,6 +171,19 @@ double arc_length(const std::function<Vec<3>(double)>& curve) {
   double L = 0;
   for (int i = 0; i < 256; ++i) L += distance(curve(i / 256.0), curve((i + 1) / 256.0));
   return L;
+}
+
+void Loft::add_sets(Structure<3>& s, const std::string& whole) const {
+  std::vector<int> all, edge, attached;
+  for (int j = 0; j <= J; ++j)
+    for (int k = 0; k <= K; ++k) {
+      all.push_back(node(j, k));
+      if (k == K) edge.push_back(node(j, k));
+      if (anchored(j, k)) attached.push_back(node(j, k));
+    }
+  s.add_to_set(whole, all);
+  s.add_to_set("free_edge", edge);
+  s.add_to_set("attachment", attached);
 }
 
 Loft loft(Structure<3>& s, const Frame& f, const std::function<Vec<3>(double)>& A,

@@ -89,6 +89,9 @@ struct Loft {
     return first + j * (K + 1) + k;
   }
   bool anchored(int j, int k) const { return k == 0 || j == 0 || j == J; }
+  // Names the loft's node sets: all its nodes `whole`, and its nodes among "free_edge" (row K) and
+  // "attachment" (the anchored ones) of the structure.
+  void add_sets(Structure<3>& s, const std::string& whole) const;
 };
 Loft loft(Structure<3>& s, const Frame& f, const std::function<Vec<3>(double)>& A,
           const std::function<Vec<3>(double)>& F, int J, int K, double Sc, double Sr, int fc, int fr,
@@ -96,8 +99,8 @@ Loft loft(Structure<3>& s, const Frame& f, const std::function<Vec<3>(double)>& 
 
 // The columns J (even when `even`) and rows K of a loft from A to F with no link longer than ds: J
 // from the fastest |∂X/∂x| over the rows, K from the longest column.
-std::pair<int, int> loft_counts(const std::function<Vec<3>(double)>& A, const std::function<Vec<3>(double)>& F,
-                                double ds, bool even);
+std::pair<int, int> loft_counts(const std::function<Vec<3>(double)>& A,
+                                const std::function<Vec<3>(double)>& F, double ds, bool even);
 
 // The arc length of a curve over [0, 1] (256 chords).
 double arc_length(const std::function<Vec<3>(double)>& curve);

@@ -69,6 +69,7 @@ Structure<3> build_mitral(const StructureInput& in) {
   st.X.push_back(point(ps, 0, Lp));
   st.X.push_back(point(-ps, 0, Lp));
   for (int q = 0; q < 2; ++q) st.targets.push_back({q, in.number("cap_stiffness"), 0.0, st.X[q]});
+  st.add_to_set("papillary", {0, 1});
   for (int side = 0; side < 2; ++side) {  // 0 anterior, 1 posterior
     const double sign = side == 0 ? 1 : -1;
     const auto attach = [&, side](double x) {
@@ -81,6 +82,7 @@ Structure<3> build_mitral(const StructureInput& in) {
     const auto [J, K] = loft_counts(attach, free_edge, ds, true);  // even: a middle column
     const std::size_t from = st.springs.size();
     const Loft g = loft(st, f, attach, free_edge, J, K, S, S, 0, 1, false, 0.0);
+    g.add_sets(st, side == 0 ? "anterior" : "posterior");
     // A fabric: the membrane's fibers are cables (no compression: it wrinkles). The closed free edge
     // is shorter than the attachment arc (the posterior's by 1.8×: 5.4 cm of annulus, 3.1 cm of
     // coaptation curve), and an open leaflet lies along the wall: the commissural fibers' rest
@@ -111,6 +113,7 @@ Structure<3> build_mitral(const StructureInput& in) {
       for (int k = 0; k < K; ++k)
         st.springs.push_back(at_rest(st.X, g.node(j, k), g.node(j, k + 1), 0, 2, 2));
       const int tip = g.node(j, K), cap = j <= J / 2 ? 0 : 1;  // s > 0 on the first half
+      st.add_to_set("chordae_tips", {tip});
       const Vec<3> A = st.X[tip], B = st.X[cap];
       const int links = std::max(1, static_cast<int>(std::ceil(distance(A, B) / ds)));
       int prev = tip;
@@ -121,6 +124,7 @@ Structure<3> build_mitral(const StructureInput& in) {
           for (int d = 0; d < 3; ++d) X[d] = A[d] + (B[d] - A[d]) * q / links;
           st.X.push_back(X);
           next = st.size() - 1;
+          st.add_to_set("chordae", {next});
         }
         st.springs.push_back(at_rest(st.X, prev, next, 0, 2, 2));
         st.springs.back().rest *= slack;  // the free part's slack

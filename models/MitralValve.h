@@ -15,7 +15,8 @@
 // radial fibers: "they attach to the leaflets and continue through the leaflet surfaces") and on,
 // a free cable of nodes, to one of two papillary points (CAPs) at w = L_p, s = ±p_s, t = 0; the
 // chords of the free edge's half s > 0 to the CAP at +p_s. Chord links are cables (law 2) of
-// stiffness E A/ℓ (the free part's rest lengths chord_slack × as built); the CAPs are target points (cap_stiffness) that structure.target_motion moves.
+// stiffness E A/ℓ (the free part's rest lengths chord_slack × as built); the CAPs are target points
+// (cap_stiffness) that structure.target_motion moves.
 #pragma once
 
 #include "models/StructureBuilders.h"

@@ -3,6 +3,7 @@
 // from IBAMR's files runs; bad structure keys are input errors naming the key, in check and run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -664,4 +665,62 @@ TEST(IBScenes, TheStableStepEstimateHoldsNextToAWall) {
       "curved_channel_2d", "--set grid.n=128 --set time.dt=2.6e-4 --set time.max_steps=120", dir / "a");
   EXPECT_EQ(json_string(s, "status"), "finished");
   EXPECT_LT(json_number(s, "max_div_u"), 1.0);
+}
+
+TEST(IBScenes, TheForceRecordOfABodyIsTheRateOfChangeOfTheFluidsMomentum) {
+  // The membrane held by targets that move as x + 0.5 t in the periodic box: nothing but the
+  // structure's force changes the fluid's momentum (pressure and viscous stress integrate to zero
+  // over a periodic box), so ∫ F_x dt over the rows (trapezoidal, from F = 0 at t = 0) is momentum_x,
+  // on one level and on two. The torque of the symmetric body about its centroid is zero.
+  TempDir dir;
+  const std::string sets =
+      "--set time.end=0.1 --set structure.target_stiffness=50 --set structure.semi_axes=[0.2,0.15] "
+      "--set 'structure.target_motion=[\"x + 0.5*t\", \"y\"]' --set 'structure.force_sets=[\"all\"]' "
+      "--set 'flow.diagnostics=[\"momentum\"]'";
+  for (const char* levels : {"--set grid.n=32", "--set grid.n=32 --set amr.levels=2"}) {
+    const auto out = dir / (std::string(levels).size() > 20 ? "two" : "one");
+    run_scene_summary("membrane_ellipse_2d", sets + " " + levels, out);
+    const auto ts = read_timeseries(out / "timeseries.csv");
+    const auto& t = ts.at("t");
+    const auto& F = ts.at("membrane_force_x");
+    const auto& M = ts.at("momentum_x");
+    ASSERT_GT(t.size(), 50u);
+    double I = 0, largest = 0, fy = 0, torque = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      I += 0.5 * (F[i] + (i ? F[i - 1] : 0.0)) * (t[i] - (i ? t[i - 1] : 0.0));
+      largest = std::max(largest, std::abs(M[i]));
+      fy = std::max(fy, std::abs(ts.at("membrane_force_y")[i]));
+      torque = std::max(torque, std::abs(ts.at("membrane_torque")[i]));
+    }
+    EXPECT_GT(largest, 0.1) << levels;  // the body has set the fluid going
+    EXPECT_LT(std::abs(M.back() - I), 0.01 * largest)
+        << levels << ": momentum " << M.back() << ", ∫F dt " << I;
+    EXPECT_LT(fy, 1e-6 * *std::max_element(F.begin(), F.end())) << levels;
+    EXPECT_LT(torque, 1e-9) << levels;
+  }
+}
+
+TEST(IBScenes, NodeSetKeysNameAMissingSetOrAMissingMotion) {
+  TempDir dir;
+  struct Case {
+    std::string set, expect;
+  };
+  for (const Case& c :
+       {Case{"'structure.force_sets=[\"leaflet\"]'",
+             "key 'structure.force_sets': structure 'membrane' has no node set 'leaflet' (it has none"},
+        Case{"structure.target_motion_set=start", "key 'structure.target_motion_set' applies only with"},
+        Case{"structure.target_set=start", "key 'structure.target_set' applies only with"},
+        Case{"structure.target_stiffness=10 --set structure.target_set=start",
+             "key 'structure.target_set': structure 'membrane' has no node set 'start'"},
+        Case{"structure.anchor_set=x",
+             "key 'structure.anchor_set': structure 'membrane' has no node set 'x'"},
+        Case{"'structure.torque_center=[0.5]'",
+             "key 'structure.torque_center' needs 2 numbers (a point), found 1"}}) {
+    std::string err;
+    EXPECT_EQ(run_err(valveflow_exe + " check " + scenes + "membrane_ellipse_2d.toml --set " + c.set,
+                      dir / "e", err),
+              2)
+        << c.set << ": " << err;
+    EXPECT_NE(err.find(c.expect), std::string::npos) << c.set << ": " << err;
+  }
 }

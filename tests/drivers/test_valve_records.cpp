@@ -201,3 +201,72 @@ downstream = [0.75, 0.5, 0.5]
   ASSERT_EQ(run_quiet(run_cmd(scene, dir / "square", "--set valve.flow_radius=0")), 0);
   EXPECT_NEAR(json_number(slurp(dir / "square" / "summary.json"), "valve.peak_flow_rate"), 0.36, 1e-9);
 }
+
+TEST(ValveRecords, MeanPressuresOverCrossSectionsConvergeAtSecondOrder) {
+  // At rest in the periodic unit square under the body force f = ∇(sin 2πx + cos 2πy), the pressure
+  // is p = sin 2πx + cos 2πy (its mean over the box zero). Its means: over x = 0.25, 0 ≤ y ≤ 0.25
+  // (flow.pressure_planes) 1 + 2/π; over the valve's cross-sections of half-width 0.25 about (0.25,
+  // 0.5) and (0.75, 0.5) (valve.pressure_radius) 1 − 2/π and −1 − 2/π, where the points alone have
+  // 0 and −2. The errors fall at second order from 32² to 64².
+  TempDir dir;
+  const fs::path scene = dir.write("rest.toml", R"toml(scene = "fluid"
+dim = 2
+[domain]
+lo = [0.0, 0.0]
+hi = [1.0, 1.0]
+periodic = [true, true]
+[time]
+end = 0.02
+dt = 0.01
+[fluid]
+rho = 1.0
+mu = 0.1
+[flow]
+u = ["0", "0"]
+force = ["2*pi*cos(2*pi*x)", "-2*pi*sin(2*pi*y)"]
+pressure_planes = [0, 0.25, 0.0, 0.25]
+[valve]
+flow_plane = [0, 0.5, 0.0, 1.0]
+upstream = [0.25, 0.5]
+downstream = [0.75, 0.5]
+pressure_radius = 0.25
+closed_pressure = 0.0
+)toml");
+  std::vector<double> e_plane, e_up, e_down;
+  for (int n : {32, 64}) {
+    const fs::path out = dir / std::to_string(n);
+    ASSERT_EQ(run_quiet(run_cmd(scene, out, "--set grid.n=" + std::to_string(n))), 0);
+    std::ifstream in(out / "timeseries.csv");
+    std::string header, row, last;
+    std::getline(in, header);
+    while (std::getline(in, row)) last = row;
+    const auto col = [&](const std::string& name) {
+      std::stringstream h(header), r(last);
+      std::string a, b;
+      while (std::getline(h, a, ',') && std::getline(r, b, ','))
+        if (a == name) return std::stod(b);
+      return static_cast<double>(NAN);
+    };
+    e_plane.push_back(std::abs(col("pressure_plane_0") - (1 + 2 / M_PI)));
+    e_up.push_back(std::abs(col("valve_p_upstream") - (1 - 2 / M_PI)));
+    e_down.push_back(std::abs(col("valve_p_downstream") - (-1 - 2 / M_PI)));
+  }
+  for (const auto* e : {&e_plane, &e_up, &e_down}) {
+    EXPECT_LT((*e)[0], 0.02) << (*e)[0];
+    EXPECT_GT(std::log2((*e)[0] / (*e)[1]), 1.8) << (*e)[0] << " " << (*e)[1];
+  }
+  // Bad cross-sections: reaching outside the domain; a radius without a valve.
+  std::string err;
+  EXPECT_EQ(run_err(valveflow_exe + " check " + scene.string() + " --set valve.pressure_radius=0.6",
+                    dir / "e", err),
+            2);
+  EXPECT_NE(
+      err.find("key 'valve.pressure_radius' = 0.6: the cross-section about valve.upstream reaches outside"),
+      std::string::npos)
+      << err;
+  EXPECT_EQ(
+      run_err(valveflow_exe + " check " + scene.string() + " --set 'flow.pressure_planes=[0, 0.25, 0.0]'",
+              dir / "e", err),
+      2);
+  EXPECT_NE(err.find("flow.pressure_planes holds 4 numbers per region"), std::string::npos) << err;
+}

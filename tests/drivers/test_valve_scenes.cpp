@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "RunOutputs.h"
@@ -198,8 +199,18 @@ TEST(AorticValve3D, KeysOfOtherBuildersAndBadGeometryAreRefused) {
                  dir.path());
   expect_refused("aortic_valve_3d", "--set structure.stj_radius=4.8",
                  {"key 'structure.center': the root's wall reaches"}, dir.path());
+  // A key at its default is reported at its table's kind line.
+  int kind_line = 0;
+  {
+    std::ifstream in(VALVEFLOW_SOURCE_DIR "/drivers/scenes/mitral_valve_3d.toml");
+    int n = 0;
+    for (std::string line; std::getline(in, line);)
+      if (++n, line == "kind = \"mitral_leaflets\"") kind_line = n;
+  }
+  ASSERT_GT(kind_line, 0);
   expect_refused("mitral_valve_3d", "--set grid.n=16 --set structure[1].gap=0",
-                 {"mitral_valve_3d.toml:80: the leaflets' gap 1 must be below half the radius 1.3"},
+                 {"mitral_valve_3d.toml:" + std::to_string(kind_line) +
+                  ": the leaflets' gap 1 must be below half the radius 1.3"},
                  dir.path());
   expect_refused(
       "aortic_valve_3d", "--set grid.n=4",

@@ -39,7 +39,7 @@ namespace {
 class HeavyBox : public RegridParticipant<2> {
  public:
   void tag_cells(const Hierarchy<2>&, int, std::vector<IntVect<2>>&, double) override {}
-  double extra_work(int l, const Box<2>& b) const override {
+  double extra_work(const Hierarchy<2>&, int l, const Box<2>& b) const override {
     return l == 1 && b.lo[0] == 8 && b.lo[1] == 8 ? 100.0 * static_cast<double>(b.num_cells()) : 0.0;
   }
 };

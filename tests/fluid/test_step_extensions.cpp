@@ -150,7 +150,7 @@ class PointTagger : public RegridParticipant<2> {
       });
     }
   }
-  double extra_work(int l, const Box<2>& b) const override {  // twice the cells on level 2
+  double extra_work(const Hierarchy<2>&, int l, const Box<2>& b) const override {  // twice the cells on level 2
     ++weighed;
     return l == 2 ? static_cast<double>(b.num_cells()) : 0.0;
   }

@@ -259,3 +259,60 @@ TEST(Forces, ACurvedWallIsAtRestInItsShapeAndResistsLeavingIt) {
   expect_forces_are_minus_the_energy_gradient(moved, 0.0);
   EXPECT_LT(moved.forces(moved.X)[20][1], 0);  // back down
 }
+
+TEST(Forces, AMotionOfANodeSetMovesItsTargetsAndTheNetForceSumsTheSpreadingNodes) {
+  // Three targets at (0, 0), (1, 0), (0, 1) of stiffness 2, node 3 anchored; the set "moved" holds
+  // nodes 1 and 3 (an anchor). Its motion shifts X₀ by (t, 0); the others' structure-wide motion by
+  // (0, −t).
+  Structure<2> s;
+  s.name = "body";
+  s.X = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+  for (int q = 0; q < 3; ++q) s.targets.push_back({q, 2.0, 0.0, s.X[q]});
+  s.anchors = {3};
+  s.springs.push_back({2, 3, 5.0, 0.5});  // pulls node 2 towards the anchor: its force goes into the wall
+  s.add_to_set("moved", {3, 1});
+  s.target_motion = [](const Vec<2>& X0, double t) { return Vec<2>{X0[0], X0[1] - t}; };
+  s.move_set("moved", [](const Vec<2>& X0, double t) { return Vec<2>{X0[0] + t, X0[1]}; });
+  ASSERT_NO_THROW(s.check());
+  const double t = 0.3;
+  const auto F = s.forces(s.X, t);
+  EXPECT_DOUBLE_EQ(F[1][0], 2 * t);  // moved by its set's motion
+  EXPECT_DOUBLE_EQ(F[1][1], 0.0);
+  EXPECT_DOUBLE_EQ(F[0][1], -2 * t);  // by the structure's
+  // The net force leaves out the anchor (node 3); torque about (0.5, 0.5), 2D in torque[0].
+  Vec<2> f{};
+  Vec<3> tq{};
+  s.net_force(s.X, t, nullptr, {0.5, 0.5}, f, tq);
+  double fx = 0, fy = 0, torque = 0;
+  for (int q = 0; q < 3; ++q) {
+    fx += F[q][0];
+    fy += F[q][1];
+    torque += (s.X[q][0] - 0.5) * F[q][1] - (s.X[q][1] - 0.5) * F[q][0];
+  }
+  EXPECT_DOUBLE_EQ(f[0], fx);
+  EXPECT_DOUBLE_EQ(f[1], fy);
+  EXPECT_DOUBLE_EQ(tq[0], torque);
+  EXPECT_NEAR(f[0], 2 * t + 5.0 * (1 - 0.5), 1e-14);  // node 1's pull and node 2's spring towards x = 1
+  const std::vector<int> one = s.set("moved");
+  s.net_force(s.X, t, &one, {0, 0}, f, tq);
+  EXPECT_DOUBLE_EQ(f[0], 2 * t);  // node 1 alone: node 3 is an anchor
+  EXPECT_DOUBLE_EQ(tq[0], 1.0 * 0 - 0 * 2 * t);
+  // A set without targets cannot be moved; an unknown set names the ones there are.
+  s.add_to_set("anchored", {3});
+  EXPECT_THROW(s.move_set("anchored", s.target_motion), InputError);
+  EXPECT_THROW(s.move_set("nothere", s.target_motion), InputError);
+}
+
+TEST(Forces, TheNetForceAndTorqueIn3DAreTheSumsOverTheSet) {
+  Structure<3> s;
+  s.X = {{1, 0, 0}, {0, 1, 0}};
+  s.targets.push_back({0, 1.0, 0.0, {1, 0, 1}});  // pulls node 0 along +z
+  s.targets.push_back({1, 1.0, 0.0, {0, 1, 0}});
+  Vec<3> f{}, tq{};
+  s.net_force(s.X, 0, nullptr, {0, 0, 0}, f, tq);
+  EXPECT_DOUBLE_EQ(f[2], 1.0);
+  // r × F = (1, 0, 0) × (0, 0, 1) = (0, −1, 0).
+  EXPECT_DOUBLE_EQ(tq[0], 0.0);
+  EXPECT_DOUBLE_EQ(tq[1], -1.0);
+  EXPECT_DOUBLE_EQ(tq[2], 0.0);
+}

@@ -275,3 +275,31 @@ TEST(IBMembrane, AStructureThatOutrunsTheFinestLevelStopsTheRun) {
       << why;
   EXPECT_NE(why.find("raise structure.buffer"), std::string::npos) << why;
 }
+
+TEST(IBMembrane, TheLoadBalanceWeighsTheNodesOfEachBoxOnTheFinestLevel) {
+  // Two levels of 32² (ratio 2: the finest 64², h = 1/64), nodes by hand: two in cell (10, 20), one
+  // in (40, 41), one beyond the periodic side x = 1 (at x = 1 + 5.5 h: cell (5, 0)), and an anchor
+  // (no work). A box's extra work is kNodeWork per node inside it; the coarse level has none.
+  HierarchyParams<2> p;
+  p.max_levels = 2;
+  p.ratios = {2};
+  Hierarchy<2> h(Geometry<2>(Box<2>({0, 0}, {31, 31}), {0, 0}, {1, 1}, {true, true}), p);
+  const double dx = 1.0 / 64;
+  Structure<2> s;
+  s.name = "points";
+  s.X = {{10.5 * dx, 20.5 * dx},
+         {10.2 * dx, 20.9 * dx},
+         {40.5 * dx, 41.5 * dx},
+         {1 + 5.5 * dx, 0.5 * dx},
+         {30.5 * dx, 30.5 * dx}};
+  s.anchors = {4};
+  IBMethod<2> ib(s);
+  const double w = IBMethod<2>::kNodeWork;
+  EXPECT_DOUBLE_EQ(ib.extra_work(h, 1, Box<2>({0, 0}, {63, 63})), 4 * w);
+  EXPECT_DOUBLE_EQ(ib.extra_work(h, 1, Box<2>({10, 20}, {10, 20})), 2 * w);
+  EXPECT_DOUBLE_EQ(ib.extra_work(h, 1, Box<2>({8, 16}, {47, 47})), 3 * w);
+  EXPECT_DOUBLE_EQ(ib.extra_work(h, 1, Box<2>({0, 0}, {7, 7})), 1 * w);  // the wrapped node
+  EXPECT_DOUBLE_EQ(ib.extra_work(h, 1, Box<2>({11, 0}, {39, 63})), 0.0);
+  EXPECT_DOUBLE_EQ(ib.extra_work(h, 1, Box<2>({30, 30}, {30, 30})), 0.0);  // the anchor's cell
+  EXPECT_DOUBLE_EQ(ib.extra_work(h, 0, Box<2>({0, 0}, {31, 31})), 0.0);
+}

@@ -63,8 +63,10 @@ TEST(StructureFile, BadFilesNameTheFileAndTheProblem) {
   std::ofstream(text) << "not hdf5\n";
   EXPECT_NE(error_of(text).find("text.h5: not an HDF5 file"), std::string::npos) << error_of(text);
   EXPECT_NE(error_of(dir.path() / "none.h5").find("none.h5: cannot read"), std::string::npos);
-  write_structure_file(dir.path() / "two.h5",
-                       Structure<2>{"flat", {{0.1, 0.2}}, {}, {}, {}, {}, {"fibers"}, {}});
+  Structure<2> flat;
+  flat.name = "flat";
+  flat.X = {{0.1, 0.2}};
+  write_structure_file(dir.path() / "two.h5", flat);
   EXPECT_NE(error_of(dir.path() / "two.h5").find("two.h5: a 2D structure; this scene is 3D"),
             std::string::npos)
       << error_of(dir.path() / "two.h5");
@@ -121,4 +123,43 @@ TEST(StructureFile, BadFilesNameTheFileAndTheProblem) {
   EXPECT_NE(e.find("spring 1 has k = -3, which must not be negative"), std::string::npos) << e;
   e = edited("negative_target", replace("target.k", {-7.0}, {1, 1}));
   EXPECT_NE(e.find("target 0 has k = -7, which must not be negative"), std::string::npos) << e;
+}
+
+TEST(StructureFile, NodeSetsSurviveAWriteAndAReadAndBadOnesAreRefused) {
+  valveflow::driver::testing::TempDir dir;
+  Structure<3> s = every_kind();
+  s.add_to_set("free_edge", {4, 2, 3, 2});
+  s.add_to_set("attachment", {0});
+  EXPECT_EQ(s.sets.at("free_edge"), (std::vector<int>{2, 3, 4}));  // sorted, each once
+  write_structure_file(dir.path() / "s.h5", s);
+  const Structure<3> r = read_structure_file<3>(dir.path() / "s.h5");
+  EXPECT_EQ(r.sets, s.sets);
+  EXPECT_EQ(r.set("free_edge"), (std::vector<int>{2, 3, 4}));
+  try {
+    r.set("chordae");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no node set 'chordae' (it has attachment, free_edge)"),
+              std::string::npos)
+        << e.what();
+  }
+  // A file of the format before node sets (no "sets" attribute) has none.
+  {
+    const auto f = dir.path() / "old.h5";
+    write_structure_file(f, every_kind());
+    hid_t h = H5Fopen(f.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Adelete(h, "sets");
+    H5Fclose(h);
+  }
+  EXPECT_TRUE(read_structure_file<3>(dir.path() / "old.h5").sets.empty());
+  // A set naming a node the structure lacks, and a set name that is not one.
+  Structure<3> bad = every_kind();
+  bad.sets["tips"] = {7};
+  EXPECT_THROW(bad.check(), InputError);
+  write_structure_file(dir.path() / "bad.h5", bad);
+  EXPECT_NE(error_of(dir.path() / "bad.h5").find("node set 'tips' names node 7 of 5"), std::string::npos)
+      << error_of(dir.path() / "bad.h5");
+  Structure<3> named = every_kind();
+  named.sets["a b"] = {1};
+  EXPECT_THROW(named.check(), InputError);
 }

@@ -335,3 +335,41 @@ TEST(MitralLeaflets, BadGeometryIsRefusedNamingTheKey) {
   refused({{"commissure_angle", 95}}, "key 'structure.commissure_angle' must lie in");
   refused({{"papillary_distance", 10.95}}, "must lie two finest cells inside the domain's faces");
 }
+
+TEST(StructureBuilders, TheValveBuildersNameTheirNodeSets) {
+  const double h = 0.1;
+  const auto as_set = [](const std::vector<int>& v) { return std::set<int>(v.begin(), v.end()); };
+  // The root: its anchored end rings, the one at z = 0 and the one at z = 15.
+  const Structure<3> root = build_structure<3>("aortic_root", MapInput("aortic_root", {}, h));
+  std::set<int> ends = as_set(root.set("ring_lo"));
+  for (int q : root.set("ring_lo")) EXPECT_EQ(root.X[q][2], 0.0);
+  for (int q : root.set("ring_hi")) {
+    EXPECT_EQ(root.X[q][2], 15.0);
+    ends.insert(q);
+  }
+  EXPECT_EQ(ends, as_set(root.anchors));
+  // The leaflets: each of the three, their free edges, and their attachment (the anchors).
+  const Structure<3> s = build_structure<3>("aortic_leaflets", MapInput("aortic_leaflets", {}, h));
+  std::set<int> all;
+  for (const char* L : {"leaflet_1", "leaflet_2", "leaflet_3"}) {
+    EXPECT_EQ(static_cast<int>(s.set(L).size()), s.size() / 3) << L;
+    for (int q : s.set(L)) EXPECT_TRUE(all.insert(q).second) << "node " << q << " in two leaflets";
+  }
+  EXPECT_EQ(static_cast<int>(all.size()), s.size());
+  EXPECT_EQ(as_set(s.set("attachment")), as_set(s.anchors));
+  // The free edges run to the commissures (the leaflets' single end nodes, anchored) and lie above
+  // the attachment's lowest point; none of their inner nodes is anchored.
+  int inner = 0;
+  for (int q : s.set("free_edge"))
+    if (!as_set(s.anchors).count(q)) ++inner;
+  EXPECT_EQ(inner, static_cast<int>(s.set("free_edge").size()) - 6);
+  // The mitral valve: the two papillary points (its targets), 14 chord tips on the free edges, the
+  // chords' free nodes, and the two leaflets.
+  const Structure<3> m = build_structure<3>("mitral_leaflets", MapInput("mitral_leaflets", {{"gap", h}}, h));
+  EXPECT_EQ(m.set("papillary"), (std::vector<int>{0, 1}));
+  EXPECT_EQ(m.set("chordae_tips").size(), 14u);
+  for (int q : m.set("chordae_tips")) EXPECT_TRUE(as_set(m.set("free_edge")).count(q)) << q;
+  EXPECT_EQ(m.set("anterior").size() + m.set("posterior").size() + m.set("chordae").size() + 2,
+            static_cast<std::size_t>(m.size()));
+  EXPECT_NO_THROW(m.check());
+}
