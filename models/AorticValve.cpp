@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
+#include <utility>
 
 #include "amr/Error.h"
 #include "models/BuilderGeometry.h"
+#include "models/LeafletEquilibrium.h"
 
 namespace valveflow::models {
 
@@ -135,6 +138,77 @@ Structure<3> build_pipe(const StructureInput& in) {
 // linear spring at rest in this (closed, unloaded) shape with stiffness S Δ/ℓ: S the membrane
 // stiffness of its family (S_c, and S_r = radial_fraction · S_c), Δ the width of the strip of
 // membrane it carries, ℓ its length. The attachment row and the commissure nodes are anchors.
+// The loaded fiber architecture (docs/valves.md, "The leaflets' loaded fibers"): the leaflet's net
+// moved to its equilibrium under the diastolic design pressure (models/LeafletEquilibrium.h), its
+// fibers carrying tensions T₀ per link (circumferential: p r Δ_r times design_tension, r the
+// junction's radius and Δ_r the mean radial link; radial: radial_tension of the circumferential per
+// width), and every link a linear spring that carries its loaded tension T at its loaded length ℓ
+// with the design strain ε of its family: rest length ℓ/(1 + ε), stiffness T (1 + ε)/(ℓ ε). Loaded to
+// the design pressure, the closed leaflet is in that shape, stretched 1 + ε.
+void load(const StructureInput& in, Structure<3>& s, const Loft& g, std::size_t from, double r) {
+  LeafletNet net;
+  net.J = g.J;
+  net.K = g.K;
+  for (int j = 0; j <= g.J; ++j)
+    for (int k = 0; k <= g.K; ++k) {
+      net.X.push_back(s.X[static_cast<std::size_t>(g.node(j, k))]);
+      net.held.push_back(j == 0 || j == g.J || k == 0 || k == g.K);
+    }
+  double rows = 0, cols = 0;  // the mean radial and circumferential link lengths
+  for (int j = 1; j < g.J; ++j)
+    for (int k = 0; k < g.K; ++k)
+      rows += distance(s.X[g.node(j, k)], s.X[g.node(j, k + 1)]) / ((g.J - 1) * g.K);
+  for (int j = 0; j < g.J; ++j)
+    for (int k = 1; k <= g.K; ++k) cols += distance(s.X[g.node(j, k)], s.X[g.node(j + 1, k)]) / (g.J * g.K);
+  EquilibriumOptions o;
+  const double p = in.number("design_pressure");
+  // The regulariser c of both families: a link's tension T₀ ℓ²/(ℓ² + (c ℓ₀)²) grows like a spring's
+  // up to several times its first length, which keeps the net's nodes from sliding along the fibers
+  // (with c = 0.5 the rows crowded 0.8 cm towards the free edge, whatever the tension). T₀ is set so
+  // that a link of its first length carries design_tension · p r Δ.
+  o.cc = o.cr = 3.64;
+  o.Tc = in.number("design_tension") * p * r * rows * (1 + o.cc * o.cc);
+  o.Tr = in.number("radial_tension") * o.Tc * cols / rows;
+  // The load pushes the leaflet towards the ventricle (−axis): the sign that makes the pressure's
+  // force at the middle node point that way.
+  const int jm = g.J / 2, km = g.K / 2;
+  Vec<3> a{}, b{};
+  for (int d = 0; d < 3; ++d) {
+    a[d] = s.X[g.node(jm + 1, km)][d] - s.X[g.node(jm - 1, km)][d];
+    b[d] = s.X[g.node(jm, km + 1)][d] - s.X[g.node(jm, km - 1)][d];
+  }
+  const Vec<3> n{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  o.pressure = n[frame(in).a] > 0 ? -p : p;
+  const EquilibriumResult e = solve_leaflet_equilibrium(net, o);
+  if (!e.converged)
+    throw InputError(fmt::format(
+        "{}: the leaflets' loaded equilibrium was not found ({}): raise {} (the fibers' tension over p r Δ) "
+        "or lower {}",
+        in.where("design_pressure"), e.why, in.key("design_tension"), in.key("design_pressure")));
+  for (int j = 0; j <= g.J; ++j)
+    for (int k = 0; k <= g.K; ++k)
+      s.X[static_cast<std::size_t>(g.node(j, k))] = e.net.X[static_cast<std::size_t>(net.at(j, k))];
+  // The links' loaded tensions, by their node pair.
+  std::map<std::pair<int, int>, double> tension;
+  for (int j = 0; j < g.J; ++j)
+    for (int k = 0; k <= g.K; ++k)
+      tension[std::minmax(g.node(j, k), g.node(j + 1, k))] =
+          e.circ_tension[static_cast<std::size_t>(j * (g.K + 1) + k)];
+  for (int j = 0; j <= g.J; ++j)
+    for (int k = 0; k < g.K; ++k)
+      tension[std::minmax(g.node(j, k), g.node(j, k + 1))] =
+          e.rad_tension[static_cast<std::size_t>(j * g.K + k)];
+  const double eps[2] = {in.number("circumferential_strain"), in.number("radial_strain")};
+  for (std::size_t q = from; q < s.springs.size(); ++q) {
+    Spring& sp = s.springs[q];
+    const double l = distance(s.X[static_cast<std::size_t>(sp.a)], s.X[static_cast<std::size_t>(sp.b)]);
+    const double T = tension.at(std::minmax(sp.a, sp.b)), ep = eps[sp.family == 0 ? 0 : 1];
+    sp.rest = l / (1 + ep);
+    sp.k = T * (1 + ep) / (l * ep);
+    sp.ref = sp.rest;
+  }
+}
+
 Structure<3> build_leaflets(const StructureInput& in) {
   const AorticRootShape g = shape(in);
   const Frame f = frame(in);
@@ -178,8 +252,10 @@ Structure<3> build_leaflets(const StructureInput& in) {
     };
     // Columns j = 0 … J (J even: the middle column through the point of coaptation), rows k = 0 … K.
     const auto [J, K] = loft_counts(attach, free_edge, ds, true);
-    loft(s, f, attach, free_edge, J, K, Sc, Sr, 0, 1, true, belly)
-        .add_sets(s, fmt::format("leaflet_{}", L + 1));
+    const std::size_t from = s.springs.size();
+    const Loft net = loft(s, f, attach, free_edge, J, K, Sc, Sr, 0, 1, true, belly);
+    net.add_sets(s, fmt::format("leaflet_{}", L + 1));
+    if (in.text("fibers") == "loaded") load(in, s, net, from, g.r_stj);
   }
   return s;
 }
@@ -216,14 +292,30 @@ StructureBuilderInfo aortic_leaflets_info() {
       "attachment_power", 3.0, "-",
       "aortic_leaflets: p of the attachment curve z = H_s |2x − 1|^p across a leaflet", 0.0, true));
   b.keys.push_back(gap_key());
-  b.keys.push_back(
-      number_key("circumferential_stiffness", 1.4e6, "dyn/cm",
-                 "aortic_leaflets: S_c, the commissural fibers' membrane stiffness (force per width "
-                 "per strain)",
-                 0.0, true));
-  b.keys.push_back(number_key(
-      "radial_fraction", 0.2, "-",
-      "aortic_leaflets: the radial fibers' stiffness over the commissural ones' (§4.2: 20 %)", 0.0, true));
+  // The keys whose values must be positive, each documented as the leaflets'.
+  const auto positive = [&b](const char* leaf, double def, const char* unit, const std::string& doc) {
+    b.keys.push_back(number_key(leaf, def, unit, "aortic_leaflets: " + doc, 0.0, true));
+  };
+  positive("circumferential_stiffness", 1.4e6, "dyn/cm",
+           "S_c, the commissural fibers' membrane stiffness (force per width per strain)");
+  positive("radial_fraction", 0.2, "-",
+           "the radial fibers' stiffness over the commissural ones' (§4.2: 20 %)");
+  b.keys.push_back(text_key("fibers", "lofted",
+                            "aortic_leaflets: lofted (springs at rest in the lofted closed shape, "
+                            "circumferential_stiffness and radial_fraction) or loaded (the shape and the "
+                            "springs of the fibers' equilibrium under design_pressure, docs/valves.md)",
+                            {"lofted", "loaded"}));
+  positive("design_pressure", 1.0666e5, "dyn/cm^2",
+           "fibers = loaded: the diastolic load of the equilibrium (80 mmHg)");
+  positive("design_tension", 2.0, "-",
+           "fibers = loaded: the circumferential links' tension T₀ over p r Δ (r the junction's radius, Δ "
+           "the mean radial link)");
+  positive("radial_tension", 0.2, "-",
+           "fibers = loaded: the radial fibers' tension per width over the circumferential ones'");
+  positive("circumferential_strain", 0.10, "-",
+           "fibers = loaded: the commissural fibers' strain at the design load (the paper's largest "
+           "commissural stretch 1.10)");
+  positive("radial_strain", 0.5, "-", "fibers = loaded: the radial fibers' strain at the design load");
   b.keys.push_back(
       number_key("belly", 0.0, "cm",
                  "aortic_leaflets: how far each leaflet's middle sags towards the ventricle as built", 0.0));

@@ -41,6 +41,7 @@ class MapInput : public StructureInput {
     lists_["stretch_stiffness"] = {1e5};
     for (const auto& [k, v] : nums) lists_[k] = {v};
   }
+  void set_text(const std::string& leaf, const std::string& v) { texts_[leaf] = v; }
   const std::string& name() const override { return name_; }
   double number(const char* leaf) const override { return lists_.at(leaf).at(0); }
   std::int64_t integer(const char* leaf) const override { return static_cast<std::int64_t>(number(leaf)); }
@@ -372,4 +373,45 @@ TEST(StructureBuilders, TheValveBuildersNameTheirNodeSets) {
   EXPECT_EQ(m.set("anterior").size() + m.set("posterior").size() + m.set("chordae").size() + 2,
             static_cast<std::size_t>(m.size()));
   EXPECT_NO_THROW(m.check());
+}
+
+TEST(AorticLeaflets, LoadedFibersAreTheEquilibriumUnderTheDesignPressureStretchedByTheDesignStrain) {
+  // fibers = loaded on the finest spacing of the default scene (0.156): the net moved to its
+  // equilibrium under 80 mmHg (models/LeafletEquilibrium.h), each link at rest 1/(1 + ε) of its
+  // loaded length. The attachment and the free edge stay where the loft put them.
+  const double h = 0.15625;
+  MapInput lofted_in("aortic_leaflets", {}, h), loaded_in("aortic_leaflets", {}, h);
+  loaded_in.set_text("fibers", "loaded");
+  const Structure<3> lofted = build_structure<3>("aortic_leaflets", lofted_in);
+  const Structure<3> s = build_structure<3>("aortic_leaflets", loaded_in);
+  ASSERT_NO_THROW(s.check());
+  ASSERT_EQ(s.size(), lofted.size());
+  for (const auto& sp : s.springs) {
+    const double stretch = dist(s.X[sp.a], s.X[sp.b]) / sp.rest;
+    EXPECT_NEAR(stretch, sp.family == 0 ? 1.10 : 1.5, 1e-12);
+    EXPECT_GT(sp.k, 0.0);
+  }
+  std::set<int> held(s.set("attachment").begin(), s.set("attachment").end());
+  held.insert(s.set("free_edge").begin(), s.set("free_edge").end());
+  double moved = 0;
+  for (int q = 0; q < s.size(); ++q) {
+    if (held.count(q)) {
+      EXPECT_EQ(s.X[q], lofted.X[q]) << q;
+      continue;
+    }
+    moved = std::max(moved, dist(s.X[q], lofted.X[q]));
+  }
+  // The fibers' tension straightens the rows towards the commissures' chord against the load: the
+  // net moves up to 0.33 cm from the loft (docs/valves.md).
+  EXPECT_GT(moved, 0.1);
+  EXPECT_LT(moved, 0.5);
+  // Fibers too weak for the load have no equilibrium: the error names the key to raise.
+  MapInput weak("aortic_leaflets", {{"design_tension", 0.3}}, h);
+  weak.set_text("fibers", "loaded");
+  try {
+    build_structure<3>("aortic_leaflets", weak);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("raise structure.design_tension"), std::string::npos) << e.what();
+  }
 }
