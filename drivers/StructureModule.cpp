@@ -110,6 +110,13 @@ std::vector<KeyDecl> structure_keys() {
       strings_key("structure.target_motion", {},
                   "where the targets are at time t: one formula per axis in the target's first position x, y "
                   "(z) and t, e.g. [\"x + 0.1*sin(t)\", \"y\"]; empty: they stay"),
+      string_key("structure.kinematic_set", "",
+                 "a node set whose nodes are exactly prescribed: anchors (they neither spread nor "
+                 "interpolate; the forces on them go into what moves them, a papillary muscle) at "
+                 "kinematic_motion(X₀, t); empty: none"),
+      strings_key("structure.kinematic_motion", {},
+                  "kinematic_set: where its nodes are at time t, one formula per axis in their first "
+                  "position x, y (z) and t"),
       string_key("structure.target_motion_set", "",
                  "the node set whose targets target_motion moves (the others stay); empty: every target"),
       strings_key("structure.force_sets", {},
@@ -261,6 +268,32 @@ Structure<D> build(const Keys& k, double finest_dx) {
                         k.where("anchor_set"), k("anchor_set"), q, k.str("anchor_set")));
       if (std::find(s.anchors.begin(), s.anchors.end(), q) == s.anchors.end()) s.anchors.push_back(q);
     }
+  }
+  // Kinematic nodes are anchors that move (before the targets, which leave anchors out).
+  if (const std::string& ks = k.str("kinematic_set"); !ks.empty()) {
+    if (k.scene.get_strings(k("kinematic_motion")).empty())
+      throw InputError(fmt::format("{}: key '{}' needs {} (where its nodes are at time t)",
+                                   k.where("kinematic_set"), k("kinematic_set"), k("kinematic_motion")));
+    std::set<int> targeted;
+    for (const auto& g : s.targets) targeted.insert(g.node);
+    for (int q : set_of("kinematic_set")) {
+      if (targeted.count(q))
+        throw InputError(
+            fmt::format("{}: key '{}': node {} of set '{}' is a target of the kind; it cannot also "
+                        "be prescribed",
+                        k.where("kinematic_set"), k("kinematic_set"), q, ks));
+      if (std::find(s.anchors.begin(), s.anchors.end(), q) == s.anchors.end()) s.anchors.push_back(q);
+    }
+    const auto motion =
+        std::make_shared<VectorExpression<D>>(vector_expression<D>(k.scene, k("kinematic_motion")));
+    s.move_anchors(ks, [motion](const Vec<D>& X0, double t) {
+      Vec<D> x{};
+      for (int d = 0; d < D; ++d) x[d] = (*motion)(X0, d, t);
+      return x;
+    });
+  } else if (!k.scene.get_strings(k("kinematic_motion")).empty()) {
+    throw InputError(fmt::format("{}: key '{}' applies only with {}", k.where("kinematic_motion"),
+                                 k("kinematic_motion"), k("kinematic_set")));
   }
   if (const double kt = k.num("target_stiffness"); kt > 0) {
     std::set<int> taken(s.anchors.begin(), s.anchors.end());

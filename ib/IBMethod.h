@@ -319,6 +319,7 @@ class IBMethod : public fluid::ForceSource<D>,
     Xp_ = s_.X;
     for (std::size_t q = 0; q < Xp_.size(); ++q)
       for (int c = 0; c < D; ++c) Xp_[q][c] += dt * Un_[q][c];
+    for (const auto& [q, x] : s_.kinematic_positions(t + dt)) Xp_[static_cast<std::size_t>(q)] = x;
     if (const std::string bad = outside(ins.hierarchy(), Xp_); !bad.empty())
       return fluid::StepVerdict::halt(fmt_step(t, "the predicted " + bad));
     // Damped targets take U^n in both (the velocity at the predicted positions is not known yet).
@@ -347,6 +348,7 @@ class IBMethod : public fluid::ForceSource<D>,
     pin(Up);
     for (std::size_t q = 0; q < s_.X.size(); ++q)
       for (int c = 0; c < D; ++c) s_.X[q][c] += 0.5 * dt * (Un_[q][c] + Up[q][c]);
+    for (const auto& [q, x] : s_.kinematic_positions(t + dt)) s_.X[static_cast<std::size_t>(q)] = x;
     ++moves_;
     if (const std::string bad = outside(ins.hierarchy(), s_.X); !bad.empty())
       return fluid::StepVerdict::halt(fmt_step(t + dt, bad));

@@ -14,7 +14,9 @@
 //            (η = 0: E = ½ k |X₀ − X|²). X₀(t) = target_motion(X₀, t) when the structure has a
 //            target motion, else X₀.
 //   anchors  nodes that stay where they are and neither spread nor interpolate (boundary anchor
-//            points: the forces on them go into the wall they are attached to).
+//            points: the forces on them go into the wall they are attached to). An anchor may be
+//            kinematic instead (move_anchors): exactly at motion(X₀, t), its force going into what
+//            moves it (a papillary muscle), still neither spreading nor interpolating.
 // Named node sets (Structure::sets: "attachment", "free_edge", "papillary", …) name parts of a
 // structure so that scene keys and records can address them: the targets a motion moves
 // (move_set), the load a leaflet puts on the fluid (net_force).
@@ -156,6 +158,32 @@ struct Structure {
       throw InputError("structure '" + name + "': node set '" + set_name + "' holds no target to move");
     for (int q : nodes) motion_of_node_[static_cast<std::size_t>(q)] = static_cast<int>(set_motions_.size());
     set_motions_.push_back(std::move(motion));
+  }
+
+  // The anchors among the nodes of set `set_name` become kinematic: at time t each is exactly at
+  // motion(X₀, t), X₀ its present position. InputError when the set does not exist or holds no anchor.
+  void move_anchors(const std::string& set_name, Motion motion) {
+    const std::vector<int>& nodes = set(set_name);
+    std::vector<char> anchored(X.size(), 0);
+    for (int a : anchors) anchored[static_cast<std::size_t>(a)] = 1;
+    bool any = false;
+    for (int q : nodes)
+      if (anchored[static_cast<std::size_t>(q)]) {
+        kinematic_.push_back({q, X[static_cast<std::size_t>(q)]});
+        any = true;
+      }
+    if (!any)
+      throw InputError("structure '" + name + "': node set '" + set_name + "' holds no anchor to move");
+    kinematic_motions_.push_back(std::move(motion));
+    kinematic_motion_of_.resize(kinematic_.size(), static_cast<int>(kinematic_motions_.size()) - 1);
+  }
+  // The kinematic anchors at time t: node index and position.
+  std::vector<std::pair<int, Vec<D>>> kinematic_positions(double t) const {
+    std::vector<std::pair<int, Vec<D>>> v;
+    for (std::size_t i = 0; i < kinematic_.size(); ++i)
+      v.push_back({kinematic_[i].first, kinematic_motions_[static_cast<std::size_t>(kinematic_motion_of_[i])](
+                                            kinematic_[i].second, t)});
+    return v;
   }
 
   // The net force Σ F_q the nodes `nodes` (all when null) put on the fluid in Y at time t (anchors
@@ -376,7 +404,10 @@ struct Structure {
 
  private:
   std::vector<Motion> set_motions_;
-  std::vector<int> motion_of_node_;  // per node, the index of its set's motion, −1 none
+  std::vector<std::pair<int, Vec<D>>> kinematic_;  // kinematic anchors: node, X₀
+  std::vector<Motion> kinematic_motions_;
+  std::vector<int> kinematic_motion_of_;  // per kinematic anchor, its motion
+  std::vector<int> motion_of_node_;       // per node, the index of its set's motion, −1 none
 };
 
 // A closed ellipse of n nodes (2D), equally spaced in the angle, with zero-rest-length springs between

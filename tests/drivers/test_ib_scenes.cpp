@@ -14,6 +14,7 @@
 #include "RunOutputs.h"
 #include "StabilityRuns.h"
 #include "TempDir.h"
+#include "ib/StructureFile.h"
 
 namespace {
 using namespace valveflow::driver::testing;
@@ -722,5 +723,54 @@ TEST(IBScenes, NodeSetKeysNameAMissingSetOrAMissingMotion) {
               2)
         << c.set << ": " << err;
     EXPECT_NE(err.find(c.expect), std::string::npos) << c.set << ": " << err;
+  }
+}
+
+TEST(IBScenes, AKinematicNodeIsExactlyWhereItsMotionSaysAndDragsItsFiber) {
+  // A fiber across the periodic square at rest, its end node prescribed (structure.kinematic_set =
+  // "end"): at t it is exactly at (0.7, 0.5 + 0.05 sin 2πt/0.1) and its springs pull the rest of the
+  // fiber (and the fluid) after it; a restart continues bit for bit.
+  TempDir dir;
+  const auto scene = dir / "kinematic.toml";
+  std::ofstream(scene) << periodic_unit_square_2d(32) << R"toml([time]
+end = 0.025
+dt = 0.0005
+[fluid]
+rho = 1.0
+mu = 0.1
+[flow]
+u = ["0", "0"]
+[structure]
+kind = "fiber"
+name = "fiber"
+start = [0.3, 0.5]
+end = [0.7, 0.5]
+stretch_stiffness = 10.0
+kinematic_set = "end"
+kinematic_motion = ["x", "y + 0.05*sin(2*pi*t/0.1)"]
+[output]
+checkpoint_interval = 25
+)toml";
+  ASSERT_EQ(run_quiet(valveflow_exe + " run " + scene.string() + " --out " + (dir / "a").string()), 0);
+  const auto s = valveflow::ib::read_structure_file<2>(dir / "a" / "structures" / "fiber.h5");
+  EXPECT_EQ(s.X.back()[0], 0.7);
+  EXPECT_NEAR(s.X.back()[1], 0.5 + 0.05 * std::sin(2 * M_PI * 0.025 / 0.1), 1e-15);
+  EXPECT_GT(s.X[s.size() - 2][1], 0.5 + 1e-4);  // its neighbour is pulled up after it
+  const std::string a = slurp(dir / "a" / "summary.json");
+  EXPECT_GT(json_number(a, "fiber_centroid_y"), 0.5);
+  const std::string b_cmd = valveflow_exe + " run " + scene.string() + " --out " + (dir / "b").string() +
+                            " --restart " + (dir / "a" / "checkpoints" / "chk_00000025.h5").string();
+  ASSERT_EQ(run_quiet(b_cmd), 0);
+  EXPECT_EQ(json_string(slurp(dir / "b" / "summary.json"), "state_digest"), json_string(a, "state_digest"));
+  // Bad input: a set without a motion, a motion without a set.
+  for (const auto& [set, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"'structure.kinematic_motion=[]'",
+            "key 'structure.kinematic_set' needs structure.kinematic_motion"},
+           {"structure.kinematic_set=",
+            "key 'structure.kinematic_motion' applies only with structure.kinematic_set"}}) {
+    std::string err;
+    EXPECT_EQ(run_err(valveflow_exe + " check " + scene.string() + " --set " + set, dir / "e", err), 2)
+        << err;
+    EXPECT_NE(err.find(expect), std::string::npos) << err;
   }
 }
