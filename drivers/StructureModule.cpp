@@ -257,40 +257,35 @@ Structure<D> build(const Keys& k, double finest_dx) {
       throw InputError(fmt::format("{}: key '{}': {}", k.where(leaf), k(leaf), e.what()));
     }
   };
-  if (!k.str("anchor_set").empty()) {
+  // Anchors the nodes of the set a key names (a target of the kind cannot also be one).
+  const auto anchor_nodes = [&](const char* leaf, const char* as) {
     std::set<int> targeted;
     for (const auto& g : s.targets) targeted.insert(g.node);
-    for (int q : set_of("anchor_set")) {
+    for (int q : set_of(leaf)) {
       if (targeted.count(q))
         throw InputError(
-            fmt::format("{}: key '{}': node {} of set '{}' is a target of the kind; it cannot "
-                        "also be an anchor",
-                        k.where("anchor_set"), k("anchor_set"), q, k.str("anchor_set")));
+            fmt::format("{}: key '{}': node {} of set '{}' is a target of the kind; it cannot also {}",
+                        k.where(leaf), k(leaf), q, k.str(leaf), as));
       if (std::find(s.anchors.begin(), s.anchors.end(), q) == s.anchors.end()) s.anchors.push_back(q);
     }
-  }
+  };
+  // The motion of a formulas key: X(X₀, t), one formula per axis.
+  const auto motion_of = [&](const char* leaf) {
+    const auto m = std::make_shared<VectorExpression<D>>(vector_expression<D>(k.scene, k(leaf)));
+    return [m](const Vec<D>& X0, double t) {
+      Vec<D> x{};
+      for (int d = 0; d < D; ++d) x[d] = (*m)(X0, d, t);
+      return x;
+    };
+  };
+  if (!k.str("anchor_set").empty()) anchor_nodes("anchor_set", "be an anchor");
   // Kinematic nodes are anchors that move (before the targets, which leave anchors out).
   if (const std::string& ks = k.str("kinematic_set"); !ks.empty()) {
     if (k.scene.get_strings(k("kinematic_motion")).empty())
       throw InputError(fmt::format("{}: key '{}' needs {} (where its nodes are at time t)",
                                    k.where("kinematic_set"), k("kinematic_set"), k("kinematic_motion")));
-    std::set<int> targeted;
-    for (const auto& g : s.targets) targeted.insert(g.node);
-    for (int q : set_of("kinematic_set")) {
-      if (targeted.count(q))
-        throw InputError(
-            fmt::format("{}: key '{}': node {} of set '{}' is a target of the kind; it cannot also "
-                        "be prescribed",
-                        k.where("kinematic_set"), k("kinematic_set"), q, ks));
-      if (std::find(s.anchors.begin(), s.anchors.end(), q) == s.anchors.end()) s.anchors.push_back(q);
-    }
-    const auto motion =
-        std::make_shared<VectorExpression<D>>(vector_expression<D>(k.scene, k("kinematic_motion")));
-    s.move_anchors(ks, [motion](const Vec<D>& X0, double t) {
-      Vec<D> x{};
-      for (int d = 0; d < D; ++d) x[d] = (*motion)(X0, d, t);
-      return x;
-    });
+    anchor_nodes("kinematic_set", "be prescribed");
+    s.move_anchors(ks, motion_of("kinematic_motion"));
   } else if (!k.scene.get_strings(k("kinematic_motion")).empty()) {
     throw InputError(fmt::format("{}: key '{}' applies only with {}", k.where("kinematic_motion"),
                                  k("kinematic_motion"), k("kinematic_set")));
@@ -310,13 +305,7 @@ Structure<D> build(const Keys& k, double finest_dx) {
     if (s.targets.empty())
       throw InputError(k.where("target_motion") +
                        ": the structure has no targets to move (set structure.target_stiffness)");
-    const auto motion =
-        std::make_shared<VectorExpression<D>>(vector_expression<D>(k.scene, k("target_motion")));
-    const auto f = [motion](const Vec<D>& X0, double t) {
-      Vec<D> x{};
-      for (int d = 0; d < D; ++d) x[d] = (*motion)(X0, d, t);
-      return x;
-    };
+    const auto f = motion_of("target_motion");
     if (k.str("target_motion_set").empty()) {
       s.target_motion = f;
     } else {
