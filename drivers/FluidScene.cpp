@@ -72,8 +72,9 @@ FluidSetup<D> make_fluid_setup(const Scene& scene, RunContext& ctx) {
   s.finest_dx = gf.dx(0);
   for (int d = 1; d < D; ++d) s.finest_dx = std::min(s.finest_dx, gf.dx(d));
   s.tag_vorticity = scene.get_double("amr.tag_vorticity");
+  s.tag_vorticity_levels = scene.get_doubles("amr.tag_vorticity_levels");
   const bool structure = !scene.get_string("structure.kind").empty();
-  if (params.max_levels > 1 && params.fixed_boxes.empty() && !(s.tag_vorticity > 0) && !structure)
+  if (params.max_levels > 1 && params.fixed_boxes.empty() && !s.tags_vorticity() && !structure)
     throw InputError(scene.where("amr.levels") +
                      ": a fluid scene on more than one level needs amr.refine_boxes, amr.tag_vorticity > 0 "
                      "or a structure");
@@ -86,11 +87,13 @@ std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy(
     const std::function<double(const std::array<double, D>&, int)>& u0) {
   auto ins = std::make_unique<INSHierarchyIntegrator<D>>(*s.h, props, options, std::move(bc));
   ins->initialize(u0);
-  if (s.tag_vorticity > 0) {
-    const double w = s.tag_vorticity;
+  if (s.tags_vorticity()) {
     INSHierarchyIntegrator<D>* p = ins.get();
-    ins->set_tagger([p, w](int l, const FieldSet<D>& f, std::vector<IntVect<D>>& tags) {
-      tag_vorticity(f(p->velocity_field(), l), p->hierarchy().level(l).geom, w, tags);
+    std::vector<double> w_of;  // per level that refines
+    for (int l = 0; l + 1 < s.h->max_levels(); ++l) w_of.push_back(s.vorticity_threshold(l));
+    ins->set_tagger([p, w_of](int l, const FieldSet<D>& f, std::vector<IntVect<D>>& tags) {
+      if (const double w = l < static_cast<int>(w_of.size()) ? w_of[static_cast<std::size_t>(l)] : 0.0; w > 0)
+        tag_vorticity(f(p->velocity_field(), l), p->hierarchy().level(l).geom, w, tags);
     });
   }  // the levels are made by advance_fluid (from scratch, or from a checkpoint)
   return ins;
@@ -98,10 +101,31 @@ std::unique_ptr<INSHierarchyIntegrator<D>> make_fluid_hierarchy(
 
 void validate_fluid_levels(const Scene& scene) {
   const std::int64_t levels = scene.get_int("amr.levels");
+  if (levels <= 1 && !scene.get_doubles("amr.tag_vorticity_levels").empty())
+    throw InputError(fmt::format("{}: amr.tag_vorticity_levels applies only with amr.levels > 1",
+                                 scene.where("amr.tag_vorticity_levels")));
   if (levels <= 1) return;
   // Tags of the scene: vorticity, or an immersed structure (a fluid scene's structure.kind).
   const bool structure = scene.kind() == "fluid" && !scene.get_string("structure.kind").empty();
-  const bool tags = scene.get_double("amr.tag_vorticity") > 0 || structure;
+  const auto& per_level = scene.get_doubles("amr.tag_vorticity_levels");
+  if (!per_level.empty()) {
+    if (per_level.size() + 1 > static_cast<std::size_t>(std::max<std::int64_t>(levels, 1)))
+      throw InputError(
+          fmt::format("{}: amr.tag_vorticity_levels has {} numbers; amr.levels = {} has {} level(s) "
+                      "that refine (one number each, at most)",
+                      scene.where("amr.tag_vorticity_levels"), per_level.size(), levels, levels - 1));
+    for (double w : per_level)
+      if (!(w >= 0))
+        throw InputError(fmt::format("{}: amr.tag_vorticity_levels holds {}; each must be ≥ 0",
+                                     scene.where("amr.tag_vorticity_levels"), w));
+    if (scene.get_double("amr.tag_vorticity") > 0)
+      throw InputError(fmt::format("{}: give amr.tag_vorticity or amr.tag_vorticity_levels, not both ({})",
+                                   scene.where("amr.tag_vorticity_levels"),
+                                   scene.where("amr.tag_vorticity")));
+  }
+  bool any_level = false;
+  for (double w : per_level) any_level = any_level || w > 0;
+  const bool tags = scene.get_double("amr.tag_vorticity") > 0 || any_level || structure;
   if (tags) return;
   int finest = 0;
   for (const RefineRegion& r : scene.refine_regions()) finest = std::max(finest, r.level);

@@ -25,8 +25,21 @@ template <int D>
 struct FluidSetup {
   amr::Geometry<D> geom;
   std::unique_ptr<amr::Hierarchy<D>> h;
-  double finest_dx = 0;      // smallest spacing of the finest level
-  double tag_vorticity = 0;  // amr.tag_vorticity: refine where |ω| exceeds it (0: no tags)
+  double finest_dx = 0;                      // smallest spacing of the finest level
+  double tag_vorticity = 0;                  // amr.tag_vorticity: refine where |ω| exceeds it (0: no tags)
+  std::vector<double> tag_vorticity_levels;  // amr.tag_vorticity_levels: per level (empty: tag_vorticity)
+  // The threshold of level l (0: no vorticity tags there).
+  double vorticity_threshold(int l) const {
+    if (tag_vorticity_levels.empty()) return tag_vorticity;
+    return tag_vorticity_levels[std::min<std::size_t>(static_cast<std::size_t>(l),
+                                                      tag_vorticity_levels.size() - 1)];
+  }
+  bool tags_vorticity() const {
+    if (tag_vorticity_levels.empty()) return tag_vorticity > 0;
+    for (double w : tag_vorticity_levels)
+      if (w > 0) return true;
+    return false;
+  }
 };
 
 // The empty hierarchy of a fluid scene: one level, or (amr.levels > 1) levels from amr.refine_boxes or

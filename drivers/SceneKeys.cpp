@@ -179,6 +179,11 @@ std::vector<KeyDecl> common_keys() {
                  "refine the cells where |vorticity| exceeds this (0: none), at the start and every "
                  "amr.regrid_interval steps")
           .in(Range::at_least(0)),
+      doubles_key(
+          "amr.tag_vorticity_levels", {}, "1/s",
+          "per level l = 0, 1, … the |vorticity| above which its cells are refined into level l + 1 (at "
+          "most amr.levels − 1 numbers; 0: no vorticity tags on that level; a level past the list takes "
+          "the list's last); empty: amr.tag_vorticity on every level"),
       doubles_key("amr.refine_boxes", {}, "cm",
                   "fixed refined regions, flat: per region `level, lo..., hi...` (1 + 2*dim numbers)"),
 

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "RunOutputs.h"
 #include "StabilityRuns.h"
@@ -33,6 +35,13 @@ Result run_scene(const std::filesystem::path& out, const std::string& sets) {
   r.L2 = json_error(j, "u", "L2");
   r.cells = json_number(j, "cells");
   return r;
+}
+
+// The summary of a run of the unit-box scene with `sets` into out (expecting success).
+std::string slurp_summary(const std::filesystem::path& out, const std::string& sets) {
+  EXPECT_EQ(run_quiet(valveflow_exe + " run " + scene_file + unit_box + sets + " --out " + out.string()), 0)
+      << sets;
+  return slurp(out / "summary.json");
 }
 
 int run_logged(const std::string& cmd, const std::filesystem::path& log) {
@@ -108,4 +117,30 @@ TEST(AdvectedVortexScene, CflViolationOnAHierarchyStopsOrReduces) {
   ASSERT_FALSE(dt.empty());
   EXPECT_LT(dt.front(), 0.5 / 64 / 1.5);
   EXPECT_GT(dt.front(), 0.4 / 64 / 2.2);
+}
+
+TEST(AdvectedVortexScene, VorticityThresholdsPerLevel) {
+  // Three levels following the vortex (grid.n = 16): one threshold for both refining levels is
+  // amr.tag_vorticity; a list [1, 1] is the same run to the bit; [1, 1e9] keeps the third level empty
+  // (two levels, fewer cells). Too many numbers, a negative one, or both keys are refused.
+  TempDir dir;
+  const std::string base = " --set grid.n=16 --set amr.levels=3 --set amr.regrid_interval=4";
+  const std::string one = slurp_summary(dir / "one", base + " --set amr.tag_vorticity=1");
+  const std::string same = slurp_summary(dir / "same", base + " --set 'amr.tag_vorticity_levels=[1, 1]'");
+  const std::string two = slurp_summary(dir / "two", base + " --set 'amr.tag_vorticity_levels=[1, 1e9]'");
+  EXPECT_EQ(json_string(same, "state_digest"), json_string(one, "state_digest"));
+  EXPECT_EQ(json_number(one, "levels"), 3);
+  EXPECT_EQ(json_number(two, "levels"), 2);
+  EXPECT_LT(json_number(two, "cells"), json_number(one, "cells"));
+  for (const auto& [set, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"'amr.tag_vorticity_levels=[1, 1, 1]'", "amr.tag_vorticity_levels has 3 numbers"},
+           {"'amr.tag_vorticity_levels=[1, -1]'", "each must be ≥ 0"},
+           {"'amr.tag_vorticity_levels=[1]' --set amr.tag_vorticity=1", "not both"}}) {
+    std::string err;
+    EXPECT_EQ(
+        run_err(valveflow_exe + " check " + scene_file + unit_box + base + " --set " + set, dir / "e", err),
+        2)
+        << err;
+    EXPECT_NE(err.find(expect), std::string::npos) << set << ": " << err;
+  }
 }
