@@ -600,6 +600,32 @@ void validate_structure(const Scene& scene) {
   }
 }
 
+std::vector<std::filesystem::path> write_scene_structures(const Scene& scene,
+                                                          const std::filesystem::path& dir) {
+  if (!has_structure(scene))
+    throw InputError(fmt::format("{}: the scene has no structure to write (structure.kind is empty)",
+                                 scene.where("structure.kind")));
+  std::filesystem::create_directories(dir);
+  std::vector<std::filesystem::path> files;
+  for (int i = 0; i < scene.instances("structure"); ++i) {
+    const Keys k{scene, i};
+    const auto write = [&](auto dim) {
+      constexpr int D = decltype(dim)::value;
+      const Structure<D> s = build<D>(k, finest_spacing(scene));
+      const auto base = dir / s.name;
+      write_structure_file(std::filesystem::path(base.string() + ".h5"), s);
+      write_ibamr_structure<D>(base, s);
+      for (const char* ext : {".h5", ".vertex", ".spring", ".beam", ".target", ".anchor"})
+        if (std::filesystem::exists(base.string() + ext)) files.push_back(base.string() + ext);
+    };
+    if (scene.dim() == 2)
+      write(std::integral_constant<int, 2>{});
+    else
+      write(std::integral_constant<int, 3>{});
+  }
+  return files;
+}
+
 template <int D>
 FluidExtras attach_structure(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins,
                              double finest_dx) {

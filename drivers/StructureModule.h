@@ -8,6 +8,7 @@
 // picture and viz/NAME.xmf, their time series.
 #pragma once
 
+#include <filesystem>
 #include <vector>
 
 #include "drivers/FluidScene.h"
@@ -24,6 +25,12 @@ void validate_structure(const Scene& scene);
 bool has_structure(const Scene& scene);
 
 // Attaches the structure to ins (before its levels are made) and returns what it adds to the loop.
+// Builds every structure of the scene as a run would and writes it as DIR/NAME.h5 (valveflow's format,
+// node sets included) and DIR/NAME.vertex, .spring, … (IBAMR's, families in comments); returns the
+// files written. InputError when the scene has no structure or one does not fit IBAMR's format.
+std::vector<std::filesystem::path> write_scene_structures(const Scene& scene,
+                                                          const std::filesystem::path& dir);
+
 template <int D>
 FluidExtras attach_structure(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins,
                              double finest_dx);

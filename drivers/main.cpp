@@ -1,5 +1,6 @@
 // valveflow: the command-line entry point (docs/cli.md).
 //   valveflow info | keys | check SCENE.toml [--set k=v]... | run SCENE.toml [--set k=v]... [--out DIR]
+//   valveflow structures SCENE.toml [--set k=v]... --out DIR
 //                                                                [--restart CHECKPOINT] [--force]
 //             | study SCENE.toml --vary k=v1,v2... [--vary ...] [--set k=v]... [--out DIR] [--jobs N]
 //                                                                [--ranks R]
@@ -18,6 +19,7 @@
 #include "drivers/Info.h"
 #include "drivers/Run.h"
 #include "drivers/Scene.h"
+#include "drivers/StructureModule.h"
 #include "drivers/Study.h"
 #include "fluid/Hypre.h"
 
@@ -65,6 +67,13 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "parse and validate a scene; print it with defaults filled");
   check->add_option("scene", scene_file, "scene file (TOML)")->required();
   add_set_option(check, sets);
+  auto* structures = app.add_subcommand(
+      "structures",
+      "build a scene's structures and write them (valveflow's .h5 and IBAMR's files) into --out");
+  structures->add_option("scene", scene_file, "scene file (TOML)")->required();
+  add_set_option(structures, sets);
+  std::string structures_dir;
+  structures->add_option("--out", structures_dir, "directory for NAME.h5, NAME.vertex, …")->required();
   auto* run = app.add_subcommand("run", "run a scene");
   run->add_option("scene", scene_file, "scene file (TOML)")->required();
   add_set_option(run, sets);
@@ -118,6 +127,12 @@ int main(int argc, char** argv) {
     const vd::Scene scene = vd::Scene::load(scene_file, sets);
     if (check->parsed()) {
       if (root) std::fputs(scene.to_toml().c_str(), stdout);
+      return 0;
+    }
+    if (structures->parsed()) {
+      if (root)
+        for (const auto& f : vd::write_scene_structures(scene, structures_dir))
+          std::fprintf(stderr, "valveflow: wrote %s\n", f.c_str());
       return 0;
     }
     vd::RunOptions options;

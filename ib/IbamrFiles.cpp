@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -23,6 +24,7 @@ namespace {
 struct Lines {
   fs::path file;
   std::vector<std::pair<int, std::vector<std::string>>> rows;  // line number, fields
+  std::vector<std::string> families;  // per row, NAME of a "# family=NAME" comment, or ""
 
   [[noreturn]] void fail(int line, const std::string& what) const {
     throw InputError(fmt::format("{}:{}: {}", file.string(), line, what));
@@ -32,15 +34,26 @@ struct Lines {
 Lines read_lines(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("{}: cannot read the structure file", file.string()));
-  Lines out{file, {}};
+  Lines out{file, {}, {}};
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
     const auto cut = line.find_first_of("!#%");
-    if (cut != std::string::npos) line.erase(cut);
+    std::string family;
+    if (cut != std::string::npos) {
+      const auto at = line.find("family=", cut);
+      if (at != std::string::npos) {
+        std::istringstream c(line.substr(at + 7));
+        c >> family;
+      }
+      line.erase(cut);
+    }
     std::istringstream s(line);
     std::vector<std::string> f;
     for (std::string w; s >> w;) f.push_back(w);
-    if (!f.empty()) out.rows.emplace_back(n, std::move(f));
+    if (!f.empty()) {
+      out.rows.emplace_back(n, std::move(f));
+      out.families.push_back(family);
+    }
   }
   return out;
 }
@@ -133,6 +146,8 @@ Structure<D> read_ibamr_structure(const fs::path& base, const std::string& name)
       }
       if (!seen.insert(std::minmax(sp.a, sp.b)).second)
         L.fail(line, fmt::format("the spring between nodes {} and {} is listed twice", sp.a, sp.b));
+      if (!L.families[static_cast<std::size_t>(k)].empty())
+        sp.family = s.family(L.families[static_cast<std::size_t>(k)]);
       s.springs.push_back(sp);
     }
   }
@@ -158,7 +173,20 @@ Structure<D> read_ibamr_structure(const fs::path& base, const std::string& name)
       if (f.size() == 4 + D)
         for (int d = 0; d < D; ++d) b.C[d] = number(L, line, f[4 + d], "curvature");
       if (!mids.insert(b.mid).second) L.fail(line, fmt::format("node {} is the middle of two beams", b.mid));
+      if (!L.families[static_cast<std::size_t>(k)].empty())
+        b.family = s.family(L.families[static_cast<std::size_t>(k)]);
       s.beams.push_back(b);
+    }
+  }
+  // Families named in the files' comments: the default "fibers" goes when nothing is left in it.
+  if (s.families.size() > 1) {
+    bool used = false;
+    for (const Spring& sp : s.springs) used = used || sp.family == 0;
+    for (const Beam<D>& b : s.beams) used = used || b.family == 0;
+    if (!used) {
+      s.families.erase(s.families.begin());
+      for (Spring& sp : s.springs) --sp.family;
+      for (Beam<D>& b : s.beams) --b.family;
     }
   }
   std::set<int> pinned;
@@ -213,6 +241,87 @@ void check_inside(const Structure<D>& s, const amr::Geometry<D>& g) {
     }
 }
 
+template <int D>
+void write_ibamr_structure(const fs::path& base, const Structure<D>& s) {
+  const auto fail = [&](const std::string& why) {
+    throw InputError(fmt::format("structure '{}' cannot be written as IBAMR's files {}.*: {}", s.name,
+                                 base.string(), why));
+  };
+  // Springs between the same two nodes become one (IBAMR's files and our reader list a pair once):
+  // with the same law, rest length and parameters, a tension linear in k (laws 0, 1, 2) adds.
+  std::vector<Spring> springs;
+  std::map<std::pair<int, int>, std::size_t> pair_of;
+  for (const Spring& sp : s.springs) {
+    const auto key = std::minmax(sp.a, sp.b);
+    const auto it = pair_of.find(key);
+    if (it == pair_of.end()) {
+      pair_of[key] = springs.size();
+      springs.push_back(sp);
+      continue;
+    }
+    Spring& o = springs[it->second];
+    if (o.law != sp.law || o.rest != sp.rest || o.p != sp.p || sp.law > 2)
+      fail(fmt::format("two springs join nodes {} and {} with other laws or rest lengths", sp.a, sp.b));
+    o.k += sp.k;
+  }
+  std::set<int> mids;
+  for (const Beam<D>& b : s.beams)
+    if (!mids.insert(b.mid).second) fail(fmt::format("node {} is the middle of two beams", b.mid));
+  for (const Target<D>& t : s.targets)
+    if (t.X0 != s.X[static_cast<std::size_t>(t.node)])
+      fail(
+          fmt::format("target {} is not at its node's position (IBAMR's targets are at the vertices); "
+                      "write valveflow's structure file instead",
+                      t.node));
+  const auto open = [&](const char* ext) {
+    std::ofstream f(base.string() + ext);
+    if (!f) throw InputError(fmt::format("{}{}: cannot write", base.string(), ext));
+    f.precision(17);
+    return f;
+  };
+  {
+    auto f = open(".vertex");
+    f << s.X.size() << "\n";
+    for (const auto& x : s.X) {
+      for (int d = 0; d < D; ++d) f << (d ? " " : "") << x[d];
+      f << "\n";
+    }
+  }
+  if (!springs.empty()) {
+    auto f = open(".spring");
+    f << springs.size() << "\n";
+    for (const Spring& sp : springs) {
+      f << sp.a << " " << sp.b << " " << sp.k << " " << sp.rest;
+      if (sp.law != 0) {
+        f << " " << sp.law;
+        for (int j = 0; j < spring_law(sp.law).params; ++j) f << " " << sp.p[static_cast<std::size_t>(j)];
+      }
+      f << " # family=" << s.families[static_cast<std::size_t>(sp.family)] << "\n";
+    }
+  }
+  if (!s.beams.empty()) {
+    auto f = open(".beam");
+    f << s.beams.size() << "\n";
+    for (const Beam<D>& b : s.beams) {
+      f << b.prev << " " << b.mid << " " << b.next << " " << b.k;
+      for (int d = 0; d < D; ++d) f << " " << b.C[d];
+      f << " # family=" << s.families[static_cast<std::size_t>(b.family)] << "\n";
+    }
+  }
+  if (!s.targets.empty()) {
+    auto f = open(".target");
+    f << s.targets.size() << "\n";
+    for (const Target<D>& t : s.targets) f << t.node << " " << t.k << " " << t.damping << "\n";
+  }
+  if (!s.anchors.empty()) {
+    auto f = open(".anchor");
+    f << s.anchors.size() << "\n";
+    for (int a : s.anchors) f << a << "\n";
+  }
+}
+
+template void write_ibamr_structure<2>(const fs::path&, const Structure<2>&);
+template void write_ibamr_structure<3>(const fs::path&, const Structure<3>&);
 template Structure<2> read_ibamr_structure<2>(const fs::path&, const std::string&);
 template Structure<3> read_ibamr_structure<3>(const fs::path&, const std::string&);
 template void check_inside<2>(const Structure<2>&, const amr::Geometry<2>&);

@@ -9,7 +9,9 @@
 //   .target  M, then M lines "node k [damping]": a target point at the node's position in the file,
 //            stiffness k > 0, damping η ≥ 0 (default 0);
 //   .anchor  M, then M lines "node": the node stays where it is and neither spreads nor interpolates.
-// Everything after `!`, `#` or `%` on a line is a comment; blank lines are skipped. Each error is an
+// Everything after `!`, `#` or `%` on a line is a comment (a comment `family=NAME` on a spring or beam
+// line puts it in fiber family NAME: write_ibamr_structure keeps the families so); blank lines are
+// skipped. Each error is an
 // InputError naming the file and the line: a missing or wrong count, a non-number, a missing field, an
 // index out of range, a spring joining a node to itself or listed twice, a non-positive stiffness, a
 // node named twice as a target or anchor, more or fewer lines than the count.
@@ -25,6 +27,14 @@ namespace valveflow::ib {
 
 template <int D>
 Structure<D> read_ibamr_structure(const std::filesystem::path& base, const std::string& name);
+
+// BASE.vertex and, for what the structure has, BASE.spring, .beam, .target, .anchor, with each
+// spring's and beam's family in a `# family=NAME` comment. Springs joining the same nodes are merged
+// (same law, rest length and parameters: their stiffnesses add). InputError when the structure does
+// not fit the format: two such springs that differ, a node in the middle of two beams, a target not
+// at its node (IBAMR's targets are at the vertices). Node sets and kinematic motions are not written.
+template <int D>
+void write_ibamr_structure(const std::filesystem::path& base, const Structure<D>& s);
 
 // InputError naming the structure and node when a node lies outside a non-periodic side of g.
 template <int D>

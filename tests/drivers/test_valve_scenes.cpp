@@ -12,12 +12,14 @@
 
 #include "RunOutputs.h"
 #include "TempDir.h"
+#include "ib/IbamrFiles.h"
 #include "ib/StructureFile.h"
 
 namespace {
 using namespace valveflow::driver::testing;
 namespace fs = std::filesystem;
 constexpr double kMmHg = 1333.224;
+const std::string scenes = VALVEFLOW_SOURCE_DIR "/drivers/scenes/";
 // flap_channel_2d's flap stands at x = 0.5 from y = 0 to 0.4; the tether point is 0.3 upstream of its tip.
 const std::string kTether =
     " --set time.end=0.2 --set 'structure.tether=[0.2, 0.4]' --set structure.tether_stiffness=100";
@@ -243,4 +245,37 @@ TEST(MitralValve3D, TheSceneSettlesFromBeforeZeroAndRestartsBitForBit) {
                       " --restart " + chk.string()),
             0);
   EXPECT_EQ(json_string(slurp(dir / "b" / "summary.json"), "state_digest"), json_string(a, "state_digest"));
+}
+
+TEST(MitralValve3D, TheStructuresCommandWritesBothFormatsOfEveryStructure) {
+  // `valveflow structures` builds the pipe and the valve as a run would and writes each as
+  // valveflow's .h5 (node sets included) and IBAMR's files (families in comments; the chords' links
+  // along the radial fibers merged): both read back to the same forces.
+  TempDir dir;
+  const auto out = dir / "structures";
+  ASSERT_EQ(run_quiet(valveflow_exe + " structures " + scenes + "mitral_valve_3d.toml --out " + out.string()),
+            0);
+  for (const char* f : {"pipe.h5", "pipe.vertex", "pipe.spring", "pipe.target", "pipe.anchor", "valve.h5",
+                        "valve.vertex", "valve.spring", "valve.target", "valve.anchor"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto h5 = valveflow::ib::read_structure_file<3>(out / "valve.h5");
+  const auto ib = valveflow::ib::read_ibamr_structure<3>(out / "valve", "valve");
+  EXPECT_EQ(h5.set("chordae_tips").size(), 14u);
+  EXPECT_EQ(ib.families, h5.families);
+  EXPECT_EQ(ib.size(), h5.size());
+  EXPECT_LT(ib.springs.size(), h5.springs.size());  // the merged pairs
+  const auto Fh = h5.forces(h5.X, 0.0), Fi = ib.forces(ib.X, 0.0);
+  double worst = 0, scale = 0;
+  for (int q = 0; q < h5.size(); ++q)
+    for (int d = 0; d < 3; ++d) {
+      worst = std::max(worst, std::abs(Fi[q][d] - Fh[q][d]));
+      scale = std::max(scale, std::abs(Fh[q][d]));
+    }
+  EXPECT_LE(worst, 1e-9 * std::max(scale, 1.0));
+  std::string err;
+  EXPECT_EQ(
+      run_err(valveflow_exe + " structures " + scenes + "taylor_green_2d.toml --out " + (dir / "x").string(),
+              dir / "e", err),
+      2);
+  EXPECT_NE(err.find("the scene has no structure to write"), std::string::npos) << err;
 }

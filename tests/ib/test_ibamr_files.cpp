@@ -122,3 +122,41 @@ TEST(IbamrFiles, BadInputNamesTheFileAndLine) {
     EXPECT_NE(std::string(e.what()).find("missing.vertex: cannot read"), std::string::npos) << e.what();
   }
 }
+
+TEST(IbamrFiles, AWrittenStructureReadsBackWithItsFamiliesAndForces) {
+  // Every kind a structure file can hold but node sets: springs of two families and three laws,
+  // beams (one curved), a damped target, an anchor; and two springs joining the same nodes (the
+  // mitral valve's chords run along its radial fibers), merged into one of the summed stiffness.
+  valveflow::driver::testing::TempDir dir;
+  Structure<3> s;
+  s.name = "net";
+  for (int q = 0; q < 6; ++q) s.X.push_back({0.1 * q, 0.2 + 0.01 * q * q, 0.3 - 0.02 * q});
+  const int chord = s.family("chordae");
+  s.springs.push_back({0, 1, 2.0, 0.1});
+  s.springs.push_back({1, 2, 3.0, 0.1, 1, {4.0}, chord, 0.1});
+  s.springs.push_back({2, 3, 5.0, 0.05, 2, {}, chord, 0.05});
+  s.springs.push_back({3, 2, 1.5, 0.05, 2, {}, chord, 0.05});  // the same pair, the same cable
+  s.beams.push_back({1, 2, 3, 0.5, {0.01, 0.0, -0.02}, chord});
+  s.beams.push_back({3, 4, 5, 0.25, {}, 0});
+  s.targets.push_back({4, 7.0, 0.25, s.X[4]});
+  s.anchors.push_back(0);
+  ASSERT_NO_THROW(s.check());
+  write_ibamr_structure<3>(dir.path() / "net", s);
+  const Structure<3> r = read_ibamr_structure<3>(dir.path() / "net", "net");
+  EXPECT_EQ(r.families, s.families);
+  ASSERT_EQ(r.springs.size(), 3u);
+  EXPECT_EQ(r.springs[2].k, 6.5);
+  EXPECT_EQ(r.springs[2].family, chord);
+  EXPECT_EQ(r.beams[0].family, chord);
+  EXPECT_EQ(r.anchors, s.anchors);
+  const auto Fs = s.forces(s.X, 0.0), Fr = r.forces(r.X, 0.0);
+  for (int q = 0; q < s.size(); ++q)
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(Fr[q][d], Fs[q][d], 1e-12 * (1 + std::abs(Fs[q][d]))) << q;
+  // What the format cannot hold is refused, naming the structure.
+  Structure<3> bad = s;
+  bad.springs.push_back({1, 0, 1.0, 0.2});  // the pair (0, 1) again, another rest length
+  EXPECT_THROW(write_ibamr_structure<3>(dir.path() / "bad", bad), InputError);
+  Structure<3> moved = s;
+  moved.X[4][0] += 0.01;  // the target no longer at its node
+  EXPECT_THROW(write_ibamr_structure<3>(dir.path() / "moved", moved), InputError);
+}
