@@ -125,6 +125,17 @@ void validate_fluid_levels(const Scene& scene) {
   }
   bool any_level = false;
   for (double w : per_level) any_level = any_level || w > 0;
+  if (!per_level.empty() && per_level[0] == 0 && !structure) {
+    // Level 1 must come from somewhere for the thresholds above it to apply.
+    bool boxes_for_1 = false;
+    for (const RefineRegion& r : scene.refine_regions()) boxes_for_1 = boxes_for_1 || r.level == 1;
+    if (!boxes_for_1)
+      throw InputError(
+          fmt::format("{}: amr.tag_vorticity_levels starts with 0, so nothing makes level 1 (no "
+                      "structure, no amr.refine_boxes region of level 1) and no level above it "
+                      "is made: give level 0 a threshold",
+                      scene.where("amr.tag_vorticity_levels")));
+  }
   const bool tags = scene.get_double("amr.tag_vorticity") > 0 || any_level || structure;
   if (tags) return;
   int finest = 0;

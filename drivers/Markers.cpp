@@ -78,7 +78,7 @@ class Markers : public fluid::StepObserver<D>, public fluid::CheckpointParticipa
       for (int d = 0; d < D; ++d) X_[q][d] += 0.5 * dt * (U0_[q * D + d] + U1[q * D + d]);
       X_[q] = wrapped(X_[q], false);
       for (int d = 0; d < D; ++d)
-        if (X_[q][d] < lo_[d] || X_[q][d] > hi_[d]) inside_[q] = 0;
+        if (!periodic_[d] && (X_[q][d] < lo_[d] || X_[q][d] > hi_[d])) inside_[q] = 0;
       if (!inside_[q]) X_[q] = wrapped(X_[q], true);  // it stops where it left
     }
     return fluid::StepVerdict::go();
@@ -110,7 +110,10 @@ class Markers : public fluid::StepObserver<D>, public fluid::CheckpointParticipa
   }
   void digest(amr::Digest& d) const override {
     std::vector<double> x;
-    for (const auto& p : X_) x.insert(x.end(), p.begin(), p.end());
+    for (std::size_t q = 0; q < X_.size(); ++q) {
+      x.insert(x.end(), X_[q].begin(), X_[q].end());
+      x.push_back(inside_[q]);
+    }
     d.add(x);
   }
 
@@ -205,10 +208,10 @@ void validate_markers(const Scene& scene) {
 
 template <int D>
 FluidExtras passive_markers(const Scene& scene, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins,
-                            double finest_dx) {
+                            double) {
   FluidExtras e;
   if (!has_markers(scene)) return e;
-  const Lattice L = lattice(scene, finest_dx);
+  const Lattice L = lattice(scene, finest_spacing_of(scene));  // the lattice validate_markers counted
   std::vector<std::array<double, D>> X;
   std::array<int, D> i{};
   const int total = static_cast<int>(L.count());

@@ -301,6 +301,11 @@ class IBMethod : public fluid::ForceSource<D>,
   const std::vector<Vec<D>>& positions() const { return s_.X; }
 
   fluid::StepVerdict before_step(fluid::INSHierarchyIntegrator<D>& ins, double t, double dt) override {
+    // Kinematic anchors are where their motion says at t (before the first step too: motion(X₀, t₀)
+    // need not be X₀); afterwards this sets what the last step set.
+    const auto kinematic = s_.kinematic_positions(t);
+    for (const auto& [q, x] : kinematic) s_.X[static_cast<std::size_t>(q)] = x;
+    if (!kinematic.empty()) ++moves_;
     transfer_ = std::make_unique<Transfer<D, K>>(ins.hierarchy());
     if (const std::string bad = outside(ins.hierarchy(), s_.X); !bad.empty())
       return fluid::StepVerdict::halt(fmt_step(t, bad));

@@ -260,6 +260,7 @@ void write_ibamr_structure(const fs::path& base, const Structure<D>& s) {
       continue;
     }
     Spring& o = springs[it->second];
+    // (Of two families, the first's: the mitral chords' links along the radial fibers count as radial.)
     if (o.law != sp.law || o.rest != sp.rest || o.p != sp.p || sp.law > 2)
       fail(fmt::format("two springs join nodes {} and {} with other laws or rest lengths", sp.a, sp.b));
     o.k += sp.k;
@@ -273,6 +274,12 @@ void write_ibamr_structure(const fs::path& base, const Structure<D>& s) {
           fmt::format("target {} is not at its node's position (IBAMR's targets are at the vertices); "
                       "write valveflow's structure file instead",
                       t.node));
+  // Files of an earlier write that this structure has no part for go (a reader takes any that exist).
+  for (const auto& [ext, has] : std::vector<std::pair<const char*, bool>>{{".spring", !springs.empty()},
+                                                                          {".beam", !s.beams.empty()},
+                                                                          {".target", !s.targets.empty()},
+                                                                          {".anchor", !s.anchors.empty()}})
+    if (!has) fs::remove(base.string() + ext);
   const auto open = [&](const char* ext) {
     std::ofstream f(base.string() + ext);
     if (!f) throw InputError(fmt::format("{}{}: cannot write", base.string(), ext));

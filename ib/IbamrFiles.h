@@ -30,7 +30,7 @@ Structure<D> read_ibamr_structure(const std::filesystem::path& base, const std::
 
 // BASE.vertex and, for what the structure has, BASE.spring, .beam, .target, .anchor, with each
 // spring's and beam's family in a `# family=NAME` comment. Springs joining the same nodes are merged
-// (same law, rest length and parameters: their stiffnesses add). InputError when the structure does
+// (same law, rest length and parameters: their stiffnesses add), in the first one's family. InputError when the structure does
 // not fit the format: two such springs that differ, a node in the middle of two beams, a target not
 // at its node (IBAMR's targets are at the vertices). Node sets and kinematic motions are not written.
 template <int D>

@@ -152,8 +152,9 @@ Structure<D> structure_from_record(const StructureRecord& r, const std::string& 
   for (double a : get("anchor")) s.anchors.push_back(whole(a, "anchor"));
   for (const auto& [e, v] : r)
     if (e.compare(0, 4, "set.") == 0) {
-      auto& nodes = s.sets[e.substr(4)];
+      std::vector<int> nodes;
       for (double q : v) nodes.push_back(whole(q, e.c_str()));
+      s.add_to_set(e.substr(4), nodes);  // sorted, each once
     }
   try {
     s.check();

@@ -150,6 +150,13 @@ EquilibriumResult solve_leaflet_equilibrium(const LeafletNet& first, const Equil
   std::vector<double> lc, lr;
   first_lengths(first, lc, lr);
   const std::vector<Link> links = links_of(first, lc, lr);
+  // The pressure acts on inner nodes only (a quad on every side): the net's border must be held.
+  for (int j = 0; j <= n.J; ++j)
+    for (int k = 0; k <= n.K; ++k)
+      if ((j == 0 || j == n.J || k == 0 || k == n.K) && !n.held[static_cast<std::size_t>(n.at(j, k))]) {
+        r.why = fmt::format("node ({}, {}) on the net's border is not held", j, k);
+        return r;
+      }
   std::vector<int> index(n.X.size(), -1);
   int unknowns = 0;
   for (std::size_t i = 0; i < n.X.size(); ++i)

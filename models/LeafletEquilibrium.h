@@ -12,8 +12,8 @@
 // Solved by Newton's method with the analytic Jacobian (Eigen's sparse LU), a backtracking line
 // search on |F|, and continuation in p from a small fraction of it.
 //
-// The held nodes (the attachment, the commissures, the free edge in its planes of symmetry) keep
-// their first positions.
+// The held nodes keep their first positions: the whole border of the net must be held (the
+// attachment, the commissures, the free edge in its planes of symmetry), else the result says so.
 #pragma once
 
 #include <array>

@@ -135,7 +135,8 @@ TEST(AdvectedVortexScene, VorticityThresholdsPerLevel) {
   for (const auto& [set, expect] : std::vector<std::pair<std::string, std::string>>{
            {"'amr.tag_vorticity_levels=[1, 1, 1]'", "amr.tag_vorticity_levels has 3 numbers"},
            {"'amr.tag_vorticity_levels=[1, -1]'", "each must be ≥ 0"},
-           {"'amr.tag_vorticity_levels=[1]' --set amr.tag_vorticity=1", "not both"}}) {
+           {"'amr.tag_vorticity_levels=[1]' --set amr.tag_vorticity=1", "not both"},
+           {"'amr.tag_vorticity_levels=[0, 1]'", "starts with 0, so nothing makes level 1"}}) {
     std::string err;
     EXPECT_EQ(
         run_err(valveflow_exe + " check " + scene_file + unit_box + base + " --set " + set, dir / "e", err),

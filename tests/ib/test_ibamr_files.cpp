@@ -159,4 +159,11 @@ TEST(IbamrFiles, AWrittenStructureReadsBackWithItsFamiliesAndForces) {
   Structure<3> moved = s;
   moved.X[4][0] += 0.01;  // the target no longer at its node
   EXPECT_THROW(write_ibamr_structure<3>(dir.path() / "moved", moved), InputError);
+  // Written again without targets and beams into the same place: the old files go.
+  Structure<3> bare = s;
+  bare.targets.clear();
+  bare.beams.clear();
+  write_ibamr_structure<3>(dir.path() / "net", bare);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "net.target"));
+  EXPECT_TRUE(read_ibamr_structure<3>(dir.path() / "net", "net").targets.empty());
 }

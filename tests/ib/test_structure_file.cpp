@@ -159,6 +159,11 @@ TEST(StructureFile, NodeSetsSurviveAWriteAndAReadAndBadOnesAreRefused) {
   write_structure_file(dir.path() / "bad.h5", bad);
   EXPECT_NE(error_of(dir.path() / "bad.h5").find("node set 'tips' names node 7 of 5"), std::string::npos)
       << error_of(dir.path() / "bad.h5");
+  // A set stored out of order or with a node twice reads back sorted, each node once.
+  Structure<3> loose = every_kind();
+  loose.sets["tips"] = {3, 1, 3};
+  write_structure_file(dir.path() / "loose.h5", loose);
+  EXPECT_EQ(read_structure_file<3>(dir.path() / "loose.h5").set("tips"), (std::vector<int>{1, 3}));
   Structure<3> named = every_kind();
   named.sets["a b"] = {1};
   EXPECT_THROW(named.check(), InputError);
