@@ -11,6 +11,7 @@
 #include "amr/Error.h"
 #include "amr/PointSampler.h"
 #include "amr/VizOutput.h"
+#include "drivers/SceneHierarchy.h"
 #include "drivers/VizSeries.h"
 #include "fluid/StepExtensions.h"
 
@@ -45,14 +46,6 @@ Lattice lattice(const Scene& scene, double finest_dx) {
     L.first.push_back(r[d] + 0.5 * (w - (n - 1) * L.spacing));
   }
   return L;
-}
-
-double finest_spacing_of(const Scene& scene) {
-  const auto& lo = scene.get_doubles("domain.lo");
-  const auto& hi = scene.get_doubles("domain.hi");
-  return (hi[0] - lo[0]) / static_cast<double>(scene.get_int("grid.n")) /
-         std::pow(static_cast<double>(scene.get_int("amr.ratio")),
-                  static_cast<double>(scene.get_int("amr.levels") - 1));
 }
 
 template <int D>
@@ -197,7 +190,7 @@ void validate_markers(const Scene& scene) {
                       "the domain is {} to {})",
                       where, "xyz"[d], r[d], r[D + d], lo[d], hi[d]));
   }
-  const Lattice L = lattice(scene, finest_spacing_of(scene));
+  const Lattice L = lattice(scene, finest_spacing(scene));
   if (L.count() > kMaxMarkers)
     throw InputError(
         fmt::format("{}: {:.3g} markers (spacing {:.4g} in markers.region); at most {:.0g}: "
@@ -211,7 +204,7 @@ FluidExtras passive_markers(const Scene& scene, RunContext& ctx, fluid::INSHiera
                             double) {
   FluidExtras e;
   if (!has_markers(scene)) return e;
-  const Lattice L = lattice(scene, finest_spacing_of(scene));  // the lattice validate_markers counted
+  const Lattice L = lattice(scene, finest_spacing(scene));  // the lattice validate_markers counted
   std::vector<std::array<double, D>> X;
   std::array<int, D> i{};
   const int total = static_cast<int>(L.count());

@@ -89,6 +89,14 @@ amr::HierarchyParams<D> scene_hierarchy_params(const Scene& scene) {
   return p;
 }
 
+double finest_spacing(const Scene& scene) {
+  const double extent = scene.get_doubles("domain.hi")[0] - scene.get_doubles("domain.lo")[0];
+  const double fine = static_cast<double>(scene.get_int("grid.n")) *
+                      std::pow(static_cast<double>(scene.get_int("amr.ratio")),
+                               static_cast<double>(scene.get_int("amr.levels") - 1));
+  return extent / fine;
+}
+
 template amr::Geometry<2> scene_geometry<2>(const Scene&);
 template amr::Geometry<3> scene_geometry<3>(const Scene&);
 template amr::HierarchyParams<2> scene_hierarchy_params<2>(const Scene&);

@@ -395,14 +395,6 @@ void check_reach(const Keys& k, const Structure<D>& s, const amr::Geometry<D>& g
   if (kernel == "piecewise_linear") check_reach<D, PiecewiseLinear>(s, g, refine, kernel);
 }
 
-double finest_spacing(const Scene& scene) {
-  const auto& lo = scene.get_doubles("domain.lo");
-  const auto& hi = scene.get_doubles("domain.hi");
-  return (hi[0] - lo[0]) / static_cast<double>(scene.get_int("grid.n")) /
-         std::pow(static_cast<double>(scene.get_int("amr.ratio")),
-                  static_cast<double>(scene.get_int("amr.levels") - 1));
-}
-
 template <int D, class K>
 FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator<D>& ins, Structure<D> s) {
   const std::string kind = k.str("kind");
@@ -471,10 +463,12 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
       v.push_back(range[static_cast<std::size_t>(f)].first);
       v.push_back(range[static_cast<std::size_t>(f)].second);
     }
+    const std::vector<Vec<D>> F =
+        force_sets.empty() ? std::vector<Vec<D>>{} : ib->structure().forces(X, p->time());
     for (const ForceSet& f : force_sets) {
       Vec<D> force{};
       Vec<3> torque{};
-      ib->structure().net_force(X, p->time(), f.all ? nullptr : &f.nodes, f.c, force, torque);
+      ib->structure().net_force(X, F, f.all ? nullptr : &f.nodes, f.c, force, torque);
       v.insert(v.end(), force.begin(), force.end());
       v.insert(v.end(), torque.begin(), torque.begin() + (D == 2 ? 1 : 3));
     }

@@ -14,6 +14,7 @@
 
 #include "amr/Error.h"
 #include "drivers/Scene.h"
+#include "drivers/SceneHierarchy.h"
 #include "drivers/StudyTable.h"
 #include "drivers/Subprocess.h"
 #include "drivers/Summary.h"
@@ -165,14 +166,6 @@ StudyAxis parse_vary(std::string_view arg) {
     axis.with.push_back(std::move(w));
   }
   return axis;
-}
-
-double finest_spacing(const Scene& scene) {
-  const double extent = scene.get_doubles("domain.hi")[0] - scene.get_doubles("domain.lo")[0];
-  const double fine = static_cast<double>(scene.get_int("grid.n")) *
-                      std::pow(static_cast<double>(scene.get_int("amr.ratio")),
-                               static_cast<double>(scene.get_int("amr.levels") - 1));
-  return extent / fine;
 }
 
 StudyPlan plan_study(const StudyOptions& options) {

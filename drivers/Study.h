@@ -57,8 +57,6 @@ std::vector<std::string> split_values(std::string_view list, std::string_view wh
 // or several such lists joined by ';' outside brackets and quotes, of as many values each, varied
 // together.
 StudyAxis parse_vary(std::string_view arg);
-// domain extent along x / (grid.n * amr.ratio^(amr.levels - 1)): the spacing of the finest level.
-double finest_spacing(const Scene& scene);
 // Validates the options and every run of the study; throws InputError and writes nothing.
 StudyPlan plan_study(const StudyOptions& options);
 // Runs the plan; returns 0 when every run succeeded, 1 otherwise. Progress and the plot notice go to

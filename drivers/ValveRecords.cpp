@@ -245,14 +245,18 @@ FluidExtras valve_records(const Scene& scene, RunContext& ctx, fluid::INSHierarc
   e.values = [base_values = base.values, flux, points, pmean, in, acc, sc, closed_dp, summary] {
     std::vector<double> v = base_values ? base_values() : std::vector<double>{};
     const double Q = flux()[0];
-    const auto& hh = in->hierarchy();
-    std::vector<const amr::Level<D>*> levels;
-    std::vector<const amr::LevelData<D>*> p;
-    for (int l = 0; l < hh.num_levels(); ++l) {
-      levels.push_back(&hh.level(l));
-      p.push_back(&in->fields()(in->pressure_field(), l));
-    }
-    const std::vector<double> pp = pmean ? pmean() : amr::PointSampler<D>(levels, points).sample(p, 0, 1);
+    // The pressures at the points, or their means over the cross-sections there.
+    const auto at_points = [&] {
+      const auto& hh = in->hierarchy();
+      std::vector<const amr::Level<D>*> levels;
+      std::vector<const amr::LevelData<D>*> p;
+      for (int l = 0; l < hh.num_levels(); ++l) {
+        levels.push_back(&hh.level(l));
+        p.push_back(&in->fields()(in->pressure_field(), l));
+      }
+      return amr::PointSampler<D>(levels, points).sample(p, 0, 1);
+    };
+    const std::vector<double> pp = pmean ? pmean() : at_points();
     const double t = in->time();
     Accumulators& a = *acc;
     const double dt = std::isnan(a.last_t) ? 0.0 : t - a.last_t;

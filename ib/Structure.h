@@ -186,12 +186,11 @@ struct Structure {
     return v;
   }
 
-  // The net force Σ F_q the nodes `nodes` (all when null) put on the fluid in Y at time t (anchors
-  // left out: their force goes into the wall), and its torque Σ (X_q − c) × F_q about c (2D: the z
-  // component in torque[0]).
-  void net_force(const std::vector<Vec<D>>& Y, double t, const std::vector<int>* nodes, const Vec<D>& c,
-                 Vec<D>& force, Vec<3>& torque) const {
-    const std::vector<Vec<D>> F = forces(Y, t);
+  // The net force Σ F_q the nodes `nodes` (all when null) put on the fluid, F = forces(Y, t) the nodal
+  // forces of Y (computed once for any number of sets; anchors left out: their force goes into the
+  // wall), and its torque Σ (Y_q − c) × F_q about c (2D: the z component in torque[0]).
+  void net_force(const std::vector<Vec<D>>& Y, const std::vector<Vec<D>>& F, const std::vector<int>* nodes,
+                 const Vec<D>& c, Vec<D>& force, Vec<3>& torque) const {
     std::vector<char> anchored(Y.size(), 0);
     for (int a : anchors) anchored[static_cast<std::size_t>(a)] = 1;
     force = Vec<D>{};

@@ -282,7 +282,7 @@ TEST(Forces, AMotionOfANodeSetMovesItsTargetsAndTheNetForceSumsTheSpreadingNodes
   // The net force leaves out the anchor (node 3); torque about (0.5, 0.5), 2D in torque[0].
   Vec<2> f{};
   Vec<3> tq{};
-  s.net_force(s.X, t, nullptr, {0.5, 0.5}, f, tq);
+  s.net_force(s.X, F, nullptr, {0.5, 0.5}, f, tq);
   double fx = 0, fy = 0, torque = 0;
   for (int q = 0; q < 3; ++q) {
     fx += F[q][0];
@@ -294,7 +294,7 @@ TEST(Forces, AMotionOfANodeSetMovesItsTargetsAndTheNetForceSumsTheSpreadingNodes
   EXPECT_DOUBLE_EQ(tq[0], torque);
   EXPECT_NEAR(f[0], 2 * t + 5.0 * (1 - 0.5), 1e-14);  // node 1's pull and node 2's spring towards x = 1
   const std::vector<int> one = s.set("moved");
-  s.net_force(s.X, t, &one, {0, 0}, f, tq);
+  s.net_force(s.X, F, &one, {0, 0}, f, tq);
   EXPECT_DOUBLE_EQ(f[0], 2 * t);  // node 1 alone: node 3 is an anchor
   EXPECT_DOUBLE_EQ(tq[0], 1.0 * 0 - 0 * 2 * t);
   // A set without targets cannot be moved; an unknown set names the ones there are.
@@ -309,7 +309,7 @@ TEST(Forces, TheNetForceAndTorqueIn3DAreTheSumsOverTheSet) {
   s.targets.push_back({0, 1.0, 0.0, {1, 0, 1}});  // pulls node 0 along +z
   s.targets.push_back({1, 1.0, 0.0, {0, 1, 0}});
   Vec<3> f{}, tq{};
-  s.net_force(s.X, 0, nullptr, {0, 0, 0}, f, tq);
+  s.net_force(s.X, s.forces(s.X, 0.0), nullptr, {0, 0, 0}, f, tq);
   EXPECT_DOUBLE_EQ(f[2], 1.0);
   // r × F = (1, 0, 0) × (0, 0, 1) = (0, −1, 0).
   EXPECT_DOUBLE_EQ(tq[0], 0.0);
