@@ -733,8 +733,12 @@ bool INSHierarchyIntegrator<D>::regrid(int lbase, double time) {
     if (new_cells) {
       project_velocity(time);
       fields_.average_down(p_);
+      // The participants follow the cells the levels cover, not their owners: a level only balanced
+      // anew (its nodes' work moved, or a restart on another rank count whose levels were balanced
+      // by cells alone) covers what it covered, and a structure's positions of its last regrid stay
+      // those the cells were made for. The regrid history is then the same on any rank count.
+      levels_changed(time);
     }
-    levels_changed(time);
   }
   return changed;
 }

@@ -15,8 +15,9 @@
 //   6. StepObserver::after_step of every observer (the IB corrector (2.57), records); a halt throws
 //      StepHalted, after the fluid state has advanced.
 // Around regrids: RegridParticipant::tag_cells adds tags (with the integrator's own tagger),
-// extra_work weighs boxes for load balance, levels_changed follows every change of the levels
-// (init_from_scratch, regrid, restore). Grid fields of a participant kept in the integrator's
+// extra_work weighs boxes for load balance, levels_changed follows every change of the cells the
+// levels cover (init_from_scratch, a regrid that changes them, restore; not a regrid that only cuts
+// or balances them anew). Grid fields of a participant kept in the integrator's
 // FieldSet (fields().add) are carried across regrids like u and p; anything else is its own to remake
 // in levels_changed. Checkpoints: every CheckpointParticipant saves after the fluid state under its
 // name, with its version, and restores from it; its digest joins state_digest().
@@ -86,7 +87,9 @@ class RegridParticipant {
   virtual double extra_work(const amr::Hierarchy<D>& /*h*/, int /*l*/, const amr::Box<D>& /*b*/) const {
     return 0.0;
   }
-  // After the levels changed (made from scratch, regridded, restored); the fluid fields are current.
+  // After the cells of the levels changed (made from scratch, regridded to other cells, restored);
+  // the fluid fields are current. A regrid that only cuts or balances the same cells anew does not
+  // call it.
   virtual void levels_changed(const amr::Hierarchy<D>& /*h*/, double /*time*/) {}
 };
 

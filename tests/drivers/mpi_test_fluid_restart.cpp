@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -161,4 +162,38 @@ TEST(FluidRestart, OneRankHierarchyCheckpointContinuesOnTwoRanksWithinSolverTole
       {"grid.n=8", "time.end=0.2", "amr.blocking_factor=4", "amr.max_box_size=4", "amr.levels=2",
        "amr.refine_boxes=[1, -1, -1, -1, 0, 0, 0]"},
       "max_du_dt", 1e-8);
+}
+
+TEST(FluidRestart, OneRankCheckpointOfAMovingStructureRegridsOnTwoRanksWhereTheOneRankRunDoes) {
+  // A membrane carried across two levels that follow it: the regrid after the restart on 2 ranks
+  // balances the checkpoint's cells anew (only their owners change), which must not count as new
+  // levels for the structure, or its next regrid comes late (before the fix: the regrid of step 22
+  // did not happen, 2560 cells instead of 2304 until step 33).
+  SharedDir dir;
+  const auto a = dir / "a", b = dir / "b";
+  const std::vector<std::string> sets = {"amr.levels=2",          "grid.n=32",
+                                         "flow.u=[\"1\", \"1\"]", "structure.semi_axes=[0.15, 0.1]",
+                                         "time.max_steps=40",     "output.checkpoint_interval=20"};
+  MPI_Comm one;
+  MPI_Comm_split(MPI_COMM_WORLD, Comm().rank() == 0 ? 0 : MPI_UNDEFINED, 0, &one);
+  if (Comm().rank() == 0) {
+    run("membrane_ellipse_2d", sets, a, {}, Comm(one));
+    MPI_Comm_free(&one);
+  }
+  Comm().barrier();
+  run("membrane_ellipse_2d", sets, b, a / "checkpoints" / "chk_00000020.h5", Comm());
+  if (Comm().rank() != 0) return;
+  const Table ta = read_csv(a / "timeseries.csv"), tb = read_csv(b / "timeseries.csv");
+  const auto sa = ta.column("step"), ca = ta.column("cells"), sb = tb.column("step"), cb = tb.column("cells");
+  ASSERT_EQ(sb.size(), 20u);
+  int regrids = 0;
+  for (std::size_t i = 0; i < sb.size(); ++i) {
+    const auto at = static_cast<std::size_t>(std::find(sa.begin(), sa.end(), sb[i]) - sa.begin());
+    ASSERT_LT(at, sa.size()) << "step " << sb[i];
+    EXPECT_EQ(cb[i], ca[at]) << "cells after step " << sb[i];
+    if (at > 0 && ca[at] != ca[at - 1]) ++regrids;
+  }
+  EXPECT_GE(regrids, 2);  // the membrane moves across the grid: the history has regrids to follow
+  const double ka = ta.column("kinetic_energy").back(), kb = tb.column("kinetic_energy").back();
+  EXPECT_LT(std::abs(kb - ka), 1e-9 * ka) << "kinetic energy 1 rank " << ka << ", 2 ranks " << kb;
 }
