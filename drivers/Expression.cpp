@@ -16,6 +16,7 @@
 #include "amr/Error.h"
 #include "drivers/Scene.h"
 #include "drivers/SceneKeys.h"
+#include "models/TimeFunction.h"
 
 namespace valveflow::driver {
 
@@ -46,6 +47,11 @@ double f_mod(double a, double b) {  // a − b·floor(a/b): in [0, b) for b > 0
   return r >= b ? 0.0 : r;
 }
 double f_clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
+
+double f_table(void* table, double s) {  // a [tables] function: linear in its rows, ends held
+  const auto* tab = static_cast<const FormulaTable*>(table);
+  return models::interpolate_linear(tab->t, tab->v, s);
+}
 
 void define_scene_functions(mu::Parser& p) {
   p.DefineFun("ramp", f_ramp);
@@ -129,17 +135,25 @@ struct ScalarExpression<D>::Impl {
 
 template <int D>
 ScalarExpression<D>::ScalarExpression(std::string text, std::map<std::string, double> constants,
-                                      std::string key, std::string where)
+                                      std::string key, std::string where, FormulaTables tables)
     : text_(std::move(text)),
       key_(std::move(key)),
       where_(std::move(where)),
       constants_(std::move(constants)),
+      tables_(std::move(tables)),
       impl_(std::make_unique<Impl>()) {
   const auto fail = [this](const std::string& what) {
     throw InputError(fmt::format("{}: key '{}': {}", where_, key_, what));
   };
   for (const auto& [name, value] : constants_)
     if (const std::string p = constant_name_problem(name); !p.empty()) fail("bad constant name: " + p);
+  std::vector<std::string> functions = expression_functions();
+  for (const auto& [name, table] : tables_) {
+    if (const std::string p = constant_name_problem(name); !p.empty()) fail("bad table name: " + p);
+    if (constants_.count(name)) fail(fmt::format("'{}' names both a constant and a table", name));
+    if (!table || table->t.empty()) fail(fmt::format("table '{}' holds no rows", name));
+    functions.push_back(name);
+  }
 
   const std::vector<std::string> vars = variables<D>();
   std::vector<std::string> consts = kBuiltinConstants;
@@ -153,6 +167,8 @@ ScalarExpression<D>::ScalarExpression(std::string text, std::map<std::string, do
     p.DefineConst("mmHg", kMmHg);
     define_scene_functions(p);
     for (const auto& [name, value] : constants_) p.DefineConst(name, value);
+    for (const auto& [name, table] : tables_)
+      p.DefineFunUserData(name, f_table, const_cast<FormulaTable*>(table.get()));
   } catch (const mu::ParserError& e) {
     fail(fmt::format("cannot set up the formula \"{}\": {}", text_, e.GetMsg()));
   }
@@ -166,7 +182,7 @@ ScalarExpression<D>::ScalarExpression(std::string text, std::map<std::string, do
                       pos, text_));
     std::vector<std::string> allowed = vars;
     allowed.insert(allowed.end(), consts.begin(), consts.end());
-    allowed.insert(allowed.end(), expression_functions().begin(), expression_functions().end());
+    allowed.insert(allowed.end(), functions.begin(), functions.end());
     // suggest() takes the first of the nearest: put the longest common prefix first, so that "sinn" is
     // sin, not sign.
     const auto prefix = [&](const std::string& c) {
@@ -175,11 +191,10 @@ ScalarExpression<D>::ScalarExpression(std::string text, std::map<std::string, do
     std::stable_sort(allowed.begin(), allowed.end(),
                      [&](const std::string& a, const std::string& b) { return prefix(a) > prefix(b); });
     const std::string s = suggest(name, allowed);
-    const std::string hint =
-        !s.empty() ? fmt::format("did you mean '{}'?", s)
-        : function ? fmt::format("the functions are {}", fmt::join(expression_functions(), ", "))
-                   : fmt::format("the variables are {} and the constants {}", fmt::join(vars, ", "),
-                                 fmt::join(consts, ", "));
+    const std::string hint = !s.empty() ? fmt::format("did you mean '{}'?", s)
+                             : function ? fmt::format("the functions are {}", fmt::join(functions, ", "))
+                                        : fmt::format("the variables are {} and the constants {}",
+                                                      fmt::join(vars, ", "), fmt::join(consts, ", "));
     fail(fmt::format("unknown {} '{}' at position {} of \"{}\" ({})", function ? "function" : "variable",
                      name, pos, text_, hint));
   };
@@ -194,7 +209,7 @@ ScalarExpression<D>::ScalarExpression(std::string text, std::map<std::string, do
     // muParser reports an unknown name as an unassignable token ("zz + 1", "sinn (x)"), or, when a
     // '(' follows it directly ("sinn(x)"), as an unexpected parenthesis.
     const auto known = [&](const std::string& n) {
-      return contains(vars, n) || contains(consts, n) || contains(expression_functions(), n);
+      return contains(vars, n) || contains(consts, n) || contains(functions, n);
     };
     if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN && at && is_identifier(tok) && !known(tok))
       unknown(tok, static_cast<std::size_t>(pos), followed_by_paren(text_, pos + tok.size()));
@@ -226,7 +241,7 @@ ScalarExpression<D>::ScalarExpression(std::string text, std::map<std::string, do
 
 template <int D>
 ScalarExpression<D>::ScalarExpression(const ScalarExpression& other)
-    : ScalarExpression(other.text_, other.constants_, other.key_, other.where_) {}
+    : ScalarExpression(other.text_, other.constants_, other.key_, other.where_, other.tables_) {}
 template <int D>
 ScalarExpression<D>::ScalarExpression(ScalarExpression&&) noexcept = default;
 template <int D>
@@ -250,13 +265,13 @@ double ScalarExpression<D>::operator()(const std::array<double, D>& x, double t)
 template <int D>
 VectorExpression<D>::VectorExpression(const std::vector<std::string>& texts,
                                       const std::map<std::string, double>& constants, const std::string& key,
-                                      const std::string& where) {
+                                      const std::string& where, const FormulaTables& tables) {
   if (texts.size() != static_cast<std::size_t>(D))
     throw InputError(fmt::format("{}: key '{}' must hold {} formulas (one per component, dim = {}), got {}",
                                  where, key, D, D, texts.size()));
   components_.reserve(texts.size());
   for (std::size_t c = 0; c < texts.size(); ++c)
-    components_.emplace_back(texts[c], constants, fmt::format("{}[{}]", key, c), where);
+    components_.emplace_back(texts[c], constants, fmt::format("{}[{}]", key, c), where, tables);
 }
 
 std::map<std::string, double> formula_constants(const Scene& scene) {
@@ -289,14 +304,30 @@ const std::vector<std::string>& fluid_constant_names() {
   return names;
 }
 
+FormulaTables formula_tables(const Scene& scene) {
+  FormulaTables tables;
+  const auto constants = formula_constants(scene);
+  for (const auto& [name, file] : scene.tables()) {
+    const std::string key = fmt::format("{}.{}", kTablesTable, name);
+    if (constants.count(name))
+      throw InputError(fmt::format("{}: key '{}': '{}' is also a constant of the formulas; rename one",
+                                   scene.where(key), key, name));
+    const auto f = models::TimeFunction::table(file, fmt::format("{}: key '{}'", scene.where(key), key));
+    tables[name] = std::make_shared<const FormulaTable>(FormulaTable{f.ramp_times(), f.ramp_values(), file});
+  }
+  return tables;
+}
+
 template <int D>
 ScalarExpression<D> scalar_expression(const Scene& scene, const std::string& key) {
-  return ScalarExpression<D>(scene.get_string(key), formula_constants(scene), key, scene.where(key));
+  return ScalarExpression<D>(scene.get_string(key), formula_constants(scene), key, scene.where(key),
+                             formula_tables(scene));
 }
 
 template <int D>
 VectorExpression<D> vector_expression(const Scene& scene, const std::string& key) {
-  return VectorExpression<D>(scene.get_strings(key), formula_constants(scene), key, scene.where(key));
+  return VectorExpression<D>(scene.get_strings(key), formula_constants(scene), key, scene.where(key),
+                             formula_tables(scene));
 }
 
 template class ScalarExpression<2>;

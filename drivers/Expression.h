@@ -19,6 +19,15 @@ namespace valveflow::driver {
 
 class Scene;
 
+// A table of a scene's [tables] (Scene::tables()): the rows (t_k, v_k) of its CSV file. In a formula,
+// NAME(s) is their linear interpolation at s, the end values held outside (what a TimeFunction table
+// is, models/TimeFunction.h), e.g. "x + cap(mod(t, 0.75))" for a measured motion repeated every beat.
+struct FormulaTable {
+  std::vector<double> t, v;
+  std::string file;
+};
+using FormulaTables = std::map<std::string, std::shared_ptr<const FormulaTable>>;
+
 // Why `name` cannot name a constant — not an identifier (a letter or '_', then letters, digits, '_'),
 // a variable (x, y, z, t: z in every dimension, so that --set dim=3 cannot change what a name means),
 // a built-in constant (pi, _pi, _e) or a function — or "" when it can.
@@ -37,8 +46,9 @@ template <int D>
 class ScalarExpression {
  public:
   // `key` is the scene key the text came from and `where` its place ("scene.toml:12", Scene::where).
+  // `tables` are the functions of the scene's [tables] (formula_tables).
   ScalarExpression(std::string text, std::map<std::string, double> constants, std::string key,
-                   std::string where);
+                   std::string where, FormulaTables tables = {});
   ScalarExpression(const ScalarExpression& other);
   ScalarExpression(ScalarExpression&&) noexcept;
   ScalarExpression& operator=(const ScalarExpression& other);
@@ -54,6 +64,7 @@ class ScalarExpression {
   struct Impl;
   std::string text_, key_, where_;
   std::map<std::string, double> constants_;
+  FormulaTables tables_;
   std::unique_ptr<Impl> impl_;
 };
 
@@ -63,7 +74,7 @@ template <int D>
 class VectorExpression {
  public:
   VectorExpression(const std::vector<std::string>& texts, const std::map<std::string, double>& constants,
-                   const std::string& key, const std::string& where);
+                   const std::string& key, const std::string& where, const FormulaTables& tables = {});
 
   double operator()(const std::array<double, D>& x, int comp, double t) const {
     return components_[static_cast<std::size_t>(comp)](x, t);
@@ -81,7 +92,13 @@ class VectorExpression {
 std::map<std::string, double> formula_constants(const Scene& scene);
 const std::vector<std::string>& fluid_constant_names();  // rho, mu, nu, Lx, Ly, Lz
 
-// The formula of a string key of `scene`, with formula_constants(scene) and the key's place.
+// The tables of `scene` ([tables]), each file read (models::TimeFunction::table: an InputError
+// naming the file, the line and the key tables.NAME for anything but increasing t,value rows). A
+// table named like a constant of formula_constants(scene) is an InputError naming both.
+FormulaTables formula_tables(const Scene& scene);
+
+// The formula of a string key of `scene`, with formula_constants(scene), formula_tables(scene) and
+// the key's place.
 template <int D>
 ScalarExpression<D> scalar_expression(const Scene& scene, const std::string& key);
 // The formulas of an array-of-strings key of `scene` (D entries).

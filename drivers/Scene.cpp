@@ -122,6 +122,7 @@ bool is_table_prefix(const std::string& name) {
     for (auto dot = k.name.find('.'); dot != std::string::npos; dot = k.name.find('.', dot + 1))
       tables.push_back(k.name.substr(0, dot));
   tables.emplace_back(kConstantsTable);
+  tables.emplace_back(kTablesTable);
   const std::string s = suggest(name, tables);
   throw InputError(fmt::format("{}: unknown table [{}]{}", where, name,
                                s.empty() ? std::string(" (`valveflow keys` lists every key)")
@@ -145,6 +146,17 @@ Value constant_value(const toml::node& n, const std::string& name, const std::st
     throw InputError(
         fmt::format("{}: key '{}' must be a finite number, got {}", where, name, format_value(v)));
   return v;
+}
+
+// A table `tables.NAME = "file"`: NAME must be a name a formula can call, the file a non-empty string
+// (null: not a string).
+Value table_value(const std::string* file, const std::string& name, const std::string& where) {
+  if (const std::string p = constant_name_problem(name.substr(kTablesTable.size() + 1)); !p.empty())
+    throw InputError(fmt::format("{}: key '{}': bad table name: {}", where, name, p));
+  if (!file || file->empty())
+    throw InputError(fmt::format(
+        "{}: key '{}' must be the name of a CSV file of t,value rows, e.g. \"papillary.csv\"", where, name));
+  return Value(*file);
 }
 
 std::string trim(std::string_view s) {
@@ -225,6 +237,21 @@ Scene Scene::parse(std::string_view text, std::string source, const std::vector<
         }
         continue;
       }
+      if (name == kTablesTable) {
+        const toml::table* sub = node.as_table();
+        if (!sub)
+          throw InputError(fmt::format(
+              "{}: '{}' is a table of named tables ([tables], then `name = \"file.csv\"` lines), not a value",
+              where, name));
+        for (const auto& [tkey, tnode] : *sub) {
+          const std::string tname = fmt::format("{}.{}", name, tkey.str());
+          const std::string twhere = fmt::format("{}:{}", s.source_, tnode.source().begin.line);
+          const auto* file = tnode.as_string();
+          const std::string file_text = file ? std::string(file->get()) : std::string();
+          s.values_[tname] = Entry{table_value(file ? &file_text : nullptr, tname, twhere), twhere};
+        }
+        continue;
+      }
       const KeyDecl* k = find_key(name);
       if (const toml::array* arr = node.as_array(); arr && !k && is_repeated_table(name)) {
         // [[structure]] …: instance i's keys are structure[i].KEY (instance 0: structure.KEY).
@@ -267,8 +294,10 @@ void Scene::apply_override(std::string_view assignment) {
   const std::string text = trim(assignment.substr(eq + 1));
   if (name == kConstantsTable)
     throw InputError(fmt::format("{}: set one constant at a time, e.g. --set constants.k=6.28", where));
+  if (name == kTablesTable)
+    throw InputError(fmt::format("{}: set one table at a time, e.g. --set tables.cap=cap.csv", where));
   const KeyDecl* k = find_key(name);
-  if (!k && !is_constant_key(name)) unknown_key(where, name);
+  if (!k && !is_constant_key(name) && !is_table_key(name)) unknown_key(where, name);
   if (k && declared_name(name) != name) {
     const std::string table = k->table();
     const int i = std::stoi(name.substr(table.size() + 1));
@@ -284,6 +313,11 @@ void Scene::apply_override(std::string_view assignment) {
     t = toml::parse(std::string_view("v = " + text), std::string_view("--set"));
   } catch (const toml::parse_error&) {
     parsed = false;
+  }
+  if (!k && is_table_key(name)) {  // tables.NAME, which may be new; the file given bare or quoted
+    const std::string file = parsed && t["v"].is_string() ? std::string(*t["v"].value<std::string>()) : text;
+    values_[name] = Entry{table_value(&file, name, where), where};
+    return;
   }
   if (!k) {  // constants.NAME, which may be new
     check_constant_name(name, where);
@@ -524,6 +558,17 @@ std::map<std::string, double> Scene::constants() const {
   return c;
 }
 
+std::map<std::string, std::filesystem::path> Scene::tables() const {
+  std::map<std::string, std::filesystem::path> t;
+  for (const auto& [name, e] : values_)
+    if (is_table_key(name)) {
+      std::filesystem::path file = std::get<std::string>(e.value);
+      if (file.is_relative()) file = std::filesystem::path(source_).parent_path() / file;
+      t[name.substr(kTablesTable.size() + 1)] = file;
+    }
+  return t;
+}
+
 std::filesystem::path Scene::get_file(const std::string& key) const {
   std::filesystem::path file = get_string(key);
   if (!file.empty() && file.is_relative()) file = std::filesystem::path(source_).parent_path() / file;
@@ -560,6 +605,12 @@ std::string Scene::to_toml() const {
   if (const auto c = constants(); !c.empty()) {
     out += fmt::format("\n[{}]\n", kConstantsTable);
     for (const auto& [name, v] : c) out += fmt::format("{} = {}\n", name, format_value(Value(v)));
+  }
+  if (const auto named = this->tables(); !named.empty()) {
+    out += fmt::format("\n[{}]\n", kTablesTable);
+    for (const auto& [name, file] : named)
+      out += fmt::format("{} = {}\n", name,
+                         format_value(Value(std::filesystem::absolute(file).lexically_normal().string())));
   }
   return out;
 }

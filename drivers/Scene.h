@@ -66,11 +66,15 @@ class Scene {
   // (drivers/Expression.h); Scene::where("constants.NAME") locates each.
   std::map<std::string, double> constants() const;
 
+  // The named tables of the [tables] table (and `--set tables.NAME=FILE`): NAME → its file, a
+  // relative path taken from the scene file's folder; Scene::where("tables.NAME") locates each.
+  std::map<std::string, std::filesystem::path> tables() const;
+
   // The file a path key (KeyDecl::file) names: a relative path is taken from the scene file's folder.
   std::filesystem::path get_file(const std::string& key) const;
 
   // The resolved scene as TOML: every key of the common tables and of this scene's kind, then the
-  // [constants] table. Path keys are written as absolute paths, so that the file reads the same
+  // [constants] and [tables] tables. Path keys are written as absolute paths, so that the file reads the same
   // files from the run directory.
   std::string to_toml() const;
 

@@ -338,6 +338,11 @@ bool is_constant_key(std::string_view name) {
          name.substr(0, kConstantsTable.size()) == kConstantsTable && name[kConstantsTable.size()] == '.';
 }
 
+bool is_table_key(std::string_view name) {
+  return name.size() > kTablesTable.size() + 1 && name.substr(0, kTablesTable.size()) == kTablesTable &&
+         name[kTablesTable.size()] == '.';
+}
+
 std::string suggest_key(std::string_view name) {
   std::vector<std::string> names;
   for (const auto& k : scene_keys()) names.push_back(k.name);
@@ -390,7 +395,8 @@ std::string keys_markdown() {
       "A scene is a TOML file. `key = value` lines under a `[table]` header define the key `table.key`;\n"
       "dotted keys (`grid.n = 64`) and inline tables mean the same. Every key below may be given on the\n"
       "command line as `--set key=value` (arrays as `--set domain.hi=[2,1]`), which wins over the file.\n"
-      "Keys not listed here are errors (but for the names of [`[constants]`](#constants)), as are values\n"
+      "Keys not listed here are errors (but for the names of [`[constants]`](#constants) and\n"
+      "[`[tables]`](#tables)), as are values\n"
       "of the wrong type or outside the allowed range.\n"
       "A key marked *one entry per axis* takes exactly `dim` entries; its default is cut to `dim`.\n"
       "Units: any consistent system; the units column names the cgs unit the heart-valve scenes use.\n\n"
@@ -450,6 +456,20 @@ std::string keys_markdown() {
       "in a formula is an input error\n"
       "naming the key.\n",
       fmt::join(expression_functions(), "`, `"));
+  md +=
+      "\n## [tables]\n\n"
+      "Measured data for the formulas. Each `name = \"file.csv\"` line makes `name(s)` a function of every\n"
+      "formula of the scene: the linear interpolation at s of the file's rows `t,value` (or `t value`;\n"
+      "an optional header line, `#` comments and blank lines skipped; t strictly increasing), its end\n"
+      "values held outside them. A relative file is taken from the scene file's folder (the run's\n"
+      "resolved scene.toml names it absolutely), and `--set tables.NAME=FILE` sets one or adds one. The\n"
+      "names follow the rules of [constants] and may not be a constant's. A table is what makes a\n"
+      "measured waveform or motion a formula: the papillary points' streamwise excursion, repeated\n"
+      "every 0.75 s beat, is\n\n"
+      "```toml\n[tables]\ncap = \"papillary_excursion.csv\"   # rows t (s), excursion (cm)\n\n"
+      "[structure]\ntarget_motion = [\"x + cap(mod(t, 0.75))\", \"y\", \"z\"]\n```\n\n"
+      "A file that cannot be read, a row that is not two numbers or a t that does not increase is an input\n"
+      "error naming the key, the file and the line.\n";
   md +=
       "\n## Closed forms\n\n"
       "Exact solutions that a formula cannot say are written in C++ (drivers/ClosedForms.h, where\n"

@@ -83,6 +83,11 @@ std::string declared_name(std::string_view name);
 inline constexpr std::string_view kConstantsTable = "constants";
 // True for "constants.NAME" (any NAME, checked when the scene is read).
 bool is_constant_key(std::string_view name);
+// The table of named tables for formulas, `tables.NAME = "file.csv"`: NAME(s) in every formula is
+// the linear interpolation of the file's (t, value) rows at s (drivers/Expression.h).
+inline constexpr std::string_view kTablesTable = "tables";
+// True for "tables.NAME" (any NAME, checked when the scene is read).
+bool is_table_key(std::string_view name);
 // Whether `word` is one of the space-separated words of `list` (the kinds a key applies to, …).
 bool listed(std::string_view list, std::string_view word);
 // The declared key nearest to `name` by edit distance (for "did you mean"), or "" when none is close.

@@ -19,12 +19,14 @@
 #include "drivers/Expression.h"
 #include "drivers/Scene.h"
 #include "drivers/Study.h"
+#include "tests/drivers/TempDir.h"
 #include "tests/support/input_error.h"
 
 namespace valveflow::driver {
 namespace {
 
 using std::numbers::pi;
+using valveflow::driver::testing::TempDir;
 using valveflow::testing::input_error;
 
 const std::map<std::string, double> kTG = {{"k", 2 * pi}, {"nu", 0.01}};
@@ -155,9 +157,9 @@ TEST(Expression, UnknownVariableIsFoundAtConstructionWithASuggestion) {
       "'x'?)");
   expect_names(error_of<2>("exp(-nuu*t)", kTG), {"unknown variable 'nuu'", "did you mean 'nu'?"});
   // Nothing close: the list of what there is.
-  expect_names(
-      error_of<2>("viscosity*x", kTG),
-      {"unknown variable 'viscosity'", "the variables are x, y, t and the constants pi, _pi, _e, mmHg, k, nu"});
+  expect_names(error_of<2>("viscosity*x", kTG),
+               {"unknown variable 'viscosity'",
+                "the variables are x, y, t and the constants pi, _pi, _e, mmHg, k, nu"});
 }
 
 TEST(Expression, UnknownFunctionIsNamedWithASuggestion) {
@@ -291,6 +293,104 @@ TEST(SceneConstants, FormulasOfASceneUseItsConstantsAndPlaces) {
 TEST(SceneConstants, AStudyMayVaryAConstant) {
   EXPECT_EQ(parse_vary("constants.nu=0.01,0.02").values, (std::vector<std::string>{"0.01", "0.02"}));
   EXPECT_THROW(parse_vary("constant.nu=0.01,0.02"), InputError);
+}
+
+// ---- [tables]: a CSV file of t,value rows as a function of every formula
+
+TEST(Expression, ATableIsLinearBetweenItsRowsAndHeldBeyondThem) {
+  const auto cap =
+      std::make_shared<const FormulaTable>(FormulaTable{{0.0, 0.25, 0.75}, {0.0, 0.4, 0.1}, "cap.csv"});
+  const ScalarExpression<3> e("x + cap(t)", {}, "structure.target_motion[0]", "here", {{"cap", cap}});
+  expect_close(e({1, 0, 0}, 0.0), 1.0);
+  expect_close(e({1, 0, 0}, 0.125), 1.2);
+  expect_close(e({1, 0, 0}, 0.25), 1.4);
+  expect_close(e({1, 0, 0}, 0.5), 1.25);
+  expect_close(e({1, 0, 0}, 2.0), 1.1);   // the last value held
+  expect_close(e({1, 0, 0}, -1.0), 1.0);  // the first value held
+  // Repeated every beat with mod, and a copy (recompiled) reads the same table.
+  const ScalarExpression<3> every("cap(mod(t, 0.75))", {}, "k", "here", {{"cap", cap}});
+  const ScalarExpression<3> copy = every;
+  expect_close(copy({0, 0, 0}, 0.75 + 0.125), 0.2);
+  expect_close(every({0, 0, 0}, 7.5 + 0.5), 0.25);
+  // A misspelt table is an unknown function with the table suggested; a table may not be a constant.
+  const std::string m = input_error([&] {
+    ScalarExpression<2>("x + capp(t)", {}, "initial.u", "scene.toml:12", {{"cap", cap}});
+  });
+  expect_names(m, {"unknown function 'capp'", "did you mean 'cap'?"});
+  expect_names(input_error([&] {
+                 ScalarExpression<2>("cap(t)", {{"cap", 1.0}}, "initial.u", "scene.toml:12", {{"cap", cap}});
+               }),
+               {"'cap' names both a constant and a table"});
+  expect_names(input_error([&] {
+                 ScalarExpression<2>("t", {}, "initial.u", "scene.toml:12", {{"sin", cap}});
+               }),
+               {"bad table name", "would shadow the function sin()"});
+}
+
+TEST(SceneTables, AFileRelativeToTheSceneIsReadAndGoesIntoEveryFormula) {
+  TempDir dir;
+  dir.write("cap.csv", "t,dx\n# the papillary points' excursion\n0, 0\n0.375, 0.4\n0.75, 0\n");
+  const auto file = dir.write("scene.toml", "scene = \"selftest\"\n[tables]\ncap = \"cap.csv\"\n");
+  const Scene s = Scene::load(file, {"output.dir=x + cap(mod(t, 0.75))"});
+  ASSERT_EQ(s.tables().size(), 1u);
+  EXPECT_EQ(s.tables().at("cap"), dir / "cap.csv");
+  EXPECT_EQ(s.where("tables.cap"), file.string() + ":3");
+  const auto e = scalar_expression<2>(s, "output.dir");
+  expect_close(e({1, 0}, 0.1875), 1.2);
+  expect_close(e({1, 0}, 0.75 + 0.375), 1.4);
+  // --set adds or replaces one, bare or quoted; the resolved TOML names the file absolutely and reads
+  // back the same tables.
+  dir.write("other.csv", "0 1\n1 3\n");
+  const Scene o =
+      Scene::load(file, {"tables.cap=other.csv", "tables.b=\"other.csv\"", "output.dir=cap(0.5) + b(2)"});
+  expect_close(scalar_expression<2>(o, "output.dir")({0, 0}, 0), 2.0 + 3.0);
+  EXPECT_EQ(o.where("tables.b"), "--set tables.b=\"other.csv\"");
+  const std::string toml = o.to_toml();
+  EXPECT_NE(toml.find("\n[tables]\nb = \"" + (dir / "other.csv").string() + "\"\ncap = \""),
+            std::string::npos)
+      << toml;
+  const auto back = dir.write("resolved.toml", toml);
+  EXPECT_EQ(Scene::load(back).tables(), o.tables());
+}
+
+TEST(SceneTables, EveryMistakeNamesTheKeyAndWhereItIs) {
+  TempDir dir;
+  dir.write("down.csv", "0, 0\n0.5, 1\n0.5, 2\n");
+  dir.write("text.csv", "t,v\n0, 0\n1, one\n");
+  const auto scene = [&](const std::string& table) {
+    return dir.write("scene.toml", "scene = \"fluid\"\ndim = 2\n[tables]\n" + table + "\n");
+  };
+  const auto tables_error = [&](const std::string& table) {
+    return input_error([&] { formula_tables(Scene::load(scene(table))); });
+  };
+  const std::string where = (dir / "scene.toml").string() + ":4";
+  EXPECT_EQ(tables_error("cap = \"down.csv\""), where + ": key 'tables.cap': line 3 of '" +
+                                                    (dir / "down.csv").string() +
+                                                    "': t = 0.5 must exceed the previous t = 0.5");
+  EXPECT_EQ(tables_error("cap = \"text.csv\""), where + ": key 'tables.cap': line 3 of '" +
+                                                    (dir / "text.csv").string() +
+                                                    "' must be two numbers t,value, got '1  one'");
+  EXPECT_NE(tables_error("cap = \"none.csv\"").find(where + ": key 'tables.cap': cannot read the table"),
+            std::string::npos);
+  // A fluid scene's own constants (rho, mu, nu, Lx, …) are not table names.
+  dir.write("ok.csv", "0 1\n");
+  EXPECT_EQ(tables_error("mu = \"ok.csv\""),
+            where + ": key 'tables.mu': 'mu' is also a constant of the formulas; rename one");
+  EXPECT_EQ(input_error([&] { Scene::load(scene("x = \"ok.csv\"")); }),
+            where +
+                ": key 'tables.x': bad table name: 'x' would shadow the variable x of the formulas (x, y, "
+                "z, t); choose another name");
+  EXPECT_EQ(
+      input_error([&] { Scene::load(scene("cap = 3")); }),
+      where + ": key 'tables.cap' must be the name of a CSV file of t,value rows, e.g. \"papillary.csv\"");
+  EXPECT_EQ(input_error([&] { Scene::load(dir.write("s2.toml", "scene = \"selftest\"\ntables = 3\n")); }),
+            (dir / "s2.toml").string() +
+                ":2: 'tables' is a table of named tables ([tables], then `name = \"file.csv\"` lines), not a "
+                "value");
+  EXPECT_EQ(parse_error("scene = \"selftest\"\n", {"tables=a.csv"}),
+            "--set tables=a.csv: set one table at a time, e.g. --set tables.cap=cap.csv");
+  EXPECT_EQ(parse_error("scene = \"selftest\"\n[table]\ncap = \"a.csv\"\n"),
+            "scene.toml:2: unknown table [table] (did you mean [tables]?)");
 }
 
 }  // namespace

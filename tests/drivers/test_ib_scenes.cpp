@@ -516,6 +516,15 @@ TEST(IBScenes, ATargetHeldBodyFollowsItsPrescribedMotionAndRestartsBitForBit) {
       "membrane_ellipse_2d", sets + " --restart " + (dir / "a" / "checkpoints" / "chk_00000050.h5").string(),
       dir / "b");
   EXPECT_EQ(json_string(b, "state_digest"), json_string(a, "state_digest"));
+  // The same motion from a table ([tables], two rows of the linear motion): the same state, bit for bit.
+  const auto table = dir.write("shift.csv", "t,dx\n0, 0\n1, 0.5\n");
+  const std::string c =
+      run_scene_summary("membrane_ellipse_2d",
+                        "--set time.end=0.1 --set grid.n=32 --set structure.target_stiffness=50 --set "
+                        "structure.semi_axes=[0.2,0.15] --set tables.shift=" +
+                            table.string() + " --set 'structure.target_motion=[\"x + shift(t)\", \"y\"]'",
+                        dir / "c");
+  EXPECT_EQ(json_string(c, "state_digest"), json_string(a, "state_digest"));
 }
 
 TEST(IBScenes, WithoutAnchorsABarrierAttachedToTheWallsIsBlownDownstream) {
