@@ -1,6 +1,6 @@
 // The stepping loop of every fluid scene (INSHierarchyIntegrator, on one level or many), with what a
 // run needs around the steps: the restart from --restart, the plan of steps to time.end, checkpoints
-// every output.checkpoint_interval steps and at the end, the stop on SIGINT/SIGTERM
+// every output.checkpoint_interval steps and at the end, the stop on SIGINT/SIGTERM/SIGUSR1
 // (RunContext::stop_requested) after a checkpoint, and a step that fails or leaves a non-finite
 // velocity, which ends the run with an Error naming the step and time and keeps the last checkpoint
 // (a Courant check that refuses the first step of a run stays an InputError: the input asked for

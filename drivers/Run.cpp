@@ -169,22 +169,28 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void request_stop(int) { g_stop = 1; }
 
-// SIGINT/SIGTERM set a flag for the duration of a run instead of killing the process.
+// SIGINT, SIGTERM and SIGUSR1 set a flag for the duration of a run instead of killing the process.
+// SIGUSR1 is the one Open MPI's mpiexec forwards to every rank (it answers SIGINT and SIGTERM by
+// terminating the ranks itself and exiting 1): `kill -USR1 <mpiexec>` stops a parallel run with
+// exit code 3 (docs/cluster.md).
 class StopSignals {
  public:
   StopSignals() {
     g_stop = 0;
     old_int_ = std::signal(SIGINT, request_stop);
     old_term_ = std::signal(SIGTERM, request_stop);
+    old_usr1_ = std::signal(SIGUSR1, request_stop);
   }
   ~StopSignals() {
     std::signal(SIGINT, old_int_);
     std::signal(SIGTERM, old_term_);
+    std::signal(SIGUSR1, old_usr1_);
   }
 
  private:
   void (*old_int_)(int) = SIG_DFL;
   void (*old_term_)(int) = SIG_DFL;
+  void (*old_usr1_)(int) = SIG_DFL;
 };
 }  // namespace
 

@@ -104,7 +104,7 @@ class RunContext {
   Progress& progress() { return progress_; }
   Log& log() { return log_; }
   double wall_s() const;
-  // True once SIGINT or SIGTERM reached any rank (collective: every rank calls it at the same point of
+  // True once SIGINT, SIGTERM or SIGUSR1 reached any rank (collective: every rank calls it at the same point of
   // its loop). A runner that sees it writes a checkpoint and returns; the run then ends with exit
   // code 3 and summary.json says "status": "interrupted".
   bool stop_requested();
@@ -128,7 +128,7 @@ class RunContext {
 // Checks the options: the restart exists, DIR is not a file, and DIR holds no earlier run unless this
 // is a restart or options.force. InputError otherwise (nothing written). Collective: rank 0 decides.
 void check_run_options(const RunOptions& options, Comm comm = Comm());
-// Runs the scene. Returns false when the run was interrupted (SIGINT/SIGTERM) and stopped early after a
+// Runs the scene. Returns false when the run was interrupted (SIGINT/SIGTERM/SIGUSR1) and stopped early after a
 // checkpoint. A run that fails (an Error) writes summary.json with "status": "failed", the error and
 // its last checkpoint, then rethrows; an InputError before the outputs were opened writes nothing.
 bool execute_run(const Scene& scene, const RunOptions& options, Comm comm = Comm());

@@ -26,14 +26,16 @@ inline const std::string clean_mpiexec =
 
 // Runs `command` (output discarded) in the background, waits until the file `started` exists (a run
 // writes DIR/timeseries.csv once its signal handlers are in place and it is about to step; at most
-// 60 s), lets it run `seconds` more, then sends SIGINT; returns the system()-style status of the run.
+// 60 s), lets it run `seconds` more, then sends `signal` (SIGINT unless told) to it (the command is
+// exec'd, so that it is the process signalled); returns the system()-style status of the run.
 // Waiting for the file instead of a fixed delay keeps the test right on a loaded machine, where
 // start-up alone can take longer than any fixed delay.
-inline int interrupt_run(const std::string& command, const std::filesystem::path& started, double seconds) {
-  const std::string sh = "(" + command + ") > /dev/null 2>&1 & pid=$!; i=0; while [ ! -e '" +
+inline int interrupt_run(const std::string& command, const std::filesystem::path& started, double seconds,
+                         const std::string& signal = "INT") {
+  const std::string sh = "(exec " + command + ") > /dev/null 2>&1 & pid=$!; i=0; while [ ! -e '" +
                          started.string() +
                          "' ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; sleep " +
-                         std::to_string(seconds) + "; kill -INT $pid; wait $pid";
+                         std::to_string(seconds) + "; kill -" + signal + " $pid; wait $pid";
   return std::system(sh.c_str());  // the status of `wait`: the run's own exit code
 }
 
