@@ -260,7 +260,9 @@ void validate_fluid(const Scene& scene) {
                                  scene.where("time.end"), scene.get_double("time.end"),
                                  scene.get_double("time.start"), scene.where("time.start")));
   validate_fluid_scene(scene);
-  validate_structure(scene);
+  // The structures are built only once level 0 and the refine regions are known to fit; then the
+  // levels their tags make are counted too.
+  if (const double tagged = validate_structure(scene); tagged > 0) check_fluid_memory(scene, tagged);
   validate_flux_planes(scene);
   validate_valve(scene);
   validate_markers(scene);

@@ -185,16 +185,22 @@ double available_memory() {
 }
 }  // namespace
 
-void validate_fluid_scene(const Scene& scene) {
-  validate_fluid_levels(scene);
-  const double cells = estimated_fluid_cells(scene), need = cells * kFluidBytesPerCell;
+void check_fluid_memory(const Scene& scene, double extra_cells) {
+  const double cells = estimated_fluid_cells(scene) + extra_cells, need = cells * kFluidBytesPerCell;
   const double have = available_memory();
   if (have > 0 && need > have)
     throw InputError(fmt::format(
-        "{}: grid.n = {} makes about {:.3g} cells (level 0 and the fixed refine regions), which need about "
+        "{}: grid.n = {} makes about {:.3g} cells (level 0 and the fixed refine regions{}), which need about "
         "{:.3g} GB at ~{:.0f} bytes per cell; this machine has {:.3g} GB available: lower grid.n, amr.levels "
-        "or the refine regions",
-        scene.where("grid.n"), scene.get_int("grid.n"), cells, need / 1e9, kFluidBytesPerCell, have / 1e9));
+        "({}) or the refine regions",
+        scene.where("grid.n"), scene.get_int("grid.n"), cells,
+        extra_cells > 0 ? fmt::format(", and {:.3g} on the levels the structures make", extra_cells) : "",
+        need / 1e9, kFluidBytesPerCell, have / 1e9, scene.where("amr.levels")));
+}
+
+void validate_fluid_scene(const Scene& scene) {
+  validate_fluid_levels(scene);
+  check_fluid_memory(scene, 0.0);
 }
 
 INSOptions fluid_options(const Scene& scene) {

@@ -68,6 +68,9 @@ void validate_fluid_levels(const Scene& scene);
 // available (MemAvailable of /proc/meminfo), an InputError naming grid.n before anything is allocated.
 void validate_fluid_scene(const Scene& scene);
 inline constexpr double kFluidBytesPerCell = 1400;
+// The same memory check with `extra_cells` more (the finer levels an immersed structure's tags
+// make, validate_structure), naming amr.levels beside grid.n when they are what does not fit.
+void check_fluid_memory(const Scene& scene, double extra_cells);
 // The estimate of validate_fluid_scene: the cells of level 0 and of the fixed refine regions.
 double estimated_fluid_cells(const Scene& scene);
 

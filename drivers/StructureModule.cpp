@@ -12,6 +12,7 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <unordered_set>
 
 #include "amr/Error.h"
 #include "amr/VizOutput.h"
@@ -534,19 +535,67 @@ void check_applies(const Keys& k, const std::string& kind) {
 
 }  // namespace
 
-void validate_structure(const Scene& scene) {
+namespace {
+// The kernel's support in cells (ib/Kernel.h), for the tags' estimate.
+int kernel_support(const std::string& kernel) {
+  if (kernel == "roma_3") return Roma3::support;
+  if (kernel == "bao_kaye_peskin_6") return BaoKayePeskin6::support;
+  if (kernel == "piecewise_linear") return PiecewiseLinear::support;
+  return Peskin4::support;
+}
+
+// The cells of level l that the structures' tags ask level l + 1 to cover, as IBMethod::tag_cells
+// makes them (the level-(l+1) support grown by the buffer, coarsened), grown by amr.tag_buffer:
+// linear indices of level-l cells, one set per level, the union over the structures.
+template <int D>
+void add_structure_tags(const Scene& scene, const Structure<D>& s, int support, int buffer,
+                        std::vector<std::unordered_set<std::int64_t>>& tags) {
+  const amr::Geometry<D> g0 = scene_geometry<D>(scene);
+  const int r = static_cast<int>(scene.get_int("amr.ratio"));
+  const int grow = static_cast<int>(scene.get_int("amr.tag_buffer"));
+  std::array<std::int64_t, D> n{};
+  for (std::size_t l = 0; l < tags.size(); ++l) {
+    std::int64_t scale = 1;  // level-l cells per level-0 cell, per axis
+    for (std::size_t m = 0; m < l; ++m) scale *= r;
+    for (int d = 0; d < D; ++d) n[d] = g0.domain.size(d) * scale;
+    for (const Vec<D>& X : s.X) {
+      std::array<std::int64_t, D> lo{}, hi{};
+      for (int d = 0; d < D; ++d) {
+        const double fine_dx = g0.dx(d) / static_cast<double>(scale * r);
+        const auto c = static_cast<std::int64_t>(std::floor((X[d] - g0.prob_lo[d]) / fine_dx));
+        const auto coarse = [&](std::int64_t i) { return i >= 0 ? i / r : -((-i + r - 1) / r); };
+        lo[d] = std::max<std::int64_t>(0, coarse(c - support / 2 - buffer) - grow);
+        hi[d] = std::min<std::int64_t>(n[d] - 1, coarse(c + support / 2 + buffer) + grow);
+      }
+      std::array<std::int64_t, D> i = lo;
+      while (true) {
+        std::int64_t at = 0;
+        for (int d = D - 1; d >= 0; --d) at = at * n[d] + i[d];
+        tags[l].insert(at);
+        int d = 0;
+        while (d < D && ++i[d] > hi[d]) i[d] = lo[d], ++d;
+        if (d == D) break;
+      }
+    }
+  }
+}
+}  // namespace
+
+double validate_structure(const Scene& scene) {
   if (!has_structure(scene)) {
     // structure.kind = "" set on purpose switches a scene's structure off and leaves its keys unread.
-    if (scene.is_set("structure.kind")) return;
+    if (scene.is_set("structure.kind")) return 0.0;
     for (const auto& d : structure_keys())
       if (d.name != "structure.kind" && scene.given(d.name))
         throw InputError(
             fmt::format("{}: key '{}' applies only to a structure, and this scene has none "
                         "(set structure.kind)",
                         scene.where(d.name), d.name));
-    return;
+    return 0.0;
   }
   std::set<std::string> names;
+  const int levels = static_cast<int>(scene.get_int("amr.levels"));
+  std::vector<std::unordered_set<std::int64_t>> tags(static_cast<std::size_t>(std::max(0, levels - 1)));
   for (int i = 0; i < scene.instances("structure"); ++i) {
     const Keys k{scene, i};
     const std::string& kind = k.str("kind");
@@ -586,12 +635,23 @@ void validate_structure(const Scene& scene) {
             "{}: time.dt = {} is above the stable Δt estimate {:.4g} of structure '{}' on the finest spacing "
             "{:.4g} (docs/ib.md, \"Time step\"); lower time.dt, or set {} = \"allow\" to take it as it is",
             scene.where("time.dt"), dt, limit, s.name, finest_spacing(scene), k("dt_check")));
+      add_structure_tags<D>(scene, s, kernel_support(k.str("kernel")), static_cast<int>(k.integer("buffer")),
+                            tags);
     };
     if (scene.dim() == 2)
       check(std::integral_constant<int, 2>{});
     else
       check(std::integral_constant<int, 3>{});
   }
+  // Each tagged level-l cell becomes ratio^D cells of level l + 1; the boxes that cluster them hold
+  // more (amr.efficiency is the least share of tagged cells in a box), counted at the midpoint of 1
+  // and 1/efficiency. Measured: 0.84–1.18 of the cells the levels hold in 2D and 3D valve and membrane
+  // scenes of 2 and 3 levels (tests/drivers/test_structure_memory.cpp).
+  const double per = std::pow(static_cast<double>(scene.get_int("amr.ratio")), scene.dim());
+  const double boxes = 0.5 * (1.0 + 1.0 / scene.get_double("amr.efficiency"));
+  double cells = 0;
+  for (const auto& t : tags) cells += static_cast<double>(t.size()) * per * boxes;
+  return cells;
 }
 
 std::vector<std::filesystem::path> write_scene_structures(const Scene& scene,

@@ -20,8 +20,10 @@ namespace valveflow::driver {
 
 std::vector<KeyDecl> structure_keys();
 // InputError naming the key: a structure of unknown kind, an ellipse in 3D, files that do not read,
-// nodes outside a walled side, a kernel without a boundary modification next to a wall.
-void validate_structure(const Scene& scene);
+// nodes outside a walled side, a kernel without a boundary modification next to a wall. Returns the
+// estimated cells of the finer levels that the structures' tags make (levels 1 to amr.levels − 1,
+// from the structures as built; 0 without a structure or with one level), for the memory check.
+double validate_structure(const Scene& scene);
 bool has_structure(const Scene& scene);
 
 // Attaches the structure to ins (before its levels are made) and returns what it adds to the loop.
