@@ -1,19 +1,27 @@
 // The largest stable Δt of the explicit IB step (ib/IBMethod.h) against the estimate of
-// ib/Stability.h, found by bisection, for three structures in a periodic unit box (ρ = 1, μ = 0.1 and
+// ib/Stability.h, found by bisection, for six structures in a periodic unit box (ρ = 1, μ = 0.1 and
 // 0.01, Peskin4, one level):
 //   membrane  IBAMR's ex1 ellipse (semi-axes 0.35, 0.178571), zero-rest-length springs, tension T,
 //             nodes half a cell apart;
 //   fiber     a sine-arched fiber across the box (0.2 … 0.8, amplitude 0.05), stretching stiffness 1,
 //             bending stiffness K_b, nodes half a cell apart;
 //   shell     3D: the ellipsoid (0.3, 0.25, 0.2) of Fibonacci nodes half a cell apart, each joined to
-//             its 6 nearest, tension T.
+//             its 6 nearest, tension T;
+//   wall      a straight line of nodes half a cell apart (0.2 … 0.8), stretching stiffness 1 along it,
+//             every node a target of stiffness k_t on the line, started arched by 0.05 (the
+//             target-held walls of the valve scenes);
+//   targets   the same without the springs;
+//   held_shell  3D: the shell of tension 1, every node a target of stiffness k_t where it was built,
+//             started 5 % out.
 // A Δt is stable when 300 steps (or to t = 0.5 if that is fewer steps) end with finite positions, no
 // node halted, and a total energy (elastic + kinetic) no more than 1 % above the start's (these runs
 // only lose energy when stable). Bisection in log Δt between a stable and an unstable Δt, 9 halvings
 // (0.3 % apart). Prints a Markdown table and, with an argument, a CSV of it for
-// scripts/plot_stability.py.
+// scripts/plot_stability.py (its column C: the scenes' estimate over the estimate with the constants
+// 1, C_IB for springs alone, C_T for targets alone, between them for both).
 //
-//   bench_ib_stability [out.csv|-] [structure]   (structure: membrane, fiber, shell; default all)
+//   bench_ib_stability [out.csv|-] [structure]   (membrane, fiber, shell, wall, targets, held_shell;
+//                                                 default all)
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -40,7 +48,7 @@ struct Case {
   double stiffness;       // T for the membranes, K_b for the fiber
   int n;
   double mu = 0.1;
-  int dim() const { return structure == "shell" ? 3 : 2; }
+  int dim() const { return structure == "shell" || structure == "held_shell" ? 3 : 2; }
 };
 
 template <int D>
@@ -49,8 +57,30 @@ Structure<D> make(const Case& c) {
   if constexpr (D == 3) {
     const double R = std::cbrt(0.3 * 0.25 * 0.2);
     const int nodes = static_cast<int>(std::ceil(4 * M_PI * R * R / (0.25 * h * h)));
+    if (c.structure == "held_shell") {
+      // Tension 1, every node a target of stiffness k_t at its place; the nodes start 5 % out.
+      Structure<3> s = ellipsoid("held_shell", {0.5, 0.5, 0.5}, {0.3, 0.25, 0.2}, nodes, 1.0);
+      for (std::size_t q = 0; q < s.X.size(); ++q) {
+        s.targets.push_back({static_cast<int>(q), c.stiffness, 0.0, s.X[q]});
+        for (int d = 0; d < 3; ++d) s.X[q][d] = 0.5 + 1.05 * (s.X[q][d] - 0.5);
+      }
+      return s;
+    }
     return ellipsoid("shell", {0.5, 0.5, 0.5}, {0.3, 0.25, 0.2}, nodes, c.stiffness);
   } else {
+    if (c.structure == "wall" || c.structure == "targets") {
+      // A straight wall of nodes h/2 apart, every node a target of stiffness k_t on the straight
+      // line, started arched by 0.05; "wall" has stretching stiffness 1 along it, "targets" none.
+      const int nodes = 1 + static_cast<int>(std::ceil(0.6 / (0.5 * h)));
+      Structure<2> s = fiber<2>(c.structure, {0.2, 0.5}, {0.8, 0.5}, nodes, c.structure == "wall" ? 1.0 : 0.0,
+                                0.0, false, false);
+      if (c.structure == "targets") s.springs.clear();
+      for (int q = 0; q < nodes; ++q) {
+        s.targets.push_back({q, c.stiffness, 0.0, s.X[q]});
+        s.X[q][1] += 0.05 * std::sin(M_PI * q / (nodes - 1));
+      }
+      return s;
+    }
     if (c.structure == "membrane") {
       const int nodes = static_cast<int>(std::ceil(2 * M_PI * 0.25 / (0.5 * h)));
       return ellipse("membrane", {0.5, 0.5}, 0.35, 0.178571, nodes, c.stiffness);
@@ -103,7 +133,7 @@ bool stable(const Case& c, double dt) {
 template <int D>
 void measure(const Case& c, std::ofstream& csv) {
   const Structure<D> s = make<D>(c);
-  const double est = stable_dt_estimate<D, Peskin4>(s, 1.0 / c.n, 1.0) / stability_constant<D>();
+  const double est = stable_dt_estimate<D, Peskin4>(s, 1.0 / c.n, 1.0, open_sides(s, 1.0 / c.n), 1.0, 1.0);
   double lo = est / 16, hi = est * 64;
   while (!stable<D>(c, lo) && lo > est * 1e-4) lo /= 4;
   for (int k = 0; k < 9; ++k) {
@@ -115,7 +145,8 @@ void measure(const Case& c, std::ofstream& csv) {
   std::fflush(stdout);
   if (csv)
     csv << c.structure << "," << c.stiffness << "," << c.n << "," << c.mu << "," << stiffness_bound(s, s.X)
-        << "," << est << "," << lo << "," << stability_constant<D>() << "\n";
+        << "," << est << "," << lo << ","
+        << stable_dt_estimate<D, Peskin4>(s, 1.0 / c.n, 1.0, open_sides(s, 1.0 / c.n)) / est << "\n";
 }
 
 }  // namespace
@@ -133,6 +164,15 @@ int main(int argc, char** argv) {
   for (double mu : {0.1, 0.01})
     for (int n : {16, 32})
       for (double T : {0.1, 1.0}) cases.push_back({"shell", T, n, mu});
+  // Target-held structures (the walls of the valve scenes): k_t from below to far above the springs'
+  // 2/h.
+  for (const char* kind : {"wall", "targets"})
+    for (double mu : {0.1, 0.01})
+      for (int n : {32, 64, 128})
+        for (double kt : {10.0, 100.0, 1000.0}) cases.push_back({kind, kt, n, mu});
+  for (double mu : {0.1, 0.01})
+    for (int n : {16, 32})
+      for (double kt : {10.0, 100.0}) cases.push_back({"held_shell", kt, n, mu});
   std::printf(
       "| structure | stiffness | grid | μ | κ_max | estimate (C = 1) | largest stable Δt | ratio |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");

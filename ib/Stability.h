@@ -1,22 +1,24 @@
 // The time-step restriction of the explicit IB coupling (paper §2.5: the structure's forces are
-// explicit in (2.49)–(2.51), so a stiff structure limits Δt).
+// explicit in (2.49)–(2.51), so a stiff structure limits Δt; docs/ib.md, "Time step").
 //
 // A node of stiffness κ (force per displacement) moves the fluid under its kernel: a force F spread
 // and interpolated back gives the node an acceleration F c_K /(ρ h^D), with c_K = (Σ_i φ(r_i)²)^D the
 // kernel's self-weight (3/8 per axis for Peskin4 away from walls, the sum of squares (2.24)). The node
 // is an oscillator of frequency ω² = κ c_K /(ρ h^D), and the estimate is
-//     Δt_IB = C_IB · sqrt(ρ h^D / (c_K κ_max)),
-// κ_max the largest Gershgorin bound of the structure's stiffness matrix over the nodes: 2 dT/dℓ
-// per spring at each end (the tension law's slope at the current length, at least T/ℓ for the
-// transverse part), 4k, 8k, 4k per beam at prev, mid, next, and k per target. C_IB (3 in 2D, 1.4 in
-// 3D) is measured
-// (bench/bench_ib_stability.cpp, docs/verification.md): the largest stable Δt found by bisection,
-// divided by the estimate with C_IB = 1, over a membrane and a stiff fiber at several stiffnesses and h.
+//     Δt_IB = sqrt(ρ h^D / max_q (c_K,q κ_q / C_IB² + τ_q / C_T²)),
+// κ_q the node's Gershgorin row of the springs and beams: 2 dT/dℓ per spring at each end (the tension
+// law's slope at the current length, at least T/ℓ for the transverse part), 4k, 8k, 4k per beam at
+// prev, mid, next; τ_q its targets' row (target_rows: the targets of the nodes whose supports overlap
+// q's, weighted by the overlap). C_IB (3 in 2D, 1.4 in 3D) and C_T (1.1 in 2D, 1.4 in 3D) are
+// measured (bench/bench_ib_stability.cpp, docs/verification.md): the largest stable Δt found by
+// bisection, divided by the estimate with both constants 1, over membranes, fibers and target-held
+// lines and shells at several stiffnesses and h.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <type_traits>
 #include <vector>
 
@@ -26,10 +28,18 @@
 namespace valveflow::ib {
 
 // C_IB per dimension: below the least measured ratio of the largest stable Δt to the estimate with
-// C_IB = 1 (2D 4.15, membranes and fibers, μ = 0.1 and 0.01; 3D 2.08, ellipsoidal membranes).
+// the constants 1 (2D 4.15, membranes and fibers, μ = 0.1 and 0.01; 3D 2.08, ellipsoidal membranes).
 template <int D>
 constexpr double stability_constant() {
   return D == 2 ? 3.0 : 1.4;
+}
+
+// C_T, the same for the targets' rows (target_rows): below the least measured ratio with target-held
+// lines (2D 1.31: targets of 1000 h/2 apart on 128², μ = 0.01) and shells (3D 2.11), with a margin of
+// at least 1.19 (docs/verification.md, "Stability map").
+template <int D>
+constexpr double target_stability_constant() {
+  return D == 2 ? 1.1 : 1.4;
 }
 
 // Σ_i φ(r_i)² of kernel K for a point at offset r from a cell centre, averaged over r ∈ [0, 1).
@@ -44,10 +54,11 @@ double kernel_self_weight() {
   return s / samples;
 }
 
-// Per node, the row sum of |stiffness| of s in configuration Y.
+// Per node, the row sum of |stiffness| of s in configuration Y (without its targets' stiffness when
+// with_targets is false).
 template <int D>
-std::vector<double> stiffness_rows(const Structure<D>& s,
-                                   const std::vector<std::type_identity_t<Vec<D>>>& Y) {
+std::vector<double> stiffness_rows(const Structure<D>& s, const std::vector<std::type_identity_t<Vec<D>>>& Y,
+                                   bool with_targets = true) {
   std::vector<double> row(Y.size(), 0.0);
   for (const Spring& sp : s.springs) {
     const double len = Structure<D>::length(Y, sp);
@@ -69,7 +80,8 @@ std::vector<double> stiffness_rows(const Structure<D>& s,
     row[b.mid] += 8 * b.k;
     row[b.next] += 4 * b.k;
   }
-  for (const Target<D>& t : s.targets) row[t.node] += t.k;
+  if (with_targets)
+    for (const Target<D>& t : s.targets) row[t.node] += t.k;
   return row;
 }
 
@@ -91,30 +103,135 @@ struct GridSides {
   std::array<bool, D> periodic{};
 };
 
-// Δt_IB of structure s on spacing h with kernel K in a fluid of density ρ (infinite without forces).
-template <int D, class K>
-double stable_dt_estimate(const Structure<D>& s, double h, double rho) {
-  const double kappa = stiffness_bound(s, s.X);
-  if (!(kappa > 0)) return INFINITY;
-  const double cK = std::pow(kernel_self_weight<K>(), D);
-  return stability_constant<D>() * std::sqrt(rho * std::pow(h, D) / (cK * kappa));
+// The sides of an unbounded grid around s (no wall within reach of any node), for the estimate
+// without walls.
+template <int D>
+GridSides<D> open_sides(const Structure<D>& s, double h) {
+  GridSides<D> g;
+  for (int d = 0; d < D; ++d) {
+    double lo = 0, hi = 0;
+    for (std::size_t q = 0; q < s.X.size(); ++q) {
+      lo = q == 0 ? s.X[q][d] : std::min(lo, s.X[q][d]);
+      hi = q == 0 ? s.X[q][d] : std::max(hi, s.X[q][d]);
+    }
+    g.lo[d] = h * (std::floor(lo / h) - 16);
+    g.n[d] = static_cast<int>(std::ceil((hi - g.lo[d]) / h)) + 16;
+    g.hi[d] = g.lo[d] + h * g.n[d];
+    g.periodic[d] = false;
+  }
+  return g;
 }
 
-// Δt_IB with the walls of the grid: each node's own self-weight c_K and stiffness row, the largest
-// product over the nodes that move (anchors neither spread nor move). Within 1.5 cells of a wall the
-// boundary-modified Peskin4 puts more weight on fewer cells, Σw² = 0.81 half a cell from the wall
-// and 1.25 on it against 3/8 inside, so a node there oscillates faster: a Δt the uniform estimate
-// allows diverged next to a wall (a pipe's rings half a cell from its inflow face at Δt = 2.75e-4,
-// stable at 1.8e-4; docs/verification.md). Elsewhere c_K is the kernel's mean self-weight, as above.
+// Per node, Σ_j S_qj k_j over the target points j whose kernel supports overlap node q's, with
+// S_qj = Π_d Σ_i w_q,d(i) w_j,d(i) the weight that a force spread from j has in the velocity
+// interpolated at q (S_qq is the node's self-weight; the weights those of the grid's sides, the
+// boundary-modified Peskin4 within 1.5 cells of a wall). A target holds its node to a point that does
+// not move with it, so neighbouring targets pushed the same way do not cancel as springs do: the
+// coherent motion of a patch of targets h/2 apart moves the fluid under all of them, and the patch
+// oscillates as if each target had the stiffness of its neighbours' too. Measured (docs/verification.md,
+// "Target-held walls"): with c_K k_target in place of this row, target-held walls diverged at 0.85
+// (2D) and 1.0 (3D) of the estimate.
+template <int D, class K>
+std::vector<double> target_rows(const Structure<D>& s, double h, const GridSides<D>& sides) {
+  std::vector<double> rows(s.X.size(), 0.0);
+  if (s.targets.empty()) return rows;
+  std::vector<double> k(s.X.size(), 0.0);
+  for (const Target<D>& t : s.targets) k[static_cast<std::size_t>(t.node)] += t.k;
+  std::vector<int> nodes;
+  for (std::size_t q = 0; q < k.size(); ++q)
+    if (k[q] > 0) nodes.push_back(static_cast<int>(q));
+  // Each target node's weights per axis, and the nodes binned by their first cell.
+  std::vector<std::array<AxisWeights<K>, D>> w(nodes.size());
+  std::map<std::array<int, D>, std::vector<int>> bins;
+  for (std::size_t m = 0; m < nodes.size(); ++m) {
+    std::array<int, D> key{};
+    for (int d = 0; d < D; ++d) {
+      w[m][d] = axis_weights<K>(s.X[static_cast<std::size_t>(nodes[m])][d], sides.lo[d], h, sides.n[d],
+                                sides.periodic[d]);
+      key[d] = w[m][d].first;
+      if (sides.periodic[d]) key[d] = ((key[d] % sides.n[d]) + sides.n[d]) % sides.n[d];
+    }
+    bins[key].push_back(static_cast<int>(m));
+  }
+  constexpr int S = K::support;
+  for (std::size_t m = 0; m < nodes.size(); ++m) {
+    std::array<int, D> at{};
+    for (int d = 0; d < D; ++d) {
+      at[d] = w[m][d].first;
+      if (sides.periodic[d]) at[d] = ((at[d] % sides.n[d]) + sides.n[d]) % sides.n[d];
+    }
+    double row = 0;
+    std::array<int, D> off{};
+    off.fill(-(S - 1));
+    while (true) {
+      std::array<int, D> key{};
+      for (int d = 0; d < D; ++d) {
+        key[d] = at[d] + off[d];
+        if (sides.periodic[d]) key[d] = ((key[d] % sides.n[d]) + sides.n[d]) % sides.n[d];
+      }
+      if (const auto it = bins.find(key); it != bins.end())
+        for (int j : it->second) {
+          double overlap = 1;
+          for (int d = 0; d < D && overlap > 0; ++d) {
+            double sum = 0;
+            for (int a = 0; a < S; ++a) {  // cell first_m + a is cell first_j + a − off
+              const int b = a - off[d];
+              if (b >= 0 && b < S)
+                sum += w[m][d].w[static_cast<std::size_t>(a)] *
+                       w[static_cast<std::size_t>(j)][d].w[static_cast<std::size_t>(b)];
+            }
+            overlap *= sum;
+          }
+          row += overlap * k[static_cast<std::size_t>(nodes[static_cast<std::size_t>(j)])];
+        }
+      int d = 0;
+      while (d < D && ++off[d] > S - 1) off[d] = -(S - 1), ++d;
+      if (d == D) break;
+    }
+    rows[static_cast<std::size_t>(nodes[m])] = row;
+  }
+  return rows;
+}
+
+// Δt_IB with the walls of the grid: per node that moves (anchors neither spread nor move), its springs'
+// and beams' stiffness row times its own self-weight c_K, plus its targets' row (target_rows); the
+// estimate takes the largest over the nodes. Within 1.5 cells of a wall the boundary-modified Peskin4
+// puts more weight on fewer cells, Σw² = 0.81 half a cell from the wall and 1.25 on it against 3/8
+// inside, so a node there oscillates faster: a Δt the uniform estimate allows diverged next to a wall
+// (a pipe's rings half a cell from its inflow face at Δt = 2.75e-4, stable at 1.8e-4;
+// docs/verification.md). Elsewhere c_K is the kernel's mean self-weight.
+template <int D, class K>
+double stable_dt_estimate(const Structure<D>& s, double h, double rho, const GridSides<D>& sides);
+
+// The same with the constants given: Δt = sqrt(ρ h^D / max_q (c_q row_q / C² + held_q / C_T²)) with
+// C for the springs and beams and C_T for the targets (bench_ib_stability measures both with 1).
+template <int D, class K>
+double stable_dt_estimate(const Structure<D>& s, double h, double rho, const GridSides<D>& sides, double C,
+                          double C_t);
+
+// Δt_IB of structure s on spacing h with kernel K in a fluid of density ρ (infinite without forces),
+// away from any wall.
+template <int D, class K>
+double stable_dt_estimate(const Structure<D>& s, double h, double rho) {
+  return stable_dt_estimate<D, K>(s, h, rho, open_sides(s, h));
+}
+
 template <int D, class K>
 double stable_dt_estimate(const Structure<D>& s, double h, double rho, const GridSides<D>& sides) {
-  const std::vector<double> row = stiffness_rows(s, s.X);
+  return stable_dt_estimate<D, K>(s, h, rho, sides, stability_constant<D>(), target_stability_constant<D>());
+}
+
+template <int D, class K>
+double stable_dt_estimate(const Structure<D>& s, double h, double rho, const GridSides<D>& sides, double C,
+                          double C_t) {
+  const std::vector<double> row = stiffness_rows(s, s.X, false);
+  const std::vector<double> held = target_rows<D, K>(s, h, sides);
   std::vector<char> anchored(s.X.size(), 0);
   for (int a : s.anchors) anchored[static_cast<std::size_t>(a)] = 1;
   const double mean = kernel_self_weight<K>();
   double worst = 0;
   for (std::size_t q = 0; q < s.X.size(); ++q) {
-    if (anchored[q] || !(row[q] > 0)) continue;
+    if (anchored[q] || !(row[q] > 0 || held[q] > 0)) continue;
     double c = 1;
     for (int d = 0; d < D; ++d) {
       double w = mean;
@@ -129,10 +246,10 @@ double stable_dt_estimate(const Structure<D>& s, double h, double rho, const Gri
       }
       c *= w;
     }
-    worst = std::max(worst, c * row[q]);
+    worst = std::max(worst, c * row[q] / (C * C) + held[q] / (C_t * C_t));
   }
   if (!(worst > 0)) return INFINITY;
-  return stability_constant<D>() * std::sqrt(rho * std::pow(h, D) / worst);
+  return std::sqrt(rho * std::pow(h, D) / worst);
 }
 
 }  // namespace valveflow::ib

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Stability map of the explicit IB step: the largest stable Δt (found by bisection) against the
-stiffness, one line per grid and structure, with the estimate of ib/Stability.h (C_IB as the bench
-wrote it) as dashed lines.
+stiffness, one line per grid and structure, with the estimate of ib/Stability.h (its constants as the
+bench wrote them, column C) as dashed lines.
 
     build/bench/bench_ib_stability stab.csv      # the measurements
     python3 scripts/plot_stability.py stab.csv docs/plots/ib_stability.png
@@ -27,24 +27,27 @@ def main():
     with open(sys.argv[1], newline="") as f:
         rows = list(csv.DictReader(f))
     structures = sorted({r["structure"] for r in rows})
-    fig, axes = plt.subplots(1, len(structures), figsize=(5.5 * len(structures), 4.6))
-    if len(structures) == 1:
-        axes = [axes]
+    cols = min(3, len(structures))
+    rows_n = (len(structures) + cols - 1) // cols
+    fig, grid = plt.subplots(rows_n, cols, figsize=(5.5 * cols, 4.6 * rows_n), squeeze=False)
+    axes = [a for row in grid for a in row]
+    for a in axes[len(structures):]:
+        a.set_visible(False)
     label = {"membrane": "membrane tension T (dyn/cm)", "fiber": "fiber bending stiffness K_b (dyn cm²)",
-             "shell": "3D membrane tension T (dyn/cm)"}
+             "shell": "3D membrane tension T (dyn/cm)", "wall": "target stiffness k_t (line with springs)",
+             "targets": "target stiffness k_t (line of targets)", "held_shell": "3D target stiffness k_t (shell)"}
     for ax, s in zip(axes, structures):
         series = sorted({(int(r["n"]), r.get("mu", "")) for r in rows if r["structure"] == s})
         for n, mu in series:
             rs = sorted((r for r in rows if r["structure"] == s and int(r["n"]) == n and r.get("mu", "") == mu),
                         key=lambda r: float(r["stiffness"]))
             k = [float(r["stiffness"]) for r in rs]
-            dims = "³" if s == "shell" else "²"
+            dims = "³" if s in ("shell", "held_shell") else "²"
             tag = f"{n}{dims}" + (f", μ = {mu}" if mu else "")
             style = "o-" if mu in ("", "0.1") else "s:"
             line = ax.loglog(k, [float(r["measured"]) for r in rs], style, label=f"{tag} measured")[0]
-            c = float(rs[0]["C"])
-            ax.loglog(k, [c * float(r["estimate_c1"]) for r in rs], "--", color=line.get_color(),
-                      label=f"{tag} estimate (C = {c:g})")
+            ax.loglog(k, [float(r["C"]) * float(r["estimate_c1"]) for r in rs], "--", color=line.get_color(),
+                      label=f"{tag} estimate")
         ax.set_xlabel(label.get(s, s + " stiffness"))
         ax.set_ylabel("largest stable Δt (s)")
         ax.set_title(s)

@@ -4,6 +4,7 @@
 // measured limit the step halts naming the structure and the growth of its energy.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -33,9 +34,11 @@ TEST(IBStability, TheStiffnessBoundIsTheLargestGershgorinRow) {
   s.beams.push_back({1, 2, 3, 3.0, {0, 0}});
   s.targets.push_back({2, 5.0, 0.0, s.X[2]});
   EXPECT_NEAR(stiffness_bound(s, s.X), 80 + 24 + 5, 1e-12);  // node 2: springs, beam middle, target
-  // The estimate: C sqrt(ρ h² / (c_K κ)).
+  // The estimate: sqrt(ρ h² / (c_K κ / C² + τ / C_T²)), κ = 104 of the springs and the beam, τ = c_K · 5
+  // of the one target (Peskin4's Σφ² is 3/8 at every offset, (2.24)).
   const double est = stable_dt_estimate<2, Peskin4>(s, 0.05, 2.0);
-  EXPECT_NEAR(est, stability_constant<2>() * std::sqrt(2.0 * 0.0025 / (9.0 / 64 * 109)), 1e-12);
+  const double C = stability_constant<2>(), Ct = target_stability_constant<2>();
+  EXPECT_NEAR(est, std::sqrt(2.0 * 0.0025 / (9.0 / 64 * (104 / (C * C) + 5 / (Ct * Ct)))), 1e-12);
 }
 
 TEST(IBStability, NextToAWallTheEstimateTakesTheModifiedKernelsWeightAndAnchorsDoNotCount) {
@@ -66,13 +69,14 @@ TEST(IBStability, NextToAWallTheEstimateTakesTheModifiedKernelsWeightAndAnchorsD
   s.X.push_back({0.5, 0.0});
   s.anchors.push_back(1);
   s.springs.push_back({0, 1, 1.0, 0.0});
-  const double row0 = 5 + 2 * 1.0;
-  EXPECT_NEAR(with_walls(walls), stability_constant<2>() * std::sqrt(h * h / (0.375 * 0.8125 * row0)), 1e-12);
+  const double C = stability_constant<2>(), Ct = target_stability_constant<2>();
+  EXPECT_NEAR(with_walls(walls), std::sqrt(h * h / (0.375 * 0.8125 * (2 * 1.0 / (C * C) + 5 / (Ct * Ct)))),
+              1e-12);
 }
 
 namespace {
 // IBAMR's ex1 membrane, T = 10, on 32² (μ = 0.1): n steps of dt; the verdict's message if it halts.
-std::string membrane_steps(double dt, int n, double* energy_ratio = nullptr) {
+std::string structure_steps(Structure<2> s, double dt, int n, double* energy_ratio = nullptr) {
   HierarchyParams<2> p;
   Hierarchy<2> h(Geometry<2>(Box<2>({0, 0}, {31, 31}), {0, 0}, {1, 1}, {true, true}), p);
   INSOptions o;
@@ -80,10 +84,10 @@ std::string membrane_steps(double dt, int n, double* energy_ratio = nullptr) {
   INSHierarchyIntegrator<2> ins(h, FluidProperties{1.0, 0.1}, o);
   ins.initialize([](const std::array<double, 2>&, int) { return 0.0; });
   ins.init_from_scratch(0.0);
-  auto ib = IBMethod<2>::attach(ins, ellipse("membrane", {0.5, 0.5}, 0.35, 0.178571, 101, 10.0));
+  auto ib = IBMethod<2>::attach(ins, std::move(s));
   const double e0 = ib->structure().energy(ib->positions());
   try {
-    for (int s = 0; s < n; ++s) ins.step(s * dt, dt);
+    for (int k = 0; k < n; ++k) ins.step(k * dt, dt);
   } catch (const StepHalted& e) {
     return e.what();
   } catch (const std::exception& e) {
@@ -93,7 +97,36 @@ std::string membrane_steps(double dt, int n, double* energy_ratio = nullptr) {
   if (energy_ratio) *energy_ratio = ib->structure().energy(ib->positions()) / e0;
   return "";
 }
+std::string membrane_steps(double dt, int n, double* energy_ratio = nullptr) {
+  return structure_steps(ellipse("membrane", {0.5, 0.5}, 0.35, 0.178571, 101, 10.0), dt, n, energy_ratio);
+}
+// bench_ib_stability's `targets` case: 40 nodes h/2 apart on 32², each a target of k = 1000 on the
+// line y = 0.5, started arched by 0.05.
+Structure<2> line_of_targets() {
+  Structure<2> s;
+  s.name = "targets";
+  const int nodes = 40;
+  for (int q = 0; q < nodes; ++q) {
+    s.X.push_back({0.2 + 0.6 * q / (nodes - 1), 0.5});
+    s.targets.push_back({q, 1000.0, 0.0, s.X.back()});
+    s.X.back()[1] += 0.05 * std::sin(M_PI * q / (nodes - 1));
+  }
+  return s;
+}
 }  // namespace
+
+TEST(IBStability, ALineOfTargetsRelaxesAtTheEstimateThatCountsItsNeighbours) {
+  // Counted as single nodes (c_K k, C = 3) the line's estimate was 7.9e-3, 3.3 times the limit
+  // bench_ib_stability measures (2.39e-3); with the targets' row it is 1.25e-3.
+  const Structure<2> s = line_of_targets();
+  const double est = stable_dt_estimate<2, Peskin4>(s, 1.0 / 32, 1.0);
+  EXPECT_NEAR(est, 1.246e-3, 1e-6);
+  double ratio = 0;
+  EXPECT_EQ(structure_steps(s, est, 300, &ratio), "");
+  EXPECT_LT(ratio, 0.5);  // it relaxes onto its targets
+  const double single = stability_constant<2>() * std::sqrt(1.0 / 1024 / (0.375 * 0.375 * 1000));
+  EXPECT_NE(structure_steps(s, single, 300).find("structure 'targets'"), std::string::npos);
+}
 
 TEST(IBStability, AtTheEstimateAMembraneRelaxesAndFarAboveItTheRunStops) {
   const Structure<2> s = ellipse("membrane", {0.5, 0.5}, 0.35, 0.178571, 101, 10.0);
@@ -105,4 +138,53 @@ TEST(IBStability, AtTheEstimateAMembraneRelaxesAndFarAboveItTheRunStops) {
   const std::string halted = membrane_steps(3 * 8.25e-3, 100);
   EXPECT_NE(halted.find("structure 'membrane'"), std::string::npos) << halted;
   EXPECT_NE(halted.find("grew from"), std::string::npos) << halted;
+}
+
+TEST(IBStability, TheTargetsRowSumsTheOverlapOfTheNeighboursSupports) {
+  // A straight line of targets h/2 apart on 64² (h = 1/64), k = 2 each. The row of a node is
+  // Σ_j S_qj k, S_qj = Σ over the cells of δ_h(x − X_q) δ_h(x − X_j) h² — computed here cell by cell
+  // from the kernel itself, against target_rows' per-axis products.
+  const int n = 64;
+  const double h = 1.0 / n;
+  GridSides<2> box;
+  box.lo = {0, 0};
+  box.hi = {1, 1};
+  box.n = {n, n};
+  box.periodic = {true, true};
+  Structure<2> s;
+  s.name = "line";
+  for (int q = 0; q < 41; ++q) {
+    s.X.push_back({0.3 + 0.5 * h * q + 0.013 * h, 0.5 + 0.21 * h});
+    s.targets.push_back({q, 2.0, 0.0, s.X.back()});
+  }
+  const std::vector<double> rows = target_rows<2, Peskin4>(s, h, box);
+  for (int q : {0, 20}) {
+    double direct = 0;
+    for (std::size_t j = 0; j < s.X.size(); ++j)
+      for (int i = 0; i < n; ++i)
+        for (int m = 0; m < n; ++m) {
+          const double cx = (i + 0.5) * h, cy = (m + 0.5) * h;
+          direct += Peskin4::phi((cx - s.X[q][0]) / h) * Peskin4::phi((cy - s.X[q][1]) / h) *
+                    Peskin4::phi((cx - s.X[j][0]) / h) * Peskin4::phi((cy - s.X[j][1]) / h) * 2.0;
+        }
+    EXPECT_NEAR(rows[static_cast<std::size_t>(q)], direct, 1e-12) << "node " << q;
+  }
+  // Inside the line, 2 nodes per cell along it: Peskin4's weights of the nodes sum to 2 on every cell
+  // (its partition of unity, on each of the two sub-lattices), so the row is 2 · (3/8) · k, 16/3 the
+  // node's own c_K k = (3/8)² k; an end node has half its neighbours.
+  EXPECT_NEAR(rows[20] / (0.375 * 0.375 * 2.0), 16.0 / 3.0, 1e-9);
+  EXPECT_LT(rows[0], 0.6 * rows[20]);
+  // The same line across the periodic side x = 1 has the same rows (the neighbours wrap).
+  Structure<2> w = s;
+  for (auto& x : w.X) x[0] += 35 * h;  // 35 cells on: 0.85 … 1.16, across x = 1
+  for (std::size_t q = 0; q < w.X.size(); ++q) {
+    if (w.X[q][0] >= 1) w.X[q][0] -= 1;
+    w.targets[q].X0 = w.X[q];
+  }
+  const std::vector<double> wrapped = target_rows<2, Peskin4>(w, h, box);
+  for (std::size_t q = 0; q < rows.size(); ++q) EXPECT_NEAR(wrapped[q], rows[q], 1e-9) << "node " << q;
+  // Targets alone: the estimate is sqrt(ρ h² / max τ) · C_T.
+  const double most = *std::max_element(rows.begin(), rows.end());
+  const double est = stable_dt_estimate<2, Peskin4>(s, h, 1.0, box);
+  EXPECT_NEAR(est, target_stability_constant<2>() * std::sqrt(h * h / most), 1e-12 * h);
 }
