@@ -260,6 +260,11 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   };
   std::vector<LevelData<D>> prev;
   double change = INFINITY;
+  // Wall time by stage over this run's steps (this rank's: rank 0 writes the summary), and the
+  // wall time of the steps.
+  fluid::HierarchyStepStats stages;
+  double steps_s = 0;
+  std::int64_t stepped = 0;
   auto w0 = std::chrono::steady_clock::now();
   typename FluidRun<D, INSHierarchyIntegrator<D>>::Hooks hooks;
   hooks.before = [&] {
@@ -290,6 +295,20 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   hooks.after = [&] {
     record_progress();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    {
+      const fluid::HierarchyStepStats& st = ins.stats();
+      stages.advection_s += st.advection_s;
+      stages.mac_s += st.mac_s;
+      stages.helmholtz_s += st.helmholtz_s;
+      stages.projection_s += st.projection_s;
+      stages.pressure_s += st.pressure_s;
+      stages.ghost_s += st.ghost_s;
+      stages.force_s += st.force_s;
+      stages.observer_s += st.observer_s;
+      stages.setup_s += st.setup_s;
+      steps_s += wall;
+      ++stepped;
+    }
     // Covered cells hold the fine averages: the largest change over all cells is the composite one
     // up to that averaging.
     double c = 0;
@@ -326,6 +345,34 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   Summary& s = ctx.summary();
   set_run_summary<D>(s, ins, step, t);
   s.set_instrument("max_du_dt", change);
+  if (stepped > 0) {
+    // Seconds per step by stage (docs/cli.md, "summary.json"): the solves, the advective predictor
+    // and update, the force sources (an immersed structure's forces and spreading), the observers
+    // (its interpolation and motion, records) and boundary models, and the rest; the ghost fills and
+    // the solvers' set-ups are timed inside those stages too (of which).
+    const std::vector<std::pair<const char*, double>> by = {
+        {"advection", stages.advection_s}, {"mac", stages.mac_s},
+        {"helmholtz", stages.helmholtz_s}, {"projection", stages.projection_s},
+        {"pressure", stages.pressure_s},   {"force", stages.force_s},
+        {"observers", stages.observer_s}};
+    const double n = static_cast<double>(stepped);
+    double named = 0;
+    std::string line;
+    for (const auto& [name, sec] : by) {
+      s.set_number(std::string("step_s.") + name, sec / n);
+      named += sec;
+      line += fmt::format(" {} {:.3g}", name, sec / n);
+    }
+    s.set_number("step_s.total", steps_s / n);
+    s.set_number("step_s.other", std::max(0.0, steps_s - named) / n);
+    s.set_number("step_s.ghost_fill", stages.ghost_s / n);
+    s.set_number("step_s.setup", stages.setup_s / n);
+    ctx.log()(
+        "seconds per step over {} steps (rank 0): total {:.3g};{}; other {:.3g} (of which ghost fills "
+        "{:.3g}, solver set-ups {:.3g})",
+        stepped, steps_s / n, line, std::max(0.0, steps_s - named) / n, stages.ghost_s / n,
+        stages.setup_s / n);
+  }
   cfl.record(s);
   return change;
 }

@@ -784,3 +784,26 @@ checkpoint_interval = 25
     EXPECT_NE(err.find(expect), std::string::npos) << err;
   }
 }
+
+TEST(IBScenes, TheSummaryHasTheSecondsPerStepByStage) {
+  // The stages add up to no more than the step, and a structure's forces and motion take some of it.
+  TempDir dir;
+  const std::string s =
+      run_scene_summary("membrane_ellipse_2d", "--set grid.n=32 --set time.max_steps=20", dir / "a");
+  const double total = json_number(s, "step_s.total");
+  ASSERT_GT(total, 0) << s;
+  double parts = json_number(s, "step_s.other");
+  for (const char* stage :
+       {"advection", "mac", "helmholtz", "projection", "pressure", "force", "observers"}) {
+    const double v = json_number(s, std::string("step_s.") + stage);
+    EXPECT_GE(v, 0) << stage;
+    parts += v;
+  }
+  EXPECT_NEAR(parts, total, 1e-6 * total + 1e-12);  // "other" is the rest
+  // The ghost fills and the set-ups are timed inside the stages.
+  EXPECT_LE(json_number(s, "step_s.ghost_fill") + json_number(s, "step_s.setup"), total);
+  EXPECT_GT(json_number(s, "step_s.force"), 0);
+  EXPECT_GT(json_number(s, "step_s.observers"), 0);
+  EXPECT_GT(json_number(s, "step_s.projection"), 0);
+  EXPECT_LE(total * 20, json_number(s, "wall_s"));
+}
