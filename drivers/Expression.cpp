@@ -50,6 +50,7 @@ double f_clamp(double v, double lo, double hi) { return std::min(std::max(v, lo)
 
 double f_table(void* table, double s) {  // a [tables] function: linear in its rows, ends held
   const auto* tab = static_cast<const FormulaTable*>(table);
+  if (std::isnan(s)) return s;  // a NaN argument (mod(t, 0)) stays NaN
   return models::interpolate_linear(tab->t, tab->v, s);
 }
 

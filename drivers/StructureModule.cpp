@@ -560,17 +560,29 @@ void add_structure_tags(const Scene& scene, const Structure<D>& s, int support, 
     for (int d = 0; d < D; ++d) n[d] = g0.domain.size(d) * scale;
     for (const Vec<D>& X : s.X) {
       std::array<std::int64_t, D> lo{}, hi{};
+      bool empty = false;
       for (int d = 0; d < D; ++d) {
         const double fine_dx = g0.dx(d) / static_cast<double>(scale * r);
-        const auto c = static_cast<std::int64_t>(std::floor((X[d] - g0.prob_lo[d]) / fine_dx));
+        double x = X[d];
+        if (g0.periodic[d]) {  // as IBMethod::tag_cells: the node's image in the domain
+          const double L = g0.prob_hi[d] - g0.prob_lo[d];
+          x = g0.prob_lo[d] + std::fmod(std::fmod(x - g0.prob_lo[d], L) + L, L);
+        }
+        const auto c = static_cast<std::int64_t>(std::floor((x - g0.prob_lo[d]) / fine_dx));
         const auto coarse = [&](std::int64_t i) { return i >= 0 ? i / r : -((-i + r - 1) / r); };
-        lo[d] = std::max<std::int64_t>(0, coarse(c - support / 2 - buffer) - grow);
-        hi[d] = std::min<std::int64_t>(n[d] - 1, coarse(c + support / 2 + buffer) + grow);
+        lo[d] = coarse(c - support / 2 - buffer) - grow;
+        hi[d] = coarse(c + support / 2 + buffer) + grow;
+        if (!g0.periodic[d]) {  // a periodic axis wraps the cells past its ends below
+          lo[d] = std::max<std::int64_t>(0, lo[d]);
+          hi[d] = std::min<std::int64_t>(n[d] - 1, hi[d]);
+        }
+        empty = empty || lo[d] > hi[d];
       }
+      if (empty) continue;
       std::array<std::int64_t, D> i = lo;
       while (true) {
         std::int64_t at = 0;
-        for (int d = D - 1; d >= 0; --d) at = at * n[d] + i[d];
+        for (int d = D - 1; d >= 0; --d) at = at * n[d] + ((i[d] % n[d]) + n[d]) % n[d];
         tags[l].insert(at);
         int d = 0;
         while (d < D && ++i[d] > hi[d]) i[d] = lo[d], ++d;

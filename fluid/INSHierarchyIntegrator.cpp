@@ -733,13 +733,15 @@ bool INSHierarchyIntegrator<D>::regrid(int lbase, double time) {
     if (new_cells) {
       project_velocity(time);
       fields_.average_down(p_);
-      // The participants follow the cells the levels cover, not their owners: a level only balanced
-      // anew (its nodes' work moved, or a restart on another rank count whose levels were balanced
-      // by cells alone) covers what it covered, and a structure's positions of its last regrid stay
-      // those the cells were made for. The regrid history is then the same on any rank count.
-      levels_changed(time);
     }
   }
+  // The participants hear of every regrid, also one that kept the cells (or only balanced them anew:
+  // after a restart on another rank count the levels were balanced by cells alone): the levels now
+  // cover what the tags of this time ask for, so a structure's positions of its last regrid become
+  // the present ones. Whether a regrid is called does not depend on the rank count, so neither does
+  // the regrid history; and a regrid due by a structure's motion that keeps the cells is not repeated
+  // every step.
+  levels_changed(time);
   return changed;
 }
 

@@ -15,9 +15,9 @@
 //   6. StepObserver::after_step of every observer (the IB corrector (2.57), records); a halt throws
 //      StepHalted, after the fluid state has advanced.
 // Around regrids: RegridParticipant::tag_cells adds tags (with the integrator's own tagger),
-// extra_work weighs boxes for load balance, levels_changed follows every change of the cells the
-// levels cover (init_from_scratch, a regrid that changes them, restore; not a regrid that only cuts
-// or balances them anew). Grid fields of a participant kept in the integrator's
+// extra_work weighs boxes for load balance, levels_changed follows every making of the levels
+// (init_from_scratch, every regrid — also one that keeps the cells or only balances them anew —,
+// restore). Grid fields of a participant kept in the integrator's
 // FieldSet (fields().add) are carried across regrids like u and p; anything else is its own to remake
 // in levels_changed. Checkpoints: every CheckpointParticipant saves after the fluid state under its
 // name, with its version, and restores from it; its digest joins state_digest().
@@ -87,9 +87,8 @@ class RegridParticipant {
   virtual double extra_work(const amr::Hierarchy<D>& /*h*/, int /*l*/, const amr::Box<D>& /*b*/) const {
     return 0.0;
   }
-  // After the cells of the levels changed (made from scratch, regridded to other cells, restored);
-  // the fluid fields are current. A regrid that only cuts or balances the same cells anew does not
-  // call it.
+  // After the levels were made (from scratch, by a regrid — also one that kept them —, by a restore);
+  // the fluid fields are current.
   virtual void levels_changed(const amr::Hierarchy<D>& /*h*/, double /*time*/) {}
 };
 

@@ -191,7 +191,7 @@ class IBMethod : public fluid::ForceSource<D>,
     X_regrid_ = s_.X;
   }
   // True when a node has moved more than half the buffer (in cells of the finest level) since the
-  // levels last changed: the next regrid is due before it can leave the finest level.
+  // last regrid: the next regrid is due before it can leave the finest level.
   bool needs_regrid(const amr::Hierarchy<D>& h) const {
     const amr::Geometry<D>& g = h.geometry(h.max_levels() - 1);
     for (std::size_t q = 0; q < s_.X.size(); ++q)
@@ -428,7 +428,7 @@ class IBMethod : public fluid::ForceSource<D>,
   Structure<D> s_;
   std::vector<bool> anchored_;
   int buffer_;
-  std::vector<Vec<D>> X_regrid_;  // the positions when the levels last changed
+  std::vector<Vec<D>> X_regrid_;  // the positions when the levels were last made from the tags
   bool restored_ = false;
   // The positions' changes (steps, restores), and the sorted cells of the nodes on level
   // cells_level_ when the count was cells_moves_ (extra_work).

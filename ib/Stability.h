@@ -122,7 +122,9 @@ GridSides<D> open_sides(const Structure<D>& s, double h) {
   return g;
 }
 
-// Per node, Σ_j S_qj k_j over the target points j whose kernel supports overlap node q's, with
+// Per target node q (0 for the other nodes), Σ_j S_qj k_j over the target points j whose kernel
+// supports overlap node q's (the Gershgorin rows of K_t^½ S K_t^½, whose eigenvalues are those of the
+// targets' part S K_t of the coupling: the nodes without a target do not enter them), with
 // S_qj = Π_d Σ_i w_q,d(i) w_j,d(i) the weight that a force spread from j has in the velocity
 // interpolated at q (S_qq is the node's self-weight; the weights those of the grid's sides, the
 // boundary-modified Peskin4 within 1.5 cells of a wall). A target holds its node to a point that does
@@ -135,8 +137,10 @@ template <int D, class K>
 std::vector<double> target_rows(const Structure<D>& s, double h, const GridSides<D>& sides) {
   std::vector<double> rows(s.X.size(), 0.0);
   if (s.targets.empty()) return rows;
+  // Anchors neither spread nor interpolate: a target on one (structure files allow it) moves no fluid.
   std::vector<double> k(s.X.size(), 0.0);
   for (const Target<D>& t : s.targets) k[static_cast<std::size_t>(t.node)] += t.k;
+  for (int a : s.anchors) k[static_cast<std::size_t>(a)] = 0;
   std::vector<int> nodes;
   for (std::size_t q = 0; q < k.size(); ++q)
     if (k[q] > 0) nodes.push_back(static_cast<int>(q));

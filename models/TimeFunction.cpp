@@ -12,6 +12,7 @@
 namespace valveflow::models {
 
 double interpolate_linear(const std::vector<double>& t, const std::vector<double>& v, double s) {
+  if (std::isnan(s)) return s;
   if (s <= t.front()) return v.front();
   if (s >= t.back()) return v.back();
   const auto k = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), s) - t.begin());

@@ -312,6 +312,9 @@ TEST(Expression, ATableIsLinearBetweenItsRowsAndHeldBeyondThem) {
   const ScalarExpression<3> copy = every;
   expect_close(copy({0, 0, 0}, 0.75 + 0.125), 0.2);
   expect_close(every({0, 0, 0}, 7.5 + 0.5), 0.25);
+  // A NaN argument is NaN (mod(t, 0)), not a read past the rows.
+  EXPECT_TRUE(
+      std::isnan(ScalarExpression<3>("cap(mod(t, 0))", {}, "k", "here", {{"cap", cap}})({0, 0, 0}, 1.0)));
   // A misspelt table is an unknown function with the table suggested; a table may not be a constant.
   const std::string m = input_error([&] {
     ScalarExpression<2>("x + capp(t)", {}, "initial.u", "scene.toml:12", {{"cap", cap}});
