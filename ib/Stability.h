@@ -35,8 +35,8 @@ constexpr double stability_constant() {
 }
 
 // C_T, the same for the targets' rows (target_rows): below the least measured ratio with target-held
-// lines (2D 1.31: targets of 1000 h/2 apart on 128², μ = 0.01) and shells (3D 2.11), with a margin of
-// at least 1.19 (docs/verification.md, "Stability map").
+// lines (2D 2.03) and shells (3D 2.11), with margins of at least 1.85 and 1.5 (docs/verification.md,
+// "Stability map"; 2D is kept at 1.1, as the valve scenes' walls were verified with it).
 template <int D>
 constexpr double target_stability_constant() {
   return D == 2 ? 1.1 : 1.4;
@@ -131,7 +131,7 @@ GridSides<D> open_sides(const Structure<D>& s, double h) {
 // not move with it, so neighbouring targets pushed the same way do not cancel as springs do: the
 // coherent motion of a patch of targets h/2 apart moves the fluid under all of them, and the patch
 // oscillates as if each target had the stiffness of its neighbours' too. Measured (docs/verification.md,
-// "Target-held walls"): with c_K k_target in place of this row, target-held walls diverged at 0.85
+// "Stability map"): with c_K k_target in place of this row, target-held walls diverged at 0.85
 // (2D) and 1.0 (3D) of the estimate.
 template <int D, class K>
 std::vector<double> target_rows(const Structure<D>& s, double h, const GridSides<D>& sides) {

@@ -101,7 +101,7 @@ std::string membrane_steps(double dt, int n, double* energy_ratio = nullptr) {
   return structure_steps(ellipse("membrane", {0.5, 0.5}, 0.35, 0.178571, 101, 10.0), dt, n, energy_ratio);
 }
 // bench_ib_stability's `targets` case: 40 nodes h/2 apart on 32², each a target of k = 1000 on the
-// line y = 0.5, started arched by 0.05.
+// line y = 0.5, started arched by 0.05 (the bench starts it at 0.005; its limit is the same, 2.39e-3).
 Structure<2> line_of_targets() {
   Structure<2> s;
   s.name = "targets";
