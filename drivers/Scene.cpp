@@ -224,32 +224,29 @@ Scene Scene::parse(std::string_view text, std::string source, const std::vector<
       const std::string name =
           prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
       const std::string where = fmt::format("{}:{}", s.source_, node.source().begin.line);
-      if (name == kConstantsTable) {
+      // [constants] and [tables]: their names are the scene's own, each value checked by `value`.
+      const auto named = [&](const char* what, const char* line, const auto& value) {
         const toml::table* sub = node.as_table();
         if (!sub)
-          throw InputError(fmt::format(
-              "{}: '{}' is a table of named constants ([constants], then `name = number` lines), not a value",
-              where, name));
-        for (const auto& [ckey, cnode] : *sub) {
-          const std::string cname = fmt::format("{}.{}", name, ckey.str());
-          const std::string cwhere = fmt::format("{}:{}", s.source_, cnode.source().begin.line);
-          s.values_[cname] = Entry{constant_value(cnode, cname, cwhere), cwhere};
+          throw InputError(fmt::format("{}: '{}' is a table of named {} ([{}], then `{}` lines), not a value",
+                                       where, name, what, name, line));
+        for (const auto& [nkey, nnode] : *sub) {
+          const std::string nname = fmt::format("{}.{}", name, nkey.str());
+          const std::string nwhere = fmt::format("{}:{}", s.source_, nnode.source().begin.line);
+          s.values_[nname] = Entry{value(nnode, nname, nwhere), nwhere};
         }
+      };
+      if (name == kConstantsTable) {
+        named("constants", "name = number", constant_value);
         continue;
       }
       if (name == kTablesTable) {
-        const toml::table* sub = node.as_table();
-        if (!sub)
-          throw InputError(fmt::format(
-              "{}: '{}' is a table of named tables ([tables], then `name = \"file.csv\"` lines), not a value",
-              where, name));
-        for (const auto& [tkey, tnode] : *sub) {
-          const std::string tname = fmt::format("{}.{}", name, tkey.str());
-          const std::string twhere = fmt::format("{}:{}", s.source_, tnode.source().begin.line);
-          const auto* file = tnode.as_string();
-          const std::string file_text = file ? std::string(file->get()) : std::string();
-          s.values_[tname] = Entry{table_value(file ? &file_text : nullptr, tname, twhere), twhere};
-        }
+        named("tables", "name = \"file.csv\"",
+              [](const toml::node& n, const std::string& nm, const std::string& w) {
+                const auto* file = n.as_string();
+                const std::string file_text = file ? std::string(file->get()) : std::string();
+                return table_value(file ? &file_text : nullptr, nm, w);
+              });
         continue;
       }
       const KeyDecl* k = find_key(name);

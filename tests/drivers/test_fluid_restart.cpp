@@ -194,20 +194,22 @@ TEST(FluidRestart, DivergedRunNamesTheStepAndKeepsItsLastFiniteCheckpoint) {
   EXPECT_GT(umax, 0.0);
 }
 
-TEST(FluidRestart, InterruptWritesACheckpointThatContinuesTheRun) {
+// Far too long to finish: `signal` half a second into stepping (to the run, through `launch`): exit 3,
+// "interrupted", one checkpoint, from which the run continues 2 steps.
+void expect_interrupt_continues(const std::string& launch, const std::string& signal) {
   TempDir dir;
   const auto a = dir / "a", b = dir / "b";
-  // Far too long to finish; SIGINT half a second into stepping: exit 3, "interrupted", a checkpoint
-  // that restarts.
   const std::string sets = "--set grid.n=64 --set time.end=1e6 --set flow.steady_tol=1e-300";
-  const int rc = interrupt_run(cmd("poiseuille_channel_2d", sets, a), a / "timeseries.csv", 0.5);
+  const int rc =
+      interrupt_run(launch + cmd("poiseuille_channel_2d", sets, a), a / "timeseries.csv", 0.5, signal);
   ASSERT_EQ(WEXITSTATUS(rc), 3);
   EXPECT_EQ(json_string(slurp(a / "summary.json"), "status"), "interrupted");
   const double steps = json_number(slurp(a / "summary.json"), "steps");
   std::vector<fs::path> chk;
   for (const auto& e : fs::directory_iterator(a / "checkpoints")) chk.push_back(e.path());
   ASSERT_EQ(chk.size(), 1u);
-  ASSERT_EQ(run_quiet(cmd("poiseuille_channel_2d",
+  ASSERT_EQ(run_quiet(launch +
+                      cmd("poiseuille_channel_2d",
                           sets + " --set time.max_steps=" + std::to_string(static_cast<long>(steps) + 2), b) +
                       " --restart " + chk[0].string()),
             0);
@@ -215,27 +217,13 @@ TEST(FluidRestart, InterruptWritesACheckpointThatContinuesTheRun) {
   EXPECT_EQ(json_number(slurp(b / "summary.json"), "steps"), steps + 2);
 }
 
+TEST(FluidRestart, InterruptWritesACheckpointThatContinuesTheRun) { expect_interrupt_continues("", "INT"); }
+
 TEST(FluidRestart, SigusrToMpiexecStopsEveryRankWithExitCodeThree) {
   // Open MPI's mpiexec forwards SIGUSR1 to the ranks (Ctrl-C and SIGTERM it answers by terminating
   // them and exiting 1): every rank finishes its step, the checkpoint and summary are written, and
   // mpiexec exits with the ranks' 3. The checkpoint continues the run on 2 ranks.
-  TempDir dir;
-  const auto a = dir / "a", b = dir / "b";
-  const std::string sets = "--set grid.n=64 --set time.end=1e6 --set flow.steady_tol=1e-300";
-  const int rc =
-      interrupt_run(clean_mpiexec + cmd("poiseuille_channel_2d", sets, a), a / "timeseries.csv", 0.5, "USR1");
-  ASSERT_EQ(WEXITSTATUS(rc), 3);
-  EXPECT_EQ(json_string(slurp(a / "summary.json"), "status"), "interrupted");
-  const double steps = json_number(slurp(a / "summary.json"), "steps");
-  std::vector<fs::path> chk;
-  for (const auto& e : fs::directory_iterator(a / "checkpoints")) chk.push_back(e.path());
-  ASSERT_EQ(chk.size(), 1u);
-  ASSERT_EQ(run_quiet(clean_mpiexec +
-                      cmd("poiseuille_channel_2d",
-                          sets + " --set time.max_steps=" + std::to_string(static_cast<long>(steps) + 2), b) +
-                      " --restart " + chk[0].string()),
-            0);
-  EXPECT_EQ(json_number(slurp(b / "summary.json"), "steps"), steps + 2);
+  expect_interrupt_continues(clean_mpiexec, "USR1");
 }
 
 TEST(FluidRestart, RefineRegionsThatTheNestingReshapesRestartBitForBit) {
