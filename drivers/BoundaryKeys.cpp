@@ -50,6 +50,7 @@ constexpr Applies kApplies[] = {
     {"model_parameters", "velocity pressure", ""},
     {"outside", "velocity pressure", "disc rectangle"},
     {"wall_band", "velocity pressure", "disc rectangle"},
+    {"backflow", "velocity pressure", ""},
 };
 
 bool given(const Scene& scene, const std::string& k) { return scene.given(k); }
@@ -223,6 +224,19 @@ void check_keys(const Scene& scene, bool takes_boundary) {
             fmt::format("{}: key '{}' applies only with {} = \"pressure\" (a wall surrounds the "
                         "region already)",
                         scene.where(key(a, s, "wall_band")), key(a, s, "wall_band"), key(a, s, "outside")));
+      if (const std::string bf = scene.get_string(key(a, s, "backflow")); bf != "none") {
+        const bool outside = scene.get_string(key(a, s, "outside")) == "pressure";
+        if (bf == "outside" && !outside)
+          throw InputError(
+              fmt::format("{}: key '{}' = \"outside\" needs {} = \"pressure\" (outside its "
+                          "region the face is a wall)",
+                          scene.where(key(a, s, "backflow")), key(a, s, "backflow"), key(a, s, "outside")));
+        if (bf == "all" && kind == "velocity" && !outside)
+          throw InputError(
+              fmt::format("{}: key '{}' applies to pressure regions: this face has none (a "
+                          "velocity region with a wall around it)",
+                          scene.where(key(a, s, "backflow")), key(a, s, "backflow")));
+      }
       const std::string region = scene.get_string(key(a, s, "region"));
       if (region == "disc") {
         tangential<D>(scene, key(a, s, "center"), a);
@@ -313,6 +327,12 @@ std::vector<KeyDecl> boundary_keys() {
                                 "with outside = \"pressure\": a no-slip band this wide around the region "
                                 "(the vessel's end)")
                          .in(Range::at_least(0)));
+      keys.push_back(string_key(k("backflow"), "none",
+                                "stabilize inflow through the face's pressure parts (docs/numerics.md "
+                                "§9.3): where fluid enters, the pressure is p − ρ(u·n)²/2, so that it "
+                                "brings in no energy the prescribed pressure does not give it: none, only "
+                                "the part outside the region (outside = \"pressure\"), or all of them")
+                         .one_of({"none", "outside", "all"}));
     }
   keys.push_back(int_key("boundary.fringe_width", 0, "cells",
                          "cells next to prescribed-velocity sides forced towards the boundary velocity "
@@ -368,8 +388,10 @@ fluid::VelocityBoundary<D> scene_boundary(const Scene& scene, const amr::Geometr
       r.waveform = face_waveform(scene, a, s);
       if (!scene.get_string(key(a, s, "model")).empty())
         r.model = check_model(scene, a, s, kind).make(scene.get_doubles(key(a, s, "model_parameters")));
+      const std::string backflow = scene.get_string(key(a, s, "backflow"));
       if (kind == "pressure") {
         r.kind = BoundaryKind::traction;
+        r.stabilize_backflow = backflow == "all";
         r.pressure = scene.get_double(key(a, s, "pressure"));
         if (r.waveform) {
           const double p = r.pressure;
@@ -407,6 +429,7 @@ fluid::VelocityBoundary<D> scene_boundary(const Scene& scene, const amr::Geometr
         // Regions added later win: zero pressure over the face, the wall band, then the region.
         fluid::BoundaryRegion<D> rest;
         rest.kind = BoundaryKind::traction;
+        rest.stabilize_backflow = backflow != "none";
         rest.key = fmt::format("{}: key '{}'", scene.where(key(a, s, "outside")), key(a, s, "outside"));
         bc.add(a, s, rest);
         if (const double w = scene.get_double(key(a, s, "wall_band")); w > 0) {

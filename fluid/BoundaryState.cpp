@@ -12,8 +12,11 @@ using amr::LevelData;
 template <int D>
 BoundaryState<D>::BoundaryState(VelocityBoundary<D> boundary) : boundary_(std::move(boundary)) {
   for (int c = 0; c < D; ++c) vel_bc_[c] = boundary_.velocity_bc(c);
+  boundary_.for_each_region([this](int, int, const BoundaryRegion<D>& r) {
+    if (r.kind == BoundaryKind::traction && r.stabilize_backflow) has_backflow_ = true;
+  });
   p_bc_ = boundary_.pressure_like_bc([this](int a, int s, const std::array<double, D>& x, double t) {
-    return boundary_.pressure(a, s, x, t);
+    return boundary_.pressure(a, s, x, t) + backflow(a, s, x);
   });
   // φ: the datum depends on which projection is solved (§9.1); the types do not.
   phi_bc_ = boundary_.pressure_like_bc([this](int a, int s, const std::array<double, D>& x, double t) {
@@ -23,7 +26,7 @@ BoundaryState<D>::BoundaryState(VelocityBoundary<D> boundary) : boundary_(std::m
       case PhiData::increment:
         return boundary_.pressure(a, s, x, t) - boundary_.pressure(a, s, x, t - dt_);
       case PhiData::full:
-        return boundary_.pressure(a, s, x, t);
+        return boundary_.pressure(a, s, x, t) + backflow(a, s, x);
     }
     return 0.0;
   });
@@ -121,14 +124,48 @@ void BoundaryState<D>::set_face_states(amr::FaceData<D>& q_face, const Box<D>& b
 }
 
 template <int D>
-void BoundaryState<D>::begin_correction(const amr::Geometry<D>& finest) {
-  for (auto& m : correction_) m.clear();
-  use_correction_ = true;
+void BoundaryState<D>::set_keys(const amr::Geometry<D>& finest) {
   for (int d = 0; d < D; ++d) {
     key_lo_[d] = finest.prob_lo[d];
     key_q_[d] = 0.5 * finest.dx(d);
     key_n_[d] = 2 * static_cast<std::int64_t>(finest.domain.size(d)) + 2;
   }
+}
+
+template <int D>
+void BoundaryState<D>::begin_correction(const amr::Geometry<D>& finest) {
+  for (auto& m : correction_) m.clear();
+  use_correction_ = true;
+  set_keys(finest);
+}
+
+template <int D>
+void BoundaryState<D>::begin_backflow(const amr::Geometry<D>& finest) {
+  backflow_.clear();
+  set_keys(finest);
+}
+
+template <int D>
+void BoundaryState<D>::add_backflow(const LevelData<D>& u_level, const amr::Geometry<D>& geom, double rho) {
+  // §9.3: inflow through a traction face takes the total pressure p_b as its datum, the static one
+  // being p_b − (ρ/2)(u·n)². Faces with outflow keep p_b (no entry).
+  for (int li = 0; li < u_level.num_local(); ++li) {
+    const CellData<D>& u = u_level.patch(li);
+    for_each_boundary_face(u.box(), geom, [&](int a, int side, const IntVect<D>& i) {
+      const auto x = face_center(geom, i, a, side);
+      const BoundaryRegion<D>* r = boundary_.region(a, side, x);
+      if (r == nullptr || r->kind != BoundaryKind::traction || !r->stabilize_backflow) return;
+      const double un = side == 1 ? u(i, a) : -u(i, a);  // outward normal velocity
+      if (un < 0) backflow_[key(a, side, x)] = -0.5 * rho * un * un;
+    });
+  }
+}
+
+template <int D>
+double BoundaryState<D>::backflow(int axis, int side, const std::array<double, D>& x) const {
+  if (backflow_.empty()) return 0.0;
+  const auto it = backflow_.find(key(axis, side, x));
+  return it == backflow_.end() ? 0.0 : it->second;
 }
 
 template <int D>

@@ -76,6 +76,15 @@ class BoundaryState {
   void add_correction(const amr::LevelData<D>& phi_lag, const amr::Geometry<D>& geom, double dt, double rho);
   void end_correction() { use_correction_ = false; }
 
+  // Backflow stabilization (docs/numerics.md §9.3) on the traction faces of regions with
+  // stabilize_backflow: the pressure datum (of p and of the full φ) there is p_b − (ρ/2) min(u·n, 0)²,
+  // u·n the outward normal velocity of the cell inside the face. Begin a new table for hierarchies whose
+  // finest spacing is `finest`, add every level's faces from its u at the step's start (valid cells
+  // only); the table holds until the next begin. False when no region asks for it.
+  bool has_backflow() const { return has_backflow_; }
+  void begin_backflow(const amr::Geometry<D>& finest);
+  void add_backflow(const amr::LevelData<D>& u, const amr::Geometry<D>& geom, double rho);
+
   // Fringe force (2.58)–(2.61) on one level into f (D components): κ (u_b − u^n), κ = ρ/(2Δt), in the
   // cells within `width` cells of this level of a side where the component is Dirichlet; 0 elsewhere.
   void fringe_force(amr::LevelData<D>& f, const amr::LevelData<D>& u, const amr::Geometry<D>& geom, double t,
@@ -83,6 +92,8 @@ class BoundaryState {
 
  private:
   std::int64_t key(int axis, int side, const std::array<double, D>& x) const;
+  void set_keys(const amr::Geometry<D>& finest);
+  double backflow(int axis, int side, const std::array<double, D>& x) const;
 
   VelocityBoundary<D> boundary_;
   std::array<ScalarBc<D>, D> vel_bc_;
@@ -93,6 +104,8 @@ class BoundaryState {
   std::array<double, D> key_lo_{}, key_q_{};  // origin and quantum (half the finest spacing) of the keys
   std::array<std::int64_t, D> key_n_{};       // keys per axis
   std::array<std::unordered_map<std::int64_t, double>, D> correction_;  // per component, per face
+  bool has_backflow_ = false;
+  std::unordered_map<std::int64_t, double> backflow_;  // the pressure datum's change, per face
 };
 
 }  // namespace valveflow::fluid

@@ -401,6 +401,11 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
   div_tol_ = options_.solver.rel_tol * divergence_scale();
   step_time_ = t;
   BoundaryState<D>& bs = *bs_;
+  if (bs.has_backflow()) {
+    // Backflow stabilization (docs/numerics.md §9.3): the traction data of this step from u^n.
+    bs.begin_backflow(h_.level(h_.finest_level()).geom);
+    for (int l = 0; l < nl; ++l) bs.add_backflow(fields_(u_, l), h_.level(l).geom, rho);
+  }
   composite_gradient<D>(h_, F(p_), 0, F(grad_), 0, bs.pressure_bc(), t - 0.5 * dt);  // G p^{n−½}
   for (int c = 0; c < D; ++c)
     composite_laplacian<D>(h_, F(u_), c, F(lap_), c, bs.velocity_bc(c), t);  // L u^n

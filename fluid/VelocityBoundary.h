@@ -61,6 +61,10 @@ struct BoundaryRegion {
   // A stateful model fed by the flux through the region (BoundaryModel.h): when set, the pressure of
   // a traction region is model->value(t), and on a velocity region it replaces the waveform.
   std::shared_ptr<BoundaryModel> model;
+  // Traction regions: stabilize inflow (docs/numerics.md §9.3). Where the fluid enters, the pressure
+  // datum becomes the total pressure's, p_b − (ρ/2)(u·n)², so that what comes in carries no more
+  // energy than p_b gives it (BoundaryState::add_backflow).
+  bool stabilize_backflow = false;
   std::string key;  // the input key that made the region, for messages
 };
 
