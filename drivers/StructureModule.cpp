@@ -558,6 +558,14 @@ void add_structure_tags(const Scene& scene, const Structure<D>& s, int support, 
     std::int64_t scale = 1;  // level-l cells per level-0 cell, per axis
     for (std::size_t m = 0; m < l; ++m) scale *= r;
     for (int d = 0; d < D; ++d) n[d] = g0.domain.size(d) * scale;
+    struct BoxHash {
+      std::size_t operator()(const std::array<std::int64_t, 2 * D>& b) const {
+        std::size_t h = 0;
+        for (std::int64_t v : b) h = h * 1000003u ^ std::hash<std::int64_t>{}(v);
+        return h;
+      }
+    };
+    std::unordered_set<std::array<std::int64_t, 2 * D>, BoxHash> seen;
     for (const Vec<D>& X : s.X) {
       std::array<std::int64_t, D> lo{}, hi{};
       bool empty = false;
@@ -579,6 +587,10 @@ void add_structure_tags(const Scene& scene, const Structure<D>& s, int support, 
         empty = empty || lo[d] > hi[d];
       }
       if (empty) continue;
+      // Nodes close together ask for the same box: each box once.
+      std::array<std::int64_t, 2 * D> box{};
+      for (int d = 0; d < D; ++d) box[2 * d] = lo[d], box[2 * d + 1] = hi[d];
+      if (!seen.insert(box).second) continue;
       std::array<std::int64_t, D> i = lo;
       while (true) {
         std::int64_t at = 0;

@@ -18,8 +18,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
+#include <limits>
 #include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 #include "ib/Kernel.h"
@@ -144,54 +145,61 @@ std::vector<double> target_rows(const Structure<D>& s, double h, const GridSides
   std::vector<int> nodes;
   for (std::size_t q = 0; q < k.size(); ++q)
     if (k[q] > 0) nodes.push_back(static_cast<int>(q));
-  // Each target node's weights per axis, and the nodes binned by their first cell.
+  // S_qj = Σ over the cells of w_q w_j (the weights are products over the axes), so the row of every
+  // node is the interpolation, with its own weights, of the targets' stiffnesses spread with theirs:
+  // τ = J S k. Two passes over the nodes' supports on a box of cells around them (a periodic axis
+  // whole, its cells wrapped), dense unless it would be large.
+  constexpr int S = K::support;
   std::vector<std::array<AxisWeights<K>, D>> w(nodes.size());
-  std::map<std::array<int, D>, std::vector<int>> bins;
-  for (std::size_t m = 0; m < nodes.size(); ++m) {
-    std::array<int, D> key{};
+  std::array<long long, D> lo{}, ext{};
+  for (int d = 0; d < D; ++d) lo[d] = std::numeric_limits<long long>::max(), ext[d] = 0;
+  for (std::size_t m = 0; m < nodes.size(); ++m)
     for (int d = 0; d < D; ++d) {
       w[m][d] = axis_weights<K>(s.X[static_cast<std::size_t>(nodes[m])][d], sides.lo[d], h, sides.n[d],
                                 sides.periodic[d]);
-      key[d] = w[m][d].first;
-      if (sides.periodic[d]) key[d] = ((key[d] % sides.n[d]) + sides.n[d]) % sides.n[d];
+      lo[d] = std::min<long long>(lo[d], w[m][d].first);
+      ext[d] = std::max<long long>(ext[d], w[m][d].first + S);  // the end, for now
     }
-    bins[key].push_back(static_cast<int>(m));
+  long long cells = 1;
+  for (int d = 0; d < D; ++d) {
+    if (sides.periodic[d])
+      lo[d] = 0, ext[d] = sides.n[d];
+    else
+      ext[d] -= lo[d];
+    cells *= ext[d];
   }
-  constexpr int S = K::support;
-  for (std::size_t m = 0; m < nodes.size(); ++m) {
-    std::array<int, D> at{};
-    for (int d = 0; d < D; ++d) {
-      at[d] = w[m][d].first;
-      if (sides.periodic[d]) at[d] = ((at[d] % sides.n[d]) + sides.n[d]) % sides.n[d];
-    }
-    double row = 0;
-    std::array<int, D> off{};
-    off.fill(-(S - 1));
+  const bool dense = cells <= (1LL << 26);
+  std::vector<double> box(dense ? static_cast<std::size_t>(cells) : 0, 0.0);
+  std::unordered_map<long long, double> sparse;
+  // f(index, weight) over the cells of node m's support.
+  const auto for_support = [&](std::size_t m, auto&& f) {
+    std::array<int, D> a{};
     while (true) {
-      std::array<int, D> key{};
-      for (int d = 0; d < D; ++d) {
-        key[d] = at[d] + off[d];
-        if (sides.periodic[d]) key[d] = ((key[d] % sides.n[d]) + sides.n[d]) % sides.n[d];
+      long long at = 0;
+      double wt = 1;
+      for (int d = D - 1; d >= 0; --d) {
+        long long c = w[m][d].first + a[d] - lo[d];
+        if (sides.periodic[d]) c = ((c % sides.n[d]) + sides.n[d]) % sides.n[d];
+        at = at * ext[d] + c;
+        wt *= w[m][d].w[static_cast<std::size_t>(a[d])];
       }
-      if (const auto it = bins.find(key); it != bins.end())
-        for (int j : it->second) {
-          double overlap = 1;
-          for (int d = 0; d < D && overlap > 0; ++d) {
-            double sum = 0;
-            for (int a = 0; a < S; ++a) {  // cell first_m + a is cell first_j + a − off
-              const int b = a - off[d];
-              if (b >= 0 && b < S)
-                sum += w[m][d].w[static_cast<std::size_t>(a)] *
-                       w[static_cast<std::size_t>(j)][d].w[static_cast<std::size_t>(b)];
-            }
-            overlap *= sum;
-          }
-          row += overlap * k[static_cast<std::size_t>(nodes[static_cast<std::size_t>(j)])];
-        }
+      f(at, wt);
       int d = 0;
-      while (d < D && ++off[d] > S - 1) off[d] = -(S - 1), ++d;
+      while (d < D && ++a[d] == S) a[d] = 0, ++d;
       if (d == D) break;
     }
+  };
+  for (std::size_t m = 0; m < nodes.size(); ++m) {
+    const double km = k[static_cast<std::size_t>(nodes[m])];
+    for_support(m, [&](long long at, double wt) {
+      (dense ? box[static_cast<std::size_t>(at)] : sparse[at]) += wt * km;
+    });
+  }
+  for (std::size_t m = 0; m < nodes.size(); ++m) {
+    double row = 0;
+    for_support(m, [&](long long at, double wt) {
+      row += wt * (dense ? box[static_cast<std::size_t>(at)] : sparse[at]);
+    });
     rows[static_cast<std::size_t>(nodes[m])] = row;
   }
   return rows;

@@ -667,10 +667,10 @@ TEST(IBScenes, TheStableStepEstimateHoldsNextToAWall) {
   // boundary-modified kernel's larger self-weight. On 128 cells the uniform estimate (6.3e-4) let
   // Δt = 5e-4 through, which diverged at step 15; the estimate with the walls was 2.65e-4, and
   // Δt = 2.6e-4 ran 120 steps (measured also on 2 levels of 64 and 3 of 32). With the targets' row
-  // (the wall is held by targets) it is 2.345e-4, and Δt = 2.3e-4 runs.
+  // (the wall is held by targets) it is 2.350e-4, and Δt = 2.3e-4 runs.
   TempDir dir;
   expect_refused("curved_channel_2d", "--set grid.n=128",
-                 {"time.dt = 0.0005 is above the stable Δt estimate 0.0002345 of structure 'wall'"},
+                 {"time.dt = 0.0005 is above the stable Δt estimate 0.000235 of structure 'wall'"},
                  dir.path());
   const std::string s = run_scene_summary(
       "curved_channel_2d", "--set grid.n=128 --set time.dt=2.3e-4 --set time.max_steps=120", dir / "a");

@@ -140,6 +140,51 @@ TEST(IBStability, AtTheEstimateAMembraneRelaxesAndFarAboveItTheRunStops) {
   EXPECT_NE(halted.find("grew from"), std::string::npos) << halted;
 }
 
+TEST(IBStability, TheTargetsRowIsExactNextToWallsWhereTheWeightsChangeSign) {
+  // Targets scattered over a walled square, half of them within 0.6 cells of the wall y = 0, where the
+  // boundary-modified kernel's weights change sign: each row against Σ over the cells of w_q · (Σ_j
+  // k_j w_j) from the kernel's own weights. (A per-axis product that stopped at a negative factor was
+  // off by up to 7 times here.)
+  const int n = 32;
+  const double h = 1.0 / n;
+  GridSides<2> box;
+  box.lo = {0, 0};
+  box.hi = {1, 1};
+  box.n = {n, n};
+  box.periodic = {false, false};
+  Structure<2> s;
+  s.name = "scatter";
+  std::uint32_t seed = 12345;
+  const auto uniform = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return (seed >> 8) / 16777216.0;
+  };
+  for (int q = 0; q < 200; ++q) {
+    s.X.push_back({uniform(), q < 100 ? 0.6 * h * uniform() : uniform()});
+    s.targets.push_back({q, 1.0 + uniform(), 0.0, s.X.back()});
+  }
+  const std::vector<double> rows = target_rows<2, Peskin4>(s, h, box);
+  std::vector<double> spread(n * n, 0.0);
+  const auto weights = [&](int q, int d) { return axis_weights<Peskin4>(s.X[q][d], 0.0, h, n, false); };
+  bool negative = false;
+  for (int q = 0; q < 200; ++q) {
+    const auto wx = weights(q, 0), wy = weights(q, 1);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        spread[(wy.first + j) * n + wx.first + i] += wx.w[i] * wy.w[j] * s.targets[q].k;
+        negative = negative || wy.w[j] < 0;
+      }
+  }
+  ASSERT_TRUE(negative);  // the case this test is about
+  for (int q = 0; q < 200; ++q) {
+    const auto wx = weights(q, 0), wy = weights(q, 1);
+    double direct = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) direct += wx.w[i] * wy.w[j] * spread[(wy.first + j) * n + wx.first + i];
+    EXPECT_NEAR(rows[q], direct, 1e-12 * (std::abs(direct) + 1)) << "node " << q;
+  }
+}
+
 TEST(IBStability, TheTargetsRowSumsTheOverlapOfTheNeighboursSupports) {
   // A straight line of targets h/2 apart on 64² (h = 1/64), k = 2 each. The row of a node is
   // Σ_j S_qj k, S_qj = Σ over the cells of δ_h(x − X_q) δ_h(x − X_j) h² — computed here cell by cell
