@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 
 #include "amr/Cluster.h"
 #include "amr/Composite.h"
@@ -40,6 +42,11 @@ FluidExtras merge_extras(FluidExtras a, FluidExtras b) {
   m.dt_max = std::min(a.dt_max, b.dt_max);
   m.columns = a.columns;
   m.columns.insert(m.columns.end(), b.columns.begin(), b.columns.end());
+  m.records = a.records;
+  for (RecordGroup r : b.records) {
+    r.first += a.columns.size();
+    m.records.push_back(std::move(r));
+  }
   if (a.values || b.values)
     m.values = [va = a.values, vb = b.values] {
       std::vector<double> v = va ? va() : std::vector<double>{};
@@ -251,6 +258,21 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
                                       "cells",     "step_wall_s", "iterations"};
   columns.insert(columns.end(), extras.columns.begin(), extras.columns.end());
   TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, columns);
+  // The records with their own files (RecordGroup), appended to on a restart (cut at its step).
+  std::vector<std::unique_ptr<TimeSeries>> record_files;
+  for (const RecordGroup& r : extras.records) {
+    record_files.push_back(std::make_unique<TimeSeries>());
+    if (r.interval <= 0) continue;
+    if (r.first + r.count > extras.columns.size())
+      throw Error(fmt::format("advance_fluid: record '{}' reaches past the {} columns", r.name,
+                              extras.columns.size()));
+    if (ctx.is_root()) std::filesystem::create_directories(ctx.out_dir() / "records");
+    record_files.back()->open(
+        ctx.out_dir() / "records" / (r.name + ".csv"), {"step", "t", "dt"},
+        std::vector<std::string>(extras.columns.begin() + static_cast<std::ptrdiff_t>(r.first),
+                                 extras.columns.begin() + static_cast<std::ptrdiff_t>(r.first + r.count)),
+        ctx.is_root(), ctx.restart().has_value());
+  }
   const auto extra_values = [&] {
     std::vector<double> v = extras.values ? extras.values() : std::vector<double>{};
     if (v.size() != extras.columns.size())
@@ -319,6 +341,16 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
             c = std::max(c, std::abs(ins.fields()(uf, l).patch(li)(i, k) - prev[l].patch(li)(i, k)));
         });
     change = ctx.comm().max(c) / run.dt();
+    // Every step, so that what the modules accumulate does not depend on the files' intervals.
+    const std::vector<double> extra = extra_values();
+    for (std::size_t r = 0; r < extras.records.size(); ++r) {
+      const RecordGroup& g = extras.records[r];
+      if (g.interval <= 0 || run.step() % g.interval != 0) continue;
+      std::vector<double> row = {static_cast<double>(run.step()), run.t(), run.dt()};
+      row.insert(row.end(), extra.begin() + static_cast<std::ptrdiff_t>(g.first),
+                 extra.begin() + static_cast<std::ptrdiff_t>(g.first + g.count));
+      record_files[r]->row(row);
+    }
     if (run.step() % ts_every == 0) {
       const fluid::HierarchyStepStats& st = ins.stats();
       std::vector<double> row = {static_cast<double>(run.step()),
@@ -332,7 +364,7 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
                                  wall,
                                  static_cast<double>(st.mac_iterations + st.helmholtz_iterations +
                                                      st.projection_iterations + st.pressure_iterations)};
-      for (double v : extra_values()) row.push_back(v);
+      for (double v : extra) row.push_back(v);
       ts.row(row);
     }
     return !(steady_tol > 0 && change < steady_tol);

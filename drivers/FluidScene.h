@@ -81,12 +81,23 @@ fluid::INSOptions fluid_options(const Scene& scene);
 // time.cfl_violation = "reduce" (advance_fluid then lowers Δt against the actual max|u|).
 double fluid_time_step(const Scene& scene, double h, double U);
 
+// A record: a named group of a module's columns that is also written to DIR/records/NAME.csv (step,
+// t, dt, then its columns) every `interval` steps, beside timeseries.csv (docs/cli.md, "Records").
+struct RecordGroup {
+  std::string name;
+  std::size_t first = 0, count = 0;  // its columns among FluidExtras::columns
+  std::int64_t interval = 0;         // 0: in timeseries.csv only
+};
+
 // What a module of a scene adds to the stepping loop of advance_fluid: instruments appended to each
 // row of timeseries.csv (their last values go to summary.json), and a regrid it asks for before a
-// step (beside amr.regrid_interval), e.g. a structure that has moved.
+// step (beside amr.regrid_interval), e.g. a structure that has moved. `values` is called after every
+// step, whatever the intervals of the files (accumulators such as the valve's volumes integrate
+// there), so it must be cheap beside a step.
 struct FluidExtras {
   std::vector<std::string> columns;
   std::function<std::vector<double>()> values;  // one per column
+  std::vector<RecordGroup> records;
   std::function<bool()> regrid_due;
   std::function<void(std::int64_t step, double t)> viz;  // with each fluid picture
   double dt_max = INFINITY;      // a bound on Δt (an immersed structure's stable estimate)

@@ -30,11 +30,17 @@ namespace fs = std::filesystem;
 
 namespace {
 // What a run writes into its directory (Run.h); only these are removed or cut.
-const std::vector<std::string> kRunOutputs = {
-    "scene.toml",     "summary.json",         "log.txt",
-    "timeseries.csv", "checkpoints",          "viz",
-    "probes",         "probe_u_vertical.csv", "probe_v_horizontal.csv",
-    "structures"};
+const std::vector<std::string> kRunOutputs = {"scene.toml",
+                                              "summary.json",
+                                              "log.txt",
+                                              "timeseries.csv",
+                                              "checkpoints",
+                                              "viz",
+                                              "probes",
+                                              "probe_u_vertical.csv",
+                                              "probe_v_horizontal.csv",
+                                              "structures",
+                                              "records"};
 
 // Keeps the header and the rows of a CSV file whose first number is at most `last`.
 void cut_rows(const fs::path& file, double last) {
@@ -143,6 +149,9 @@ void RunContext::open_outputs() {
         remove_after(checkpoint_dir(), std::regex(R"(chk_(\d+)\.h5)"), s);
         remove_after(dir / "viz", std::regex(R"(.*_(\d{8})\.(hdf|xmf|h5))"), s);
         cut_rows(dir / "viz" / "index.csv", s);
+        if (fs::is_directory(dir / "records"))
+          for (const auto& f : fs::directory_iterator(dir / "records"))
+            if (f.path().extension() == ".csv") cut_rows(f.path(), s);
         fs::remove(dir / "summary.json");
       }
       write_file_atomically(dir / "scene.toml", scene_toml_);

@@ -161,6 +161,11 @@ std::vector<KeyDecl> structure_keys() {
       int_key("structure.buffer", 2, "cells",
               "finest cells kept around the kernel support of every node; a regrid comes after half of it")
           .in(Range::closed(0, 16)),
+      int_key("structure.record_interval", 0, "steps",
+              "also write the structure's columns to records/structure_NAME.csv every this many steps "
+              "(docs/cli.md, "
+              "\"Records\"); 0: in timeseries.csv only")
+          .in(Range::at_least(0)),
   };
   // The builders' own keys, each once.
   std::set<std::string> own;
@@ -514,6 +519,7 @@ FluidExtras attach(const Keys& k, RunContext& ctx, fluid::INSHierarchyIntegrator
     amr::write_xdmf_polylines(series->file(step).string(), pts, seg, fields, t, {stretch, tension});
     series->add(step, t);
   };
+  e.records.push_back({"structure_" + name, 0, e.columns.size(), k.integer("record_interval")});
   return e;
 }
 

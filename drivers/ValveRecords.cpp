@@ -130,6 +130,11 @@ std::vector<KeyDecl> valve_keys() {
                  "the valve counts as closed while p_downstream − p_upstream exceeds this (for "
                  "valve.closed_pressure_difference and valve.closed_leak_rate)")
           .in(Range::at_least(0)),
+      int_key("valve.record_interval", 0, "steps",
+              "also write the valve's columns (flow rate, volume, pressures) to records/valve.csv every this "
+              "many steps (docs/cli.md, \"Records\"); 0: in timeseries.csv only; the volumes integrate "
+              "every step whatever the interval")
+          .in(Range::at_least(0)),
   };
 }
 
@@ -238,6 +243,7 @@ FluidExtras valve_records(const Scene& scene, RunContext& ctx, fluid::INSHierarc
   ins.add_checkpoint_participant(std::make_shared<ValveCheckpoint<D>>(acc));
 
   FluidExtras e = base;
+  e.records.push_back({"valve", e.columns.size(), 4, scene.get_int("valve.record_interval")});
   for (const char* c : {"valve_flow_rate", "valve_volume", "valve_p_upstream", "valve_p_downstream"})
     e.columns.push_back(c);
   const fluid::INSHierarchyIntegrator<D>* in = &ins;
