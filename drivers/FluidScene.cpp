@@ -259,20 +259,29 @@ double advance_fluid(const Scene& scene, RunContext& ctx, INSHierarchyIntegrator
   columns.insert(columns.end(), extras.columns.begin(), extras.columns.end());
   TimeSeries& ts = ctx.open_timeseries({"step", "t", "dt"}, columns);
   // The records with their own files (RecordGroup), appended to on a restart (cut at its step).
+  // Only rank 0 writes them; what fails there fails the run on every rank (not a hang in the step).
   std::vector<std::unique_ptr<TimeSeries>> record_files;
+  std::string record_failure;
   for (const RecordGroup& r : extras.records) {
     record_files.push_back(std::make_unique<TimeSeries>());
     if (r.interval <= 0) continue;
     if (r.first + r.count > extras.columns.size())
       throw Error(fmt::format("advance_fluid: record '{}' reaches past the {} columns", r.name,
                               extras.columns.size()));
-    if (ctx.is_root()) std::filesystem::create_directories(ctx.out_dir() / "records");
-    record_files.back()->open(
-        ctx.out_dir() / "records" / (r.name + ".csv"), {"step", "t", "dt"},
-        std::vector<std::string>(extras.columns.begin() + static_cast<std::ptrdiff_t>(r.first),
-                                 extras.columns.begin() + static_cast<std::ptrdiff_t>(r.first + r.count)),
-        ctx.is_root(), ctx.restart().has_value());
+    try {
+      if (ctx.is_root()) std::filesystem::create_directories(ctx.out_dir() / "records");
+      record_files.back()->open(
+          ctx.out_dir() / "records" / (r.name + ".csv"), {"step", "t", "dt"},
+          std::vector<std::string>(extras.columns.begin() + static_cast<std::ptrdiff_t>(r.first),
+                                   extras.columns.begin() + static_cast<std::ptrdiff_t>(r.first + r.count)),
+          ctx.is_root(), ctx.restart().has_value());
+    } catch (const std::exception& e) {
+      record_failure = e.what();
+    }
   }
+  if (ctx.comm().any(!record_failure.empty()))
+    throw Error(record_failure.empty() ? std::string("rank 0 could not open the records' files")
+                                       : record_failure);
   const auto extra_values = [&] {
     std::vector<double> v = extras.values ? extras.values() : std::vector<double>{};
     if (v.size() != extras.columns.size())

@@ -24,7 +24,7 @@ constexpr double kMmHg = 1333.224;  // dyn/cm^2
 
 // The running quantities of the records (and what a restart needs of them).
 struct Accumulators {
-  double last_t = std::numeric_limits<double>::quiet_NaN();  // the time of the previous row
+  double last_t = std::numeric_limits<double>::quiet_NaN();  // the time of the previous step
   double volume = 0, forward = 0, regurgitant = 0, peak_q = -INFINITY;
   double closed_time = 0, closed_dp = 0, closed_leak = 0;
   double peak_p = -INFINITY, peak_p_time = 0;
@@ -217,6 +217,7 @@ FluidExtras valve_records(const Scene& scene, RunContext& ctx, fluid::INSHierarc
   }
   const double closed_dp = scene.get_double("valve.closed_pressure");
   auto acc = std::make_shared<Accumulators>();
+  acc->last_t = scene.get_double("time.start");  // the first step counts too (a restart restores it)
   // The stretch columns of the structures: NAME_FAMILY_stretch_min/max, by family.
   std::vector<std::string> names;
   for (int i = 0; i < scene.instances("structure"); ++i)

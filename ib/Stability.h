@@ -124,8 +124,10 @@ GridSides<D> open_sides(const Structure<D>& s, double h) {
 }
 
 // Per target node q (0 for the other nodes), Σ_j S_qj k_j over the target points j whose kernel
-// supports overlap node q's (the Gershgorin rows of K_t^½ S K_t^½, whose eigenvalues are those of the
-// targets' part S K_t of the coupling: the nodes without a target do not enter them), with
+// supports overlap node q's (the row sums of K_t^½ S K_t^½, whose eigenvalues are those of the
+// targets' part S K_t of the coupling: the nodes without a target do not enter them; a Gershgorin
+// bound where every S_qj ≥ 0, which the wall-modified weights can break within 1.5 cells of a wall,
+// so there the row is an estimate whose constant C_T the measurements set), with
 // S_qj = Π_d Σ_i w_q,d(i) w_j,d(i) the weight that a force spread from j has in the velocity
 // interpolated at q (S_qq is the node's self-weight; the weights those of the grid's sides, the
 // boundary-modified Peskin4 within 1.5 cells of a wall). A target holds its node to a point that does
@@ -133,9 +135,11 @@ GridSides<D> open_sides(const Structure<D>& s, double h) {
 // coherent motion of a patch of targets h/2 apart moves the fluid under all of them, and the patch
 // oscillates as if each target had the stiffness of its neighbours' too. Measured (docs/verification.md,
 // "Stability map"): with c_K k_target in place of this row, target-held walls diverged at 0.85
-// (2D) and 1.0 (3D) of the estimate.
+// (2D) and 1.0 (3D) of the estimate. The cells are a dense box up to dense_limit of them (32 MB at
+// the default), a hash map beyond.
 template <int D, class K>
-std::vector<double> target_rows(const Structure<D>& s, double h, const GridSides<D>& sides) {
+std::vector<double> target_rows(const Structure<D>& s, double h, const GridSides<D>& sides,
+                                long long dense_limit = 1LL << 22) {
   std::vector<double> rows(s.X.size(), 0.0);
   if (s.targets.empty()) return rows;
   // Anchors neither spread nor interpolate: a target on one (structure files allow it) moves no fluid.
@@ -145,6 +149,7 @@ std::vector<double> target_rows(const Structure<D>& s, double h, const GridSides
   std::vector<int> nodes;
   for (std::size_t q = 0; q < k.size(); ++q)
     if (k[q] > 0) nodes.push_back(static_cast<int>(q));
+  if (nodes.empty()) return rows;  // targets of stiffness 0 only
   // S_qj = Σ over the cells of w_q w_j (the weights are products over the axes), so the row of every
   // node is the interpolation, with its own weights, of the targets' stiffnesses spread with theirs:
   // τ = J S k. Two passes over the nodes' supports on a box of cells around them (a periodic axis
@@ -168,7 +173,7 @@ std::vector<double> target_rows(const Structure<D>& s, double h, const GridSides
       ext[d] -= lo[d];
     cells *= ext[d];
   }
-  const bool dense = cells <= (1LL << 26);
+  const bool dense = cells <= dense_limit;
   std::vector<double> box(dense ? static_cast<std::size_t>(cells) : 0, 0.0);
   std::unordered_map<long long, double> sparse;
   // f(index, weight) over the cells of node m's support.

@@ -136,3 +136,18 @@ TEST(Backflow, AKeyThatCannotApplyIsAnInputErrorNamingIt) {
     EXPECT_NE(err.find("bad.toml"), std::string::npos) << err;
   }
 }
+
+TEST(Backflow, ARunWithItRestartsBitForBit) {
+  // Started off its level (p = 10 with the stabilized datum 7), the flow changes every step.
+  TempDir dir;
+  const fs::path file = dir.write("s.toml", plug(true, "all", 10.0, kTwoLevels));
+  const std::string base = valveflow_exe + " run " + file.string() +
+                           " --set output.progress_interval=0 --set output.checkpoint_interval=3 --out ";
+  ASSERT_EQ(run_quiet(base + (dir / "a").string()), 0);
+  ASSERT_EQ(run_quiet(base + (dir / "b").string() + " --restart " +
+                      (dir / "a" / "checkpoints" / "chk_00000003.h5").string()),
+            0);
+  const std::string a = slurp(dir / "a" / "summary.json"), b = slurp(dir / "b" / "summary.json");
+  EXPECT_EQ(json_string(b, "state_digest"), json_string(a, "state_digest"));
+  EXPECT_GT(json_error(a, "u", "max"), 1e-6);  // it did change
+}

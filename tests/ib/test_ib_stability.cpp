@@ -176,19 +176,43 @@ TEST(IBStability, TheTargetsRowIsExactNextToWallsWhereTheWeightsChangeSign) {
       }
   }
   ASSERT_TRUE(negative);  // the case this test is about
+  // The hash-map path gives the same rows as the dense box.
+  const std::vector<double> sparse = target_rows<2, Peskin4>(s, h, box, 0);
   for (int q = 0; q < 200; ++q) {
     const auto wx = weights(q, 0), wy = weights(q, 1);
     double direct = 0;
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) direct += wx.w[i] * wy.w[j] * spread[(wy.first + j) * n + wx.first + i];
     EXPECT_NEAR(rows[q], direct, 1e-12 * (std::abs(direct) + 1)) << "node " << q;
+    EXPECT_NEAR(sparse[q], rows[q], 1e-12 * (std::abs(direct) + 1)) << "node " << q;
   }
+  // And pair by pair, S_qj as the product over the axes of the 1D overlaps of the two nodes' weights.
+  for (int q : {0, 37, 99, 150}) {
+    double pairs = 0;
+    for (int m = 0; m < 200; ++m) {
+      double S = 1;
+      for (int d = 0; d < 2; ++d) {
+        const auto a = weights(q, d), b = weights(m, d);
+        double o = 0;
+        for (int i = 0; i < 4; ++i)
+          for (int j = 0; j < 4; ++j)
+            if (a.first + i == b.first + j) o += a.w[i] * b.w[j];
+        S *= o;
+      }
+      pairs += S * s.targets[m].k;
+    }
+    EXPECT_NEAR(rows[q], pairs, 1e-12 * (std::abs(pairs) + 1)) << "node " << q;
+  }
+  // Targets of stiffness 0 only: nothing to spread, every row 0.
+  Structure<2> soft = s;
+  for (auto& t : soft.targets) t.k = 0;
+  for (double r : target_rows<2, Peskin4>(soft, h, box)) EXPECT_EQ(r, 0.0);
 }
 
 TEST(IBStability, TheTargetsRowSumsTheOverlapOfTheNeighboursSupports) {
   // A straight line of targets h/2 apart on 64² (h = 1/64), k = 2 each. The row of a node is
   // Σ_j S_qj k, S_qj = Σ over the cells of δ_h(x − X_q) δ_h(x − X_j) h² — computed here cell by cell
-  // from the kernel itself, against target_rows' per-axis products.
+  // from the kernel itself, against target_rows.
   const int n = 64;
   const double h = 1.0 / n;
   GridSides<2> box;
