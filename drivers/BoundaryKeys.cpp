@@ -229,7 +229,7 @@ void check_keys(const Scene& scene, bool takes_boundary) {
         if (bf == "outside" && !outside)
           throw InputError(
               fmt::format("{}: key '{}' = \"outside\" needs {} = \"pressure\" (outside its "
-                          "region the face is a wall)",
+                          "region the face is a wall); for the region itself use \"all\"",
                           scene.where(key(a, s, "backflow")), key(a, s, "backflow"), key(a, s, "outside")));
         if (bf == "all" && kind == "velocity" && !outside)
           throw InputError(
