@@ -63,8 +63,8 @@ void validate_fluid_levels(const Scene& scene);
 
 // What every fluid kind validates (RunnerInfo::validate): validate_fluid_levels, and a grid that fits
 // in memory — the cells of level 0 and of the fixed refine regions at about kFluidBytesPerCell each
-// (measured: 0.99 kB per cell in 2D, 1.30 kB in 3D, where a one-level Helmholtz solve by the Jacobi
-// iteration holds an assembled matrix; docs/performance.md) against the memory the machine has
+// (measured on one level: 0.91–0.95 kB per cell in 2D, 0.93–0.96 kB in 3D; the bound leaves room for
+// the composite solvers of a hierarchy; docs/performance.md) against the memory the machine has
 // available (MemAvailable of /proc/meminfo), an InputError naming grid.n before anything is allocated.
 void validate_fluid_scene(const Scene& scene);
 inline constexpr double kFluidBytesPerCell = 1400;

@@ -91,6 +91,7 @@ struct CompositePoisson<D>::Impl {
   std::unique_ptr<CompositeFAC<D>> fac;  // Preconditioner::fac
   std::unique_ptr<CsrOperator> op;       // the product of the Krylov solvers and of fac's residuals
   HYPRE_Solver krylov = nullptr, amg = nullptr;
+  bool krylov_set_up = false;
   bool jacobi = false;  // diagonal scaling instead of BoomerAMG (CompositePoissonOptions::preconditioner)
   bool jacobi_iteration = false;  // the Jacobi iteration before any Krylov solve (jacobi_iteration_max_ratio)
   std::unique_ptr<CellPoisson<D>> level_solver;  // one level with level_pfmg
@@ -187,6 +188,7 @@ struct CompositePoisson<D>::Impl {
   void setup_solver(double time);
   void setup_amg();
   void create_krylov(HYPRE_PtrToParSolverFcn pre_solve, HYPRE_PtrToParSolverFcn pre_setup);
+  void setup_krylov();  // the Krylov solver's Setup (its work vectors), once
   template <typename F>
   void for_each_local_row(F&& f) const;
   // The same rows as runs along x: f(l, li, b, first cell, length, first row).
@@ -288,14 +290,25 @@ void CompositePoisson<D>::Impl::for_each_local_row(F&& f) const {
 template <int D>
 void CompositePoisson<D>::Impl::assemble(double time) {
   const HYPRE_BigInt nlocal = iupper - ilower + 1;
-  std::vector<Terms> rows(static_cast<std::size_t>(nlocal));
-  vol.assign(static_cast<std::size_t>(nlocal), 0.0);
+  const std::size_t nrows = static_cast<std::size_t>(nlocal);
+  vol.assign(nrows, 0.0);
   bool dirichlet = false;
+  // Each row is formed in one reused list and appended to flat arrays in the order visited; a list
+  // per row (with its capacity and heap overhead, 256 B per row in 3D) made the assembly the peak of
+  // a 3D step's memory (docs/performance.md, "Where a 3D step's memory goes").
+  std::vector<HYPRE_Int> diag(nrows), offd(nrows), ncols;
+  std::vector<HYPRE_BigInt> rowid, cols;
+  std::vector<double> vals;
+  ncols.reserve(nrows);
+  rowid.reserve(nrows);
+  cols.reserve(nrows * (2 * D + 1) + nrows / 8);
+  vals.reserve(cols.capacity());
+  Terms t;
   for_each_local_row([&](int l, int, int b, const IntVect<D>& i, int row) {
     const amr::Level<D>& L = h->level(l);
     const double V = L.geom.cell_volume();
     vol[row] = V;
-    Terms& t = rows[row];
+    t.clear();
     const HYPRE_BigInt me = ilower + row;
     t.emplace_back(me, alpha * V);
     for (int d = 0; d < D; ++d) {
@@ -341,27 +354,19 @@ void CompositePoisson<D>::Impl::assemble(double time) {
       }
     }
     merge(t);
+    rowid.push_back(me);
+    ncols.push_back(static_cast<HYPRE_Int>(t.size()));
+    for (const auto& [c, w] : t) {
+      (c >= ilower && c <= iupper ? diag[row] : offd[row])++;
+      cols.push_back(c);
+      vals.push_back(w);
+    }
   });
   singular = alpha == 0 && !comm.any(dirichlet);
   double v2 = 0;
   for (double v : vol) v2 += v * v;
   vol_norm = std::sqrt(comm.sum(v2));
 
-  std::vector<HYPRE_Int> diag(rows.size()), offd(rows.size()), ncols(rows.size());
-  std::vector<HYPRE_BigInt> rowid(rows.size()), cols;
-  std::vector<double> vals;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    rowid[r] = ilower + static_cast<HYPRE_BigInt>(r);
-    ncols[r] = static_cast<HYPRE_Int>(rows[r].size());
-    for (const auto& [c, w] : rows[r]) {
-      (c >= ilower && c <= iupper ? diag[r] : offd[r])++;
-      cols.push_back(c);
-      vals.push_back(w);
-    }
-  }
-  // The rows' own lists go before hypre copies the matrix (3D 64³ on one level: 400 → 380 MB peak).
-  const std::size_t nrows = rows.size();
-  std::vector<Terms>().swap(rows);
   hypre_check(HYPRE_IJMatrixCreate(comm.get(), ilower, iupper, ilower, iupper, &A), "HYPRE_IJMatrixCreate");
   hypre_check(HYPRE_IJMatrixSetObjectType(A, HYPRE_PARCSR), "HYPRE_IJMatrixSetObjectType");
   // Exact counts: hypre crashes on off-diagonal sizes > 0 on a rank without off-process columns.
@@ -440,9 +445,32 @@ void CompositePoisson<D>::Impl::setup_solver(double time) {
   } else {
     setup_amg();
   }
-  create_krylov(pre_solve, pre_setup);
+  // GMRES and BiCGSTAB multiply by the matrix through our own product (CsrOperator.h), and the
+  // diagonal scaling reads its diagonal.
+  op = std::make_unique<CsrOperator>(parA);
   jacobi_iteration = jacobi && opt.jacobi_iteration_max_ratio > 0 &&
                      comm.max(op->max_offdiagonal_ratio()) <= opt.jacobi_iteration_max_ratio;
+  create_krylov(pre_solve, pre_setup);
+  // A solve that the Jacobi iteration usually finishes sets its Krylov solver up (hypre's work vectors,
+  // 7 for BiCGSTAB: 56 B per cell) only when it first hands over (solve()).
+  if (!jacobi_iteration) setup_krylov();
+}
+
+template <int D>
+void CompositePoisson<D>::Impl::setup_krylov() {
+  using O = CompositePoissonOptions;
+  switch (opt.krylov) {
+    case O::Krylov::gmres:
+      hypre_check(HYPRE_ParCSRGMRESSetup(krylov, parA, parb, parx), "HYPRE_ParCSRGMRESSetup");
+      break;
+    case O::Krylov::flexgmres:
+      hypre_check(HYPRE_ParCSRFlexGMRESSetup(krylov, parA, parb, parx), "HYPRE_ParCSRFlexGMRESSetup");
+      break;
+    case O::Krylov::bicgstab:
+      hypre_check(HYPRE_ParCSRBiCGSTABSetup(krylov, parA, parb, parx), "HYPRE_ParCSRBiCGSTABSetup");
+      break;
+  }
+  krylov_set_up = true;
 }
 
 template <int D>
@@ -494,9 +522,6 @@ template <int D>
 void CompositePoisson<D>::Impl::create_krylov(HYPRE_PtrToParSolverFcn pre_solve,
                                               HYPRE_PtrToParSolverFcn pre_setup) {
   using O = CompositePoissonOptions;
-  // GMRES and BiCGSTAB multiply by the matrix through our own product (CsrOperator.h), and the
-  // diagonal scaling reads its diagonal.
-  op = std::make_unique<CsrOperator>(parA);
   HYPRE_Solver pre = jacobi ? reinterpret_cast<HYPRE_Solver>(op.get())
                      : fac  ? reinterpret_cast<HYPRE_Solver>(this)
                             : amg;
@@ -512,7 +537,6 @@ void CompositePoisson<D>::Impl::create_krylov(HYPRE_PtrToParSolverFcn pre_solve,
       // iteration (only a rare "false convergence" note), level 2 prints the iterations.
       HYPRE_ParCSRGMRESSetPrintLevel(krylov, std::max(1, opt.print_level));
       HYPRE_ParCSRGMRESSetPrecond(krylov, pre_solve, pre_setup, pre);
-      hypre_check(HYPRE_ParCSRGMRESSetup(krylov, parA, parb, parx), "HYPRE_ParCSRGMRESSetup");
       break;
     case O::Krylov::flexgmres:
       hypre_check(HYPRE_ParCSRFlexGMRESCreate(comm.get(), &krylov), "HYPRE_ParCSRFlexGMRESCreate");
@@ -522,7 +546,6 @@ void CompositePoisson<D>::Impl::create_krylov(HYPRE_PtrToParSolverFcn pre_solve,
       HYPRE_ParCSRFlexGMRESSetLogging(krylov, 1);
       HYPRE_ParCSRFlexGMRESSetPrintLevel(krylov, std::max(1, opt.print_level));  // as GMRES
       HYPRE_ParCSRFlexGMRESSetPrecond(krylov, pre_solve, pre_setup, pre);
-      hypre_check(HYPRE_ParCSRFlexGMRESSetup(krylov, parA, parb, parx), "HYPRE_ParCSRFlexGMRESSetup");
       break;
     case O::Krylov::bicgstab:
       krylov = CsrOperator::create_bicgstab();
@@ -531,7 +554,6 @@ void CompositePoisson<D>::Impl::create_krylov(HYPRE_PtrToParSolverFcn pre_solve,
       HYPRE_ParCSRBiCGSTABSetLogging(krylov, 1);
       HYPRE_ParCSRBiCGSTABSetPrintLevel(krylov, opt.print_level);
       HYPRE_ParCSRBiCGSTABSetPrecond(krylov, pre_solve, pre_setup, pre);
-      hypre_check(HYPRE_ParCSRBiCGSTABSetup(krylov, parA, parb, parx), "HYPRE_ParCSRBiCGSTABSetup");
       break;
   }
 }
@@ -702,6 +724,7 @@ SolveInfo CompositePoisson<D>::solve(const LevelFields<D>& phi, const LevelField
       last = rn;
     }
   }
+  if (!done && !s.krylov_set_up) s.setup_krylov();
   if (!done) switch (s.opt.krylov) {
       case CompositePoissonOptions::Krylov::gmres:
         code = HYPRE_ParCSRGMRESSolve(s.krylov, s.parA, s.parb, s.parx);

@@ -99,14 +99,17 @@ INSHierarchyIntegrator<D>::INSHierarchyIntegrator(amr::Hierarchy<D>& h, const Fl
   u_star_ = add("u_star", D, 1);
   u_tilde_ = add("u_tilde", D, 1);
   rhs_ = add("rhs", D, 0);
-  N_ = add("N", D, 0);
-  N_now_ = add("N_now", D, 0);
-  N_prev_ = add("N_prev", D, 0);
+  // N lives in the right side's field: advection_step writes it there after the implicit predictor
+  // has used rhs, and (2.52) forms the right side around it in place.
+  N_ = rhs_;
+  if (options.scheme == AdvectionScheme::centered) {  // Adams–Bashforth's N^n and N^{n−1}
+    N_now_ = add("N_now", D, 0);
+    N_prev_ = add("N_prev", D, 0);
+  }
   grad_ = add("grad", D, 0);
   lap_ = add("lap", D, 0);
   div_ = add("div", 1, 0);
   phi_ = add("phi", 1, 1);
-  u0_ = add("u0", D, 0);
   phi_inc_ = add("phi_inc", 1, 1);
   phi_full_ = add("phi_full", 1, 1);
   if (options.fringe_width > 0) fringe_ = add("fringe", D, 0);
@@ -227,10 +230,12 @@ void INSHierarchyIntegrator<D>::define_faces() {
   const int nl = h_.num_levels();
   if (static_cast<int>(u_adv_.size()) == nl) return;
   u_adv_.assign(nl, FaceField<D>());
-  face_states_.assign(nl, std::vector<FaceField<D>>(D));
+  // advection_step forms a single level's N without stored face states.
+  face_states_.assign(nl > 1 ? nl : 0, std::vector<FaceField<D>>(D));
   for (int l = 0; l < nl; ++l) {
     u_adv_[l].define(h_.level(l), 1, 1);
-    for (auto& f : face_states_[l]) f.define(h_.level(l), 1, 0);
+    if (nl > 1)
+      for (auto& f : face_states_[l]) f.define(h_.level(l), 1, 0);
   }
 }
 
@@ -361,10 +366,16 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
   compute_force(t, dt);
   if (!have_pressure_) {
     // The initial pressure (§2.5): the first step with the latest p^{1/2} as p^{-1/2}, a few times.
-    for (int l = 0; l < h_.num_levels(); ++l) fields_(u0_, l).copy_from(fields_(u_, l), 0, 0, D);
+    // u^n is kept aside for these iterations only (the valid cells; the step fills the ghosts).
+    std::vector<LevelData<D>> u0(h_.num_levels());
+    for (int l = 0; l < h_.num_levels(); ++l) {
+      const amr::Level<D>& level = h_.level(l);
+      u0[l].define(level.layout, level.owners, D, 0, level.comm);
+      u0[l].copy_from(fields_(u_, l), 0, 0, D);
+    }
     for (int k = 0; k < options_.initial_pressure_iterations; ++k) {
       advance(t, dt);
-      for (int l = 0; l < h_.num_levels(); ++l) fields_(u_, l).copy_from(fields_(u0_, l), 0, 0, D);
+      for (int l = 0; l < h_.num_levels(); ++l) fields_(u_, l).copy_from(u0[l], 0, 0, D);
     }
     have_pressure_ = true;
   }
@@ -462,8 +473,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
   // (2.52): (ρ/Δt − (μ/2)L) u* = (ρ/Δt) u^n + (μ/2) L u^n − ρ N − G p^{n−½} + f.
   for (int l = 0; l < nl; ++l) {
     LevelData<D>& r = fields_(rhs_, l);
-    axpby(rho / dt, fields_(u_, l), 0, 0.5 * mu, fields_(lap_, l), 0, r, 0, D);
-    axpby(1.0, r, 0, -rho, fields_(N_, l), 0, r, 0, D);
+    axpbypcz(rho / dt, fields_(u_, l), 0, 0.5 * mu, fields_(lap_, l), 0, -rho, fields_(N_, l), 0, r, 0, D);
     axpby(1.0, r, 0, -1.0, fields_(grad_, l), 0, r, 0, D);
     if (fringe) axpby(1.0, r, 0, 1.0, fields_(fringe_, l), 0, r, 0, D);
     if (forced) axpby(1.0, r, 0, 1.0, fields_(force_, l), 0, r, 0, D);
@@ -532,13 +542,12 @@ void INSHierarchyIntegrator<D>::predict_advective_velocity(double t, double dt) 
   define_faces();
   const bool godunov =
       options_.scheme == AdvectionScheme::godunov_xsppm7 || options_.scheme == AdvectionScheme::godunov_ppm;
-  normal_.resize(nl);
+  NormalStates<D> normal;  // one patch's, traced again in advection_step (see there)
   for (int l = 0; l < nl; ++l) {
     const amr::Level<D>& level = h_.level(l);
     const LevelData<D>& u = fields_(u_, l);
     const LevelData<D>& q = fields_(q_pred_, l);
     FaceField<D>& adv = u_adv_[l];
-    if (godunov) normal_[l].resize(u.num_local());
     // Normal face states of u at t^{n+½}, upwinded by the face average of u^n; ghost faces keep
     // that average (only the Godunov transverse terms read them, next to the interface).
     face_average_with_ghosts(u, adv);
@@ -548,8 +557,8 @@ void INSHierarchyIntegrator<D>::predict_advective_velocity(double t, double dt) 
       const FaceData<D> guess = adv.patch(li);
       FaceData<D> faces(u.patch(li).box(), D, 0);
       if (godunov) {
-        trace_normal_states<D>(options_.scheme, q.patch(li), u.patch(li), dt, dx, normal_[l][li]);
-        upwind_face_states<D>(normal_[l][li], guess, dt, dx, faces);
+        trace_normal_states<D>(options_.scheme, q.patch(li), u.patch(li), dt, dx, normal);
+        upwind_face_states<D>(normal, guess, dt, dx, faces);
       } else {
         predict_face_states<D>(options_.scheme, q.patch(li), u.patch(li), guess, dt, dx, faces);
       }
@@ -618,9 +627,13 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
   // Face states per level, one FaceField per component so that they reflux like u_adv: a coarse
   // cell next to a finer level then forms (u_adv·∇) q from the fine side's face data.
   // Kept from step to step (define_faces; every face is written below), so that their layouts, and
-  // the copy plans of average_down_faces built on them, stay the same.
+  // the copy plans of average_down_faces built on them, stay the same. A single level has no coarse
+  // faces to correct: each patch's N is formed from its face states at once, and the D² face fields
+  // (72 B per cell in 3D) are not made.
   define_faces();
+  const bool direct = nl == 1;
   std::vector<std::vector<FaceField<D>>>& qf = face_states_;
+  NormalStates<D> normal;  // one patch's
   for (int l = 0; l < nl; ++l) {
     const amr::Level<D>& level = h_.level(l);
     // The centred term has no time extrapolation (Adams–Bashforth below); Godunov traces q_pred.
@@ -631,11 +644,23 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
       FaceData<D> faces(q.patch(li).box(), D, 0);
       if (centered)
         predict_face_states<D>(options_.scheme, q.patch(li), u.patch(li), adv[l].patch(li), dt, dx, faces);
-      else  // the normal states of q_pred traced in predict_advective_velocity, upwinded by u_adv
-        upwind_face_states<D>(normal_[l][li], adv[l].patch(li), dt, dx, faces);
+      else {
+        // The normal states of q_pred, traced again from the same q_pred and u^n as in
+        // predict_advective_velocity (the MAC projection between changes neither), upwinded by u_adv.
+        // Keeping every patch's states from there instead cost 173 B per cell in 3D (21.6 doubles:
+        // two sides of D components in D directions with their ghost layers) for a trace that is
+        // a few per cent of the step (docs/performance.md, "Where a 3D step's memory goes").
+        trace_normal_states<D>(options_.scheme, q.patch(li), u.patch(li), dt, dx, normal);
+        upwind_face_states<D>(normal, adv[l].patch(li), dt, dx, faces);
+      }
       // At a side where a component is Dirichlet its face state is the boundary value.
       bs_->set_face_states(faces, q.patch(li).box(), level.geom,
                            centered ? step_time_ : step_time_ + 0.5 * dt);
+      if (direct) {
+        fluid::advection_term<D>(AdvectionForm::advective, adv[l].patch(li), faces, dx,
+                                 fields_(target, l).patch(li));
+        continue;
+      }
       for (int c = 0; c < D; ++c)
         for (int d = 0; d < D; ++d) {
           CellData<D>& out = qf[l][c][d].patch(li);
@@ -643,14 +668,14 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
         }
     }
   }
-  for (int c = 0; c < D; ++c) {
+  for (int c = 0; c < D && !direct; ++c) {
     std::vector<FaceField<D>> one(nl);
     for (int l = 0; l < nl; ++l) one[l] = std::move(qf[l][c]);
     for (int l = h_.finest_level(); l > 0; --l)
       average_down_faces(one[l], h_.level(l), one[l - 1], h_.level(l - 1));
     for (int l = 0; l < nl; ++l) qf[l][c] = std::move(one[l]);
   }
-  for (int l = 0; l < nl; ++l) {
+  for (int l = 0; l < nl && !direct; ++l) {
     const auto dx = h_.level(l).geom.spacing();
     LevelData<D>& N = fields_(target, l);
     for (int li = 0; li < N.num_local(); ++li) {

@@ -188,12 +188,10 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   INSOptions options_;
   CompositePoissonOptions solver_;
   amr::FieldSet<D> fields_;
-  int u_, p_, q_pred_, u_star_, u_tilde_, rhs_, N_, N_now_, N_prev_, grad_, lap_, div_, phi_, u0_;
+  int u_, p_, q_pred_, u_star_, u_tilde_, rhs_, N_, grad_, lap_, div_, phi_;
+  int N_now_ = -1, N_prev_ = -1;                        // the centred scheme's only
   std::vector<FaceField<D>> u_adv_;                     // per level
   std::vector<std::vector<FaceField<D>>> face_states_;  // per level and component: advection_step's
-  // Godunov: the normal states of q_pred per level and patch, traced once and upwinded twice (by the
-  // predicted, then by the projected advective velocity).
-  std::vector<std::vector<NormalStates<D>>> normal_;
   VectorFunction u_init_;
   ScalarFunction p_init_;
   Tagger tagger_;

@@ -80,12 +80,36 @@ void axpby(double a, const LevelData<D>& x, int xc, double b, const LevelData<D>
   }
 }
 
+template <int D>
+void axpbypcz(double a, const LevelData<D>& x, int xc, double b, const LevelData<D>& y, int yc, double c,
+              const LevelData<D>& z, int zc, LevelData<D>& out, int oc, int ncomp) {
+  for (int li = 0; li < out.num_local(); ++li) {
+    const CellData<D>& px = x.patch(li);
+    const CellData<D>& py = y.patch(li);
+    const CellData<D>& pz = z.patch(li);
+    CellData<D>& po = out.patch(li);
+    for (int k = 0; k < ncomp; ++k)
+      amr::for_each_row(po.box(), [&](const IntVect<D>& start, int n) {
+        const double* p = px.data() + px.offset(start, xc + k);
+        const double* q = py.data() + py.offset(start, yc + k);
+        const double* s = pz.data() + pz.offset(start, zc + k);
+        double* r = &po(start, oc + k);
+        for (int i = 0; i < n; ++i) {
+          const double ab = a * p[i] + b * q[i];
+          r[i] = ab + c * s[i];
+        }
+      });
+  }
+}
+
 #define VALVEFLOW_INSTANTIATE(D)                                                                         \
   template void gradient(const LevelData<D>&, int, LevelData<D>&, int, const amr::Level<D>&);            \
   template void divergence(const LevelData<D>&, int, LevelData<D>&, int, const amr::Level<D>&);          \
   template void laplacian(const LevelData<D>&, int, LevelData<D>&, int, int, const amr::Level<D>&);      \
   template void axpby(double, const LevelData<D>&, int, double, const LevelData<D>&, int, LevelData<D>&, \
-                      int, int);
+                      int, int);                                                                         \
+  template void axpbypcz(double, const LevelData<D>&, int, double, const LevelData<D>&, int, double,     \
+                         const LevelData<D>&, int, LevelData<D>&, int, int);
 VALVEFLOW_INSTANTIATE(2)
 VALVEFLOW_INSTANTIATE(3)
 #undef VALVEFLOW_INSTANTIATE

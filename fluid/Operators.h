@@ -29,4 +29,10 @@ template <int D>
 void axpby(double a, const amr::LevelData<D>& x, int xc, double b, const amr::LevelData<D>& y, int yc,
            amr::LevelData<D>& out, int oc, int ncomp);
 
+// out = (a·x + b·y) + c·z on valid cells, rounded as axpby(a, x, b, y) then axpby(1, ·, c, z) would
+// (z and out may alias: the integrator forms its right side in the field that holds N).
+template <int D>
+void axpbypcz(double a, const amr::LevelData<D>& x, int xc, double b, const amr::LevelData<D>& y, int yc,
+              double c, const amr::LevelData<D>& z, int zc, amr::LevelData<D>& out, int oc, int ncomp);
+
 }  // namespace valveflow::fluid
