@@ -451,8 +451,9 @@ void CompositePoisson<D>::Impl::setup_solver(double time) {
   jacobi_iteration = jacobi && opt.jacobi_iteration_max_ratio > 0 &&
                      comm.max(op->max_offdiagonal_ratio()) <= opt.jacobi_iteration_max_ratio;
   create_krylov(pre_solve, pre_setup);
-  // A solve that the Jacobi iteration usually finishes sets its Krylov solver up (hypre's work vectors,
-  // 7 for BiCGSTAB: 56 B per cell) only when it first hands over (solve()).
+  // A solve that the Jacobi iteration usually finishes sets its Krylov solver up (hypre's work vectors)
+  // only when it first hands over (solve()). The vectors are calloc'd, so only the pages the set-up
+  // writes are resident: 14 B per cell of a 3D step (docs/performance.md).
   if (!jacobi_iteration) setup_krylov();
 }
 
