@@ -366,6 +366,24 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
   compute_force(t, dt);
   if (!have_pressure_) {
     // The initial pressure (§2.5): the first step with the latest p^{1/2} as p^{-1/2}, a few times.
+    // With traction faces they start from the harmonic pressure of the faces' data (L p = 0, p = p_b
+    // there, ∂p/∂n = 0 elsewhere) instead of 0, which disagrees with a nonzero p_b at the face: a
+    // plug flow entering through a traction face at p = 10 kept a velocity error of 2.2e-3 after the
+    // two repeats from p = 0 (each cuts it about tenfold), and is exact from the harmonic start
+    // (docs/numerics.md §9.1). Without traction faces that pressure is a constant: p stays as it is.
+    if (!poisson().singular()) {
+      BoundaryState<D>& bs = *bs_;
+      if (bs.has_backflow()) {
+        bs.begin_backflow(h_.level(h_.finest_level()).geom);
+        for (int l = 0; l < h_.num_levels(); ++l)
+          bs.add_backflow(fields_(u_, l), h_.level(l).geom, props_.rho);
+      }
+      for (int l = 0; l < h_.num_levels(); ++l) fields_(div_, l).fill(0.0);
+      bs.set_phi_data(BoundaryState<D>::PhiData::full, dt);
+      poisson().set_abs_tol(0.0);  // the faces' data make the right side
+      poisson().solve(F(p_), F(div_), t - 0.5 * dt);
+      fields_.average_down(p_);
+    }
     // u^n is kept aside for these iterations only (the valid cells; the step fills the ghosts).
     std::vector<LevelData<D>> u0(h_.num_levels());
     for (int l = 0; l < h_.num_levels(); ++l) {

@@ -101,6 +101,29 @@ TEST(Backflow, InflowThroughAStabilizedTractionFaceHasTheStaticPressureOfItsTota
   EXPECT_LT(off.pressure, 9.0);
 }
 
+TEST(Backflow, WithoutAnInitialPressureTheFirstStepStartsFromTheTractionFacesData) {
+  // Without flow.p the first step's repeats start from the harmonic pressure of the traction faces'
+  // data (here 10 everywhere), so the plug entering at p = 10 is steady from step 1. From p = 0 the two
+  // repeats left a velocity error of 2.2e-3 (and 1.1e-2 in p).
+  TempDir dir;
+  for (const std::string& extra : {std::string(), kTwoLevels}) {
+    const std::string tag = extra.empty() ? "one level" : "two levels";
+    const std::string scene =
+        with(plug(true, "none", 10.0, extra), "p = \"" + std::to_string(10.0) + "\"\n", "");
+    ASSERT_EQ(scene.find("\np = "), std::string::npos);
+    const fs::path file = dir.write("from0.toml", scene),
+                   out = dir / ("from0" + std::to_string(extra.size()));
+    ASSERT_EQ(run_quiet(valveflow_exe + " run " + file.string() +
+                        " --set time.max_steps=1 --set output.progress_interval=0 --out " + out.string()),
+              0);
+    const std::string summary = slurp(out / "summary.json");
+    std::printf("%s, no flow.p, one step: u error max %.3e, p error max %.3e\n", tag.c_str(),
+                json_error(summary, "u", "max"), json_error(summary, "p", "max"));
+    EXPECT_LT(json_error(summary, "u", "max"), 1e-9) << tag;
+    EXPECT_LT(json_error(summary, "p", "max"), 1e-8) << tag;
+  }
+}
+
 TEST(Backflow, OutflowThroughAStabilizedTractionFaceIsUnchangedBitForBit) {
   TempDir dir;
   for (const std::string& extra : {std::string(), kTwoLevels}) {

@@ -33,9 +33,11 @@ void expect_close(double now, double then, const std::string& what) {
   EXPECT_NEAR(now, then, 1e-6 * std::abs(then) + 1e-300) << what;
 }
 
-// An error against an exact solution: as expect_close, with the floor of round-off in the field.
+// An error against an exact solution: as expect_close, with a floor of 1e-9, below which an error is
+// the solvers' tolerance (rel_tol 1e-10) in a field that is exact (the duct's linear pressure: 6.1e-11
+// from p = 0 at the start, 3.3e-11 from the harmonic start of the faces' data), not a number to match.
 void expect_close_error(double now, double then, const std::string& what) {
-  EXPECT_NEAR(now, then, 1e-6 * std::abs(then) + 1e-14) << what;
+  EXPECT_NEAR(now, then, 1e-6 * std::abs(then) + 1e-9) << what;
 }
 
 void same_errors(const std::string& now, const std::string& then) {
