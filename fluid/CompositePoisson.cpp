@@ -362,6 +362,9 @@ void CompositePoisson<D>::Impl::assemble(double time) {
       vals.push_back(w);
     }
   });
+  if (rowid.size() != nrows)
+    throw Error(describe() + ": the assembly visited " + std::to_string(rowid.size()) + " of its " +
+                std::to_string(nrows) + " local rows");
   singular = alpha == 0 && !comm.any(dirichlet);
   double v2 = 0;
   for (double v : vol) v2 += v * v;

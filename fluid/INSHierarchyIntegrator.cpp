@@ -378,11 +378,13 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
         for (int l = 0; l < h_.num_levels(); ++l)
           bs.add_backflow(fields_(u_, l), h_.level(l).geom, props_.rho);
       }
+      Stopwatch w(stats_.pressure_s);
       for (int l = 0; l < h_.num_levels(); ++l) fields_(div_, l).fill(0.0);
       bs.set_phi_data(BoundaryState<D>::PhiData::full, dt);
       poisson().set_abs_tol(0.0);  // the faces' data make the right side
-      poisson().solve(F(p_), F(div_), t - 0.5 * dt);
-      fields_.average_down(p_);
+      stats_.pressure_iterations += poisson().solve(F(p_), F(div_), t - 0.5 * dt).iterations;
+      // As a given pressure (initialize), it is also the first lagged φ̃ of the tangential correction.
+      for (int l = 0; l < h_.num_levels(); ++l) fields_(phi_full_, l).copy_from(fields_(p_, l), 0, 0, 1);
     }
     // u^n is kept aside for these iterations only (the valid cells; the step fills the ghosts).
     std::vector<LevelData<D>> u0(h_.num_levels());

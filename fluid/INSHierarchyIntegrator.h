@@ -189,9 +189,11 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   CompositePoissonOptions solver_;
   amr::FieldSet<D> fields_;
   int u_, p_, q_pred_, u_star_, u_tilde_, rhs_, N_, grad_, lap_, div_, phi_;
-  int N_now_ = -1, N_prev_ = -1;                        // the centred scheme's only
-  std::vector<FaceField<D>> u_adv_;                     // per level
-  std::vector<std::vector<FaceField<D>>> face_states_;  // per level and component: advection_step's
+  int N_now_ = -1, N_prev_ = -1;     // the centred scheme's only
+  std::vector<FaceField<D>> u_adv_;  // per level
+  // Per level and component: advection_step's face states, for averaging fine faces onto coarse
+  // ones; empty on a single level (advection_step forms N from each patch's states at once).
+  std::vector<std::vector<FaceField<D>>> face_states_;
   VectorFunction u_init_;
   ScalarFunction p_init_;
   Tagger tagger_;
