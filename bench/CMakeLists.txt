@@ -11,3 +11,9 @@ foreach(src IN LISTS benches)
     target_link_libraries(${name} PRIVATE valveflow_ib)
   endif()
 endforeach()
+# bench_memory runs the valveflow executable of this build on the scenes of this source tree.
+if(TARGET bench_memory AND TARGET valveflow)
+  target_compile_definitions(bench_memory PRIVATE VALVEFLOW_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                                                  VALVEFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(bench_memory valveflow)
+endif()
