@@ -295,7 +295,7 @@ void CompositePoisson<D>::Impl::assemble(double time) {
   bool dirichlet = false;
   // Each row is formed in one reused list and appended to flat arrays in the order visited; a list
   // per row (with its capacity and heap overhead, 256 B per row in 3D) made the assembly the peak of
-  // a 3D step's memory (docs/performance.md, "Where a 3D step's memory goes").
+  // a 3D step's memory (docs/performance.md, "A step's memory per cell").
   std::vector<HYPRE_Int> diag(nrows), offd(nrows), ncols;
   std::vector<HYPRE_BigInt> rowid, cols;
   std::vector<double> vals;

@@ -668,8 +668,8 @@ void INSHierarchyIntegrator<D>::advection_step(double dt) {
         // The normal states of q_pred, traced again from the same q_pred and u^n as in
         // predict_advective_velocity (the MAC projection between changes neither), upwinded by u_adv.
         // Keeping every patch's states from there instead cost 173 B per cell in 3D (21.6 doubles:
-        // two sides of D components in D directions with their ghost layers) for a trace that is
-        // a few per cent of the step (docs/performance.md, "Where a 3D step's memory goes").
+        // two sides of D components in D directions with their ghost layers); the second trace costs
+        // about 8 % of a 64³ step (docs/performance.md, "A step's memory per cell").
         trace_normal_states<D>(options_.scheme, q.patch(li), u.patch(li), dt, dx, normal);
         upwind_face_states<D>(normal, adv[l].patch(li), dt, dx, faces);
       }
