@@ -373,11 +373,7 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
     // (docs/numerics.md §9.1). Without traction faces that pressure is a constant: p stays as it is.
     if (!poisson().singular()) {
       BoundaryState<D>& bs = *bs_;
-      if (bs.has_backflow()) {
-        bs.begin_backflow(h_.level(h_.finest_level()).geom);
-        for (int l = 0; l < h_.num_levels(); ++l)
-          bs.add_backflow(fields_(u_, l), h_.level(l).geom, props_.rho);
-      }
+      backflow_from_u();
       Stopwatch w(stats_.pressure_s);
       for (int l = 0; l < h_.num_levels(); ++l) fields_(div_, l).fill(0.0);
       bs.set_phi_data(BoundaryState<D>::PhiData::full, dt);
@@ -412,6 +408,15 @@ void INSHierarchyIntegrator<D>::step(double t, double dt) {
 }
 
 template <int D>
+void INSHierarchyIntegrator<D>::backflow_from_u() {
+  // Backflow stabilization (docs/numerics.md §9.3): the traction data of this step from u^n.
+  BoundaryState<D>& bs = *bs_;
+  if (!bs.has_backflow()) return;
+  bs.begin_backflow(h_.level(h_.finest_level()).geom);
+  for (int l = 0; l < h_.num_levels(); ++l) bs.add_backflow(fields_(u_, l), h_.level(l).geom, props_.rho);
+}
+
+template <int D>
 double INSHierarchyIntegrator<D>::divergence_scale() const {
   double umax = 0, hmin = h_.geometry(h_.finest_level()).dx(0);
   for (int l = 0; l < h_.num_levels(); ++l)
@@ -432,11 +437,7 @@ void INSHierarchyIntegrator<D>::advance(double t, double dt) {
   div_tol_ = options_.solver.rel_tol * divergence_scale();
   step_time_ = t;
   BoundaryState<D>& bs = *bs_;
-  if (bs.has_backflow()) {
-    // Backflow stabilization (docs/numerics.md §9.3): the traction data of this step from u^n.
-    bs.begin_backflow(h_.level(h_.finest_level()).geom);
-    for (int l = 0; l < nl; ++l) bs.add_backflow(fields_(u_, l), h_.level(l).geom, rho);
-  }
+  backflow_from_u();
   composite_gradient<D>(h_, F(p_), 0, F(grad_), 0, bs.pressure_bc(), t - 0.5 * dt);  // G p^{n−½}
   for (int c = 0; c < D; ++c)
     composite_laplacian<D>(h_, F(u_), c, F(lap_), c, bs.velocity_bc(c), t);  // L u^n

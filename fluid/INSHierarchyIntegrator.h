@@ -171,6 +171,7 @@ class INSHierarchyIntegrator : public amr::HierarchyHooks<D> {
   void advance_boundary_models(double t, double dt);
   void levels_changed(double time);
   double divergence_scale() const;  // max |u| / h_min over the hierarchy
+  void backflow_from_u();           // the backflow-stabilized traction data from the current u
   void predict_advective_velocity(double t, double dt);
   void mac_project(double t);
   void advection_step(double dt);

@@ -33,18 +33,25 @@ void expect_close(double now, double then, const std::string& what) {
   EXPECT_NEAR(now, then, 1e-6 * std::abs(then) + 1e-300) << what;
 }
 
-// An error against an exact solution: as expect_close, with a floor of 1e-9, below which an error is
-// the solvers' tolerance (rel_tol 1e-10) in a field that is exact (the duct's linear pressure: 6.1e-11
-// from p = 0 at the start, 3.3e-11 from the harmonic start of the faces' data), not a number to match.
+// An error against an exact solution: as expect_close, with the floor of round-off in the field.
 void expect_close_error(double now, double then, const std::string& what) {
-  EXPECT_NEAR(now, then, 1e-6 * std::abs(then) + 1e-9) << what;
+  EXPECT_NEAR(now, then, 1e-6 * std::abs(then) + 1e-14) << what;
 }
 
-void same_errors(const std::string& now, const std::string& then) {
+// `at_tolerance`: a field that is exact but for the solvers' tolerance (rel_tol 1e-10), whose errors
+// depend on where the solves start (the duct's linear pressure: 6.1e-11 from p = 0, 3.3e-11 since the
+// initial pressure starts from the traction faces' data): they must stay there and not grow.
+void same_errors(const std::string& now, const std::string& then, const std::string& at_tolerance = "") {
   for (const char* f : {"u", "p"})
     for (const char* n : {"L1", "L2", "max"}) {
       ASSERT_GT(json_error(then, f, n), 0) << f << " " << n;
-      expect_close_error(json_error(now, f, n), json_error(then, f, n), std::string(f) + " " + n);
+      const std::string what = std::string(f) + " " + n;
+      if (f == at_tolerance) {
+        EXPECT_LT(json_error(now, f, n), 1e-9) << what;
+        EXPECT_LE(json_error(now, f, n), json_error(then, f, n) * (1 + 1e-6)) << what;
+      } else {
+        expect_close_error(json_error(now, f, n), json_error(then, f, n), what);
+      }
     }
   EXPECT_EQ(json_number(now, "steps"), json_number(then, "steps"));
   EXPECT_EQ(json_number(now, "cells"), json_number(then, "cells"));
@@ -127,7 +134,7 @@ TEST(SceneRegression, SquareDuctGivesTheErrorsAndFluxOfItsFormerKind) {
   TempDir dir;
   const std::string now = run_scene_summary("poiseuille_pipe_3d", "--set grid.n=8", dir / "a"),
                     then = recorded("poiseuille_pipe_3d");
-  same_errors(now, then);
+  same_errors(now, then, "p");
   expect_close(json_number(now, "flux_exact"), json_number(then, "flux_exact"), "flux_exact");
   // The kind's flux_in was the flux through x = 0 (its flux_mid the mean over the length, equal to it but
   // for the remaining transient).
